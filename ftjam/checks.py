@@ -1,0 +1,175 @@
+"""Input validation and the package's one numerical tolerance.
+
+Every public function of :mod:`ftjam` validates its arguments with the ``check_*`` helpers of
+this module, so that bad input fails early with a :class:`ValueError` that names the argument
+and the problem, never with a silent NaN or a bare NumPy error deep inside a computation.
+
+All tolerance decisions (rank of a Jacobian, "zero" ratios, ties in the sense choice) use the
+single named tolerance :data:`TOL`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "TOL",
+    "check_array",
+    "check_vector",
+    "check_matrix",
+    "check_axis",
+    "check_rotation",
+    "check_index",
+    "check_indices",
+    "canonical_sign",
+]
+
+#: The one tolerance of the package: relative to the scale of the quantity compared.
+TOL = 1e-9
+
+
+def check_array(x, name, ndim=None, shape=None):
+    """Convert ``x`` to a finite float array and check its shape.
+
+    Parameters
+    ----------
+    x : array_like
+        The value to check.
+    name : str
+        The argument's name, used in the error message.
+    ndim : int, optional
+        Required number of dimensions.
+    shape : tuple of (int or None), optional
+        Required shape; ``None`` entries accept any length.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``x`` as a float64 array.
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is not numeric, has the wrong shape or holds NaN or infinite entries.
+
+    Examples
+    --------
+    >>> check_array([1, 2, 3], "p", shape=(3,))
+    array([1., 2., 3.])
+    >>> check_array([1, 2], "p", shape=(3,))
+    Traceback (most recent call last):
+    ...
+    ValueError: p must have shape (3,), got (2,)
+    """
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a numeric array, got {type(x).__name__}") from exc
+    if shape is not None:
+        ndim = len(shape)
+    if ndim is not None and arr.ndim != ndim:
+        want = _shape_str(shape) if shape is not None else f"{ndim} dimensions"
+        raise ValueError(f"{name} must have shape {want}, got {arr.shape}")
+    if shape is not None:
+        for want, got in zip(shape, arr.shape, strict=True):
+            if want is not None and want != got:
+                raise ValueError(f"{name} must have shape {_shape_str(shape)}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (no NaN or infinite entries)")
+    return arr
+
+
+def _shape_str(shape):
+    inner = ", ".join("n" if s is None else str(s) for s in shape)
+    return f"({inner},)" if len(shape) == 1 else f"({inner})"
+
+
+def check_vector(x, name, n=3):
+    """Check a finite vector of length ``n``; return it as a float array of shape ``(n,)``."""
+    return check_array(x, name, shape=(n,))
+
+
+def check_matrix(x, name, rows=None, cols=None):
+    """Check a finite 2-D array with the given number of rows and columns (``None``: any)."""
+    return check_array(x, name, shape=(rows, cols))
+
+
+def check_axis(axis, name="axis"):
+    """Check a direction vector in R^3 and return it normalized.
+
+    Raises
+    ------
+    ValueError
+        If the axis has the wrong shape, non-finite entries or (near) zero length.
+
+    Examples
+    --------
+    >>> check_axis([0, 0, 2])
+    array([0., 0., 1.])
+    >>> check_axis([0, 0, 0], "a_r")
+    Traceback (most recent call last):
+    ...
+    ValueError: a_r must be a nonzero axis, got length 0
+    """
+    a = check_vector(axis, name, 3)
+    norm = float(np.linalg.norm(a))
+    if norm <= TOL:
+        raise ValueError(f"{name} must be a nonzero axis, got length {norm:.3g}")
+    return a / norm
+
+
+def check_rotation(R, name="R"):
+    """Check a 3x3 rotation matrix (orthonormal, determinant +1) within :data:`TOL`-scaled bounds.
+
+    ``None`` stands for the identity.
+    """
+    if R is None:
+        return np.eye(3)
+    R = check_matrix(R, name, 3, 3)
+    if not np.allclose(R @ R.T, np.eye(3), atol=1e3 * TOL) or np.linalg.det(R) < 0:
+        raise ValueError(f"{name} must be a rotation matrix (orthonormal, det +1)")
+    return R
+
+
+def check_index(j, n, name="j"):
+    """Check a 0-based index into a sequence of length ``n``; return it as ``int``."""
+    if isinstance(j, bool) or not isinstance(j, int | np.integer):
+        raise ValueError(f"{name} must be an integer index, got {j!r}")
+    if not 0 <= j < n:
+        raise ValueError(f"{name} = {j} is out of range for {n} joints (valid: 0..{n - 1})")
+    return int(j)
+
+
+def check_indices(indices, n, name="active"):
+    """Check a non-empty sequence of distinct 0-based indices below ``n``; return a tuple."""
+    try:
+        items = list(indices)
+    except TypeError as exc:
+        raise ValueError(f"{name} must be a sequence of joint indices") from exc
+    if not items:
+        raise ValueError(f"{name} must name at least one joint")
+    out = tuple(check_index(j, n, name) for j in items)
+    if len(set(out)) != len(out):
+        raise ValueError(f"{name} must not repeat a joint index, got {list(out)}")
+    return out
+
+
+def canonical_sign(v, tol=TOL):
+    """Return ``v`` with the sign that makes its first non-negligible component positive.
+
+    A component counts as non-negligible when its magnitude exceeds ``tol`` times the largest
+    magnitude. This is the deterministic sense rule for null-space bases: the basis vector of a
+    one-dimensional null space is defined only up to sign, and this rule fixes it.
+
+    Examples
+    --------
+    >>> canonical_sign([0.0, -0.5, 0.2])
+    array([ 0. ,  0.5, -0.2])
+    """
+    v = np.asarray(v, dtype=float)
+    scale = np.max(np.abs(v)) if v.size else 0.0
+    if scale == 0.0:
+        return v.copy()
+    idx = int(np.argmax(np.abs(v) > tol * scale))
+    out = -v if v[idx] < 0 else v.copy()
+    return out + 0.0  # turns -0.0 into 0.0

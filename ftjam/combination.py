@@ -1,0 +1,559 @@
+r"""Combining many failure cases into one backup axis, eqs. (13)-(20).
+
+A branch with ``n_ia`` active joints, studied at ``c_t`` poses, has ``K = n_ia * c_t`` failure
+cases. Case ``g`` is given by its row ``B[g]`` (eq. 10) and ``d[g] = |N_g^T c_j|``, so that the
+ratio of eq. (12) for a unit axis ``s`` is ``f_g(s) = |B[g] . s| / d[g]``.
+
+Numerics
+--------
+* Weights (eq. 16) are products of ``K`` ratios; for large ``K`` they under- or overflow, so the
+  module works with ``log w``. Only ratios of weights matter for the SVD of eq. (17).
+* ``G`` (eq. 15) is never needed whole: ``log w_k = sum_g log|cos(s_g, s_k)| + sum_g log f_g``
+  is accumulated over chunks of columns.
+* A ratio ``f_{g,k}`` counts as exactly zero when ``|cos(s_g, s_k)| <= TOL``, so rounding noise
+  in an orthogonal pair cannot produce a tiny but "nonzero" weight.
+
+Ties (the ``degenerate`` flag)
+------------------------------
+The sense choice after eq. (17) keeps, of ``+-s_k``, the sense with a non-negative product with
+``u1(S_w)``. It is undetermined when (a) every weight is zero (``S_w = 0``), (b) the two largest
+singular values of ``S_w`` are equal within ``TOL`` (``u1`` not unique), or (c) ``|u1 . s_k| <=
+TOL`` for some ``k``. In each of these cases the rule is: **a vector whose sense is undetermined
+keeps the sense it was given** (the sense of ``B[g]``, which :func:`~ftjam.failure.failure_case`
+fixes by the sign rule of :func:`~ftjam.failure.constraint_wrench`), and ``degenerate`` is set.
+The result is then deterministic, but it is no longer invariant under sign flips of those rows
+of ``B``: a flip may select a mirror-image axis (in the paper's example both mirrors give the
+same ``f_opt``). If the realigned vectors sum to zero, ``s_opt`` falls back to ``u1`` (or, with
+``u1`` undefined, to the axis of largest weight, lowest index first) and ``degenerate`` is set.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from .checks import TOL, canonical_sign, check_array
+
+__all__ = [
+    "CombineResult",
+    "check_cases",
+    "axis_set",
+    "single_case_ratios",
+    "ratio_matrix",
+    "log_weights",
+    "weighted_axis_set",
+    "principal_direction",
+    "realign_axes",
+    "resultant_axis",
+    "optimal_ratios",
+    "log_weight_opt",
+    "combine",
+]
+
+#: Entries of one chunk of G held in memory at once by :func:`log_weights`.
+CHUNK_ENTRIES = 1 << 22
+
+
+def check_cases(B, d):
+    """Validate the failure cases ``(B, d)``: ``B`` shape (K, 3), ``d`` shape (K,), ``K >= 1``.
+
+    Raises
+    ------
+    ValueError
+        On wrong shapes, non-finite entries, ``K = 0``, a zero row of ``B`` (no backup axis helps
+        in that case) or ``d[g] <= 0`` (a singular branch or ``J_a``).
+
+    Examples
+    --------
+    >>> check_cases([[0, 1, 0]], [0.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: d[0] = 0: the ratio of eq. (12) is undefined (singular branch or J_a)
+    """
+    B = check_array(B, "B", ndim=2)
+    if B.shape[1] != 3:
+        raise ValueError(f"B must have shape (K, 3), got {B.shape}")
+    K = B.shape[0]
+    if K == 0:
+        raise ValueError("B must hold at least one failure case (K = 0)")
+    d = check_array(d, "d", shape=(K,))
+    bad = np.flatnonzero(d <= 0)
+    if bad.size:
+        g = int(bad[0])
+        raise ValueError(
+            f"d[{g}] = {d[g]:.3g}: the ratio of eq. (12) is undefined (singular branch or J_a)"
+        )
+    norms = np.linalg.norm(B, axis=1)
+    zero = np.flatnonzero(norms <= TOL * max(1.0, float(norms.max())))
+    if zero.size:
+        g = int(zero[0])
+        raise ValueError(f"B[{g}] is zero: no backup axis at this location restores case {g}")
+    return B, d
+
+
+def axis_set(B):
+    r"""The single-case optimal axes as columns, eq. (13): ``s_k = B_k / |B_k|``.
+
+    .. math::
+
+        {}^{i}S = \pm\begin{bmatrix} {}^{i}\mathbf{s}_1 & \cdots & {}^{i}\mathbf{s}_k & \cdots &
+        {}^{i}\mathbf{s}_{n_{ia}\times c_t}\end{bmatrix}
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, K)
+
+    Examples
+    --------
+    >>> axis_set([[0, -0.428, 0]])
+    array([[ 0.],
+           [-1.],
+           [ 0.]])
+    """
+    B = check_array(B, "B", shape=(None, 3))
+    norms = np.linalg.norm(B, axis=1)
+    if np.any(norms == 0):
+        raise ValueError(f"B[{int(np.argmin(norms))}] is zero: its optimal axis is undefined")
+    return (B / norms[:, None]).T
+
+
+def single_case_ratios(B, d):
+    r"""Ratio of each case at its own optimum, eq. (14): ``f_k = |B_k| / d_k``.
+
+    .. math::
+
+        {}^{i}\mathbf{f} = \begin{bmatrix}{}^{i}f_1 & \cdots & {}^{i}f_{n_{ia}\times c_t}
+        \end{bmatrix}^T,\qquad {}^{i}f_k = {}^{i}f({}^{i}\mathbf{s}_k)
+
+    Examples
+    --------
+    >>> single_case_ratios([[0, -0.428, 0]], [0.5])
+    array([0.856])
+    """
+    B, d = check_cases(B, d)
+    return np.linalg.norm(B, axis=1) / d
+
+
+def ratio_matrix(B, d, S=None):
+    r"""The matrix ``G`` of eq. (15): ``G[g, k] = |B_g . s_k| / d_g``.
+
+    .. math::
+
+        {}^{i}G = \left[{}^{i}f_{g,k}\right],\qquad
+        {}^{i}f_{g,k} = {}^{i}f_g({}^{i}\mathbf{s}_k) = \frac{|B_g\,\mathbf{s}_k|}{d_g}
+
+    Entries with ``|cos(s_g, s_k)| <= TOL`` are set to exactly zero (see the module notes).
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+    d : array_like, shape (K,)
+    S : array_like, shape (3, M), optional
+        Candidate axes (unit columns); :func:`axis_set` of ``B`` if omitted.
+
+    Returns
+    -------
+    numpy.ndarray, shape (K, M)
+        Row ``g`` is a failure case, column ``k`` a candidate axis; ``diag(G) = f``.
+    """
+    B, d = check_cases(B, d)
+    S = axis_set(B) if S is None else _check_axes(S, "S")
+    Bn = np.linalg.norm(B, axis=1)
+    cos = np.abs((B / Bn[:, None]) @ S)
+    cos[cos <= TOL] = 0.0
+    return cos * (Bn / d)[:, None]
+
+
+def _check_axes(S, name):
+    S = check_array(S, name, shape=(3, None))
+    norms = np.linalg.norm(S, axis=0)
+    if np.any(np.abs(norms - 1.0) > 1e3 * TOL):
+        raise ValueError(f"{name} must hold unit axes as columns")
+    return S
+
+
+def log_weights(B, d, S=None, chunk_entries=CHUNK_ENTRIES):
+    r"""Logarithms of the weights of eq. (16), ``log w_k = sum_g log f_{g,k}``, chunk by chunk.
+
+    .. math::
+
+        {}^{i}w_k = \prod_{g=1}^{n_{ia}\times c_t} {}^{i}f_{g,k}
+
+    Computed as ``sum_g log|cos(s_g, s_k)| + sum_g log f_g`` over chunks of columns of ``G``, so
+    the whole ``K x K`` matrix is never held and the product cannot underflow. A zero ratio gives
+    ``-inf``.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+    d : array_like, shape (K,)
+    S : array_like, shape (3, M), optional
+        Candidate axes; :func:`axis_set` of ``B`` if omitted.
+    chunk_entries : int, optional
+        Entries of ``G`` evaluated at once.
+
+    Returns
+    -------
+    numpy.ndarray, shape (M,)
+
+    Examples
+    --------
+    >>> B = np.full((20000, 3), [0.5, 0.0, 0.0])
+    >>> lw = log_weights(B, np.ones(20000))
+    >>> bool(np.allclose(lw, 20000 * np.log(0.5))), float(np.prod(np.exp(lw)))
+    (True, 0.0)
+    """
+    B, d = check_cases(B, d)
+    S = axis_set(B) if S is None else _check_axes(S, "S")
+    Bn = np.linalg.norm(B, axis=1)
+    U = B / Bn[:, None]
+    base = float(np.sum(np.log(Bn / d)))
+    K, M = B.shape[0], S.shape[1]
+    step = max(1, int(chunk_entries) // K)
+    out = np.empty(M)
+    for k0 in range(0, M, step):
+        cos = U @ S[:, k0 : k0 + step]
+        np.abs(cos, out=cos)
+        zero = cos.min(axis=0) <= TOL
+        with np.errstate(divide="ignore"):
+            np.log(cos, out=cos)
+        col = cos.sum(axis=0) + base
+        col[zero] = -np.inf
+        out[k0 : k0 + step] = col
+    return out
+
+
+def weighted_axis_set(S, log_w):
+    r"""The weighted axis set of eq. (17), scaled so that the largest weight is 1.
+
+    .. math::
+
+        {}^{i}S_w = \pm\begin{bmatrix} {}^{i}w_1\,{}^{i}\mathbf{s}_1 & \cdots &
+        {}^{i}w_k\,{}^{i}\mathbf{s}_k & \cdots \end{bmatrix}
+
+    Columns are ``exp(log_w_k - max log_w) s_k``; scaling all weights by one factor changes no
+    singular vector. If every weight is zero the result is the zero matrix.
+
+    Parameters
+    ----------
+    S : array_like, shape (3, K)
+    log_w : array_like, shape (K,)
+        May contain ``-inf`` (zero weights), not NaN or ``+inf``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, K)
+    """
+    S = _check_axes(S, "S")
+    log_w = np.asarray(log_w, dtype=float)
+    if log_w.shape != (S.shape[1],):
+        raise ValueError(f"log_w must have shape ({S.shape[1]},), got {log_w.shape}")
+    if np.any(np.isnan(log_w)) or np.any(log_w == np.inf):
+        raise ValueError("log_w must not contain NaN or +inf")
+    top = float(log_w.max())
+    if top == -np.inf:
+        return np.zeros_like(S)
+    return S * np.exp(log_w - top)
+
+
+def principal_direction(S_w, tol=TOL):
+    r"""The left singular vector ``u1(S_w)`` of the largest singular value (text after eq. 17).
+
+    Parameters
+    ----------
+    S_w : array_like, shape (3, K)
+    tol : float, optional
+        ``u1`` is undetermined if ``sigma_1 = 0`` or ``sigma_1 - sigma_2 <= tol * sigma_1``.
+
+    Returns
+    -------
+    u1 : numpy.ndarray, shape (3,)
+        Unit vector with its first non-negligible component positive; the zero vector when
+        undetermined.
+    determined : bool
+        False when ``u1`` is not unique (a tie).
+
+    Examples
+    --------
+    >>> principal_direction(np.zeros((3, 2)))
+    (array([0., 0., 0.]), False)
+    """
+    S_w = check_array(S_w, "S_w", shape=(3, None))
+    if S_w.shape[1] == 0:
+        raise ValueError("S_w must have at least one column")
+    U, s, _ = np.linalg.svd(S_w, full_matrices=False)
+    if s[0] <= 0.0:
+        return np.zeros(3), False
+    second = s[1] if s.size > 1 else 0.0
+    if s[0] - second <= tol * s[0]:
+        return np.zeros(3), False
+    return canonical_sign(U[:, 0]), True
+
+
+def realign_axes(S, u1, determined=True, tol=TOL):
+    r"""Choose the sense of every ``s_k`` from ``u1`` (text after eq. 17).
+
+    Of ``+-s_k``, the sense with a negative product with ``u1(S_w)`` is eliminated. A vector
+    with ``|u1 . s_k| <= tol``, or every vector when ``u1`` is undetermined, keeps the sense it
+    was given (see the module notes on ties).
+
+    Parameters
+    ----------
+    S : array_like, shape (3, K)
+    u1 : array_like, shape (3,)
+    determined : bool, optional
+        Whether ``u1`` is unique (from :func:`principal_direction`).
+    tol : float, optional
+
+    Returns
+    -------
+    S_aligned : numpy.ndarray, shape (3, K)
+    tied : numpy.ndarray of bool, shape (K,)
+        The vectors whose sense could not be decided by ``u1``.
+
+    Examples
+    --------
+    >>> S_al, tied = realign_axes(np.array([[1.0, -1.0], [0.0, 0.0], [0.0, 0.0]]), [1, 0, 0])
+    >>> S_al[0], tied
+    (array([1., 1.]), array([False, False]))
+    """
+    S = _check_axes(S, "S")
+    K = S.shape[1]
+    if not determined:
+        return S.copy(), np.ones(K, dtype=bool)
+    u1 = check_array(u1, "u1", shape=(3,))
+    dots = u1 @ S
+    tied = np.abs(dots) <= tol
+    sense = np.where(dots < 0, -1.0, 1.0)
+    sense[tied] = 1.0
+    return S * sense, tied
+
+
+def resultant_axis(S_aligned, weights=None):
+    r"""The resultant of the realigned axes, eq. (18).
+
+    .. math::
+
+        {}^{i}\mathbf{s}_{opt} = \frac{\sum_k {}^{i}\mathbf{s}_k}{\left\|\sum_k {}^{i}\mathbf{s}_k
+        \right\|}
+
+    Parameters
+    ----------
+    S_aligned : array_like, shape (3, K)
+    weights : array_like, shape (K,), optional
+        Weighted-sum variant ``sum_k w_k s_k`` (not the paper's method; offered for comparison).
+
+    Returns
+    -------
+    s : numpy.ndarray, shape (3,)
+        Unit vector, or the zero vector when the sum vanishes (the caller decides the fallback).
+    """
+    S = _check_axes(S_aligned, "S_aligned")
+    if weights is None:
+        total = S.sum(axis=1)
+    else:
+        w = check_array(weights, "weights", shape=(S.shape[1],))
+        total = S @ w
+    norm = float(np.linalg.norm(total))
+    scale = float(S.shape[1]) if weights is None else max(float(np.abs(w).sum()), TOL)
+    if norm <= TOL * scale:
+        return np.zeros(3)
+    return total / norm
+
+
+def optimal_ratios(B, d, s):
+    r"""Ratios of every case for one backup axis ``s``, eq. (19): ``f_{k,opt} = |B_k . s| / d_k``.
+
+    .. math::
+
+        {}^{i}\mathbf{f}_{opt} = \begin{bmatrix} {}^{i}f_{1,opt} & \cdots &
+        {}^{i}f_{n_{ia}\times c_t, opt}\end{bmatrix}^T
+
+    Examples
+    --------
+    >>> optimal_ratios([[0, -0.5, 0], [1, 0, 0]], [1, 1], [0, 1, 0])
+    array([0.5, 0. ])
+    """
+    B, d = check_cases(B, d)
+    s = check_array(s, "s", shape=(3,))
+    if abs(float(np.linalg.norm(s)) - 1.0) > 1e3 * TOL:
+        raise ValueError("s must be a unit axis")
+    return np.abs(B @ s) / d
+
+
+def log_weight_opt(f_opt):
+    r"""Log of the weight of ``s_opt``, eq. (20): ``log w_opt = sum_k log f_{k,opt}``.
+
+    .. math::
+
+        {}^{i}w_{opt} = \prod_{k=1}^{n_{ia}\times c_t} {}^{i}f_{k,opt}
+
+    Examples
+    --------
+    >>> float(log_weight_opt([1.0, np.e]))
+    1.0
+    """
+    f = check_array(f_opt, "f_opt", ndim=1)
+    if np.any(f < 0):
+        raise ValueError("f_opt must be non-negative")
+    with np.errstate(divide="ignore"):
+        return float(np.sum(np.log(f)))
+
+
+@dataclass(frozen=True, eq=False)
+class CombineResult:
+    """Everything eqs. (13)-(20) compute for one branch and backup location.
+
+    Attributes
+    ----------
+    B : numpy.ndarray, shape (K, 3)
+    d : numpy.ndarray, shape (K,)
+    S : numpy.ndarray, shape (3, K)
+        Single-case optimal axes (eq. 13), in the senses of ``B``.
+    f : numpy.ndarray, shape (K,)
+        Single-case optimal ratios (eq. 14).
+    log_w : numpy.ndarray, shape (K,)
+        Log weights (eq. 16); ``-inf`` for a zero weight.
+    S_w : numpy.ndarray, shape (3, K)
+        Weighted axes (eq. 17), scaled so the largest weight is 1.
+    u1 : numpy.ndarray, shape (3,)
+        Principal direction of ``S_w``; zero when undetermined.
+    S_aligned : numpy.ndarray, shape (3, K)
+        The realigned axes.
+    s_opt : numpy.ndarray, shape (3,)
+        The combined backup axis (eq. 18).
+    f_opt : numpy.ndarray, shape (K,)
+        Ratios at ``s_opt`` (eq. 19).
+    log_w_opt : float
+        Log weight of ``s_opt`` (eq. 20).
+    degenerate : bool
+        The sense choice was a tie (see the module notes).
+    reasons : tuple of str
+        Why, when ``degenerate``.
+    tied : numpy.ndarray of bool, shape (K,)
+        Cases whose sense kept its given value.
+    weighted : bool
+        Whether eq. (18) was replaced by the weighted-sum variant.
+    """
+
+    B: np.ndarray
+    d: np.ndarray
+    S: np.ndarray
+    f: np.ndarray
+    log_w: np.ndarray
+    S_w: np.ndarray
+    u1: np.ndarray
+    S_aligned: np.ndarray
+    s_opt: np.ndarray
+    f_opt: np.ndarray
+    log_w_opt: float
+    degenerate: bool
+    reasons: tuple = field(default=())
+    tied: np.ndarray = field(default=None, repr=False)
+    weighted: bool = False
+
+    @property
+    def K(self):
+        """Number of failure cases."""
+        return self.B.shape[0]
+
+    @cached_property
+    def G(self):
+        """The full ``K x K`` matrix of eq. (15), computed on first access."""
+        return ratio_matrix(self.B, self.d, self.S)
+
+    @property
+    def best_single(self):
+        """Index of the single-case axis with the largest weight (lowest index on ties)."""
+        return int(np.argmax(self.log_w))
+
+    @property
+    def worst_case(self):
+        """Index of the case with the smallest ratio at ``s_opt``."""
+        return int(np.argmin(self.f_opt))
+
+
+def combine(B, d, *, weighted=False, tol=TOL, chunk_entries=CHUNK_ENTRIES):
+    r"""Combine ``K`` failure cases into one backup axis, eqs. (13)-(20).
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+        Row ``g`` is ``B`` of eq. (10) for failure case ``g``.
+    d : array_like, shape (K,)
+        ``d[g] = |N_g^T c_j|``, so that ``f_g(s) = |B[g] . s| / d[g]``.
+    weighted : bool, optional
+        Use the weighted sum ``sum_k w_k s_k`` instead of eq. (18)'s plain sum (a variant for
+        comparison; the paper sums the realigned unit vectors).
+    tol : float, optional
+        Tie tolerance for ``u1`` and the sense choice.
+    chunk_entries : int, optional
+        Entries of ``G`` evaluated at once.
+
+    Returns
+    -------
+    CombineResult
+
+    Raises
+    ------
+    ValueError
+        On malformed ``B`` or ``d``, ``K = 0``, a zero row of ``B`` or ``d[g] <= 0``.
+
+    Examples
+    --------
+    The two cases of the paper's example are orthogonal to each other's optimum, so both
+    weights vanish and the senses stay as given:
+
+    >>> r = combine([[0, -0.428, 0], [0.409, 0, -0.098]], [0.331, 0.2443])
+    >>> r.degenerate, np.round(r.s_opt, 3)
+    (True, array([ 0.688, -0.707, -0.165]))
+    """
+    B, d = check_cases(B, d)
+    S = axis_set(B)
+    f = single_case_ratios(B, d)
+    log_w = log_weights(B, d, S, chunk_entries)
+    S_w = weighted_axis_set(S, log_w)
+    u1, determined = principal_direction(S_w, tol)
+    S_aligned, tied = realign_axes(S, u1, determined, tol)
+    reasons = []
+    if np.all(log_w == -np.inf):
+        reasons.append("all weights are zero (S_w = 0), so u1 is undefined")
+    elif not determined:
+        reasons.append("the two largest singular values of S_w are equal, so u1 is not unique")
+    elif tied.any():
+        reasons.append(f"{int(tied.sum())} axis(es) orthogonal to u1 within tolerance")
+    weights = None
+    if weighted:
+        top = float(log_w.max())
+        weights = np.zeros_like(log_w) if top == -np.inf else np.exp(log_w - top)
+        if not weights.any():
+            weights = None
+            reasons.append("weighted sum with all weights zero: fell back to the plain sum")
+    s_opt = resultant_axis(S_aligned, weights)
+    if not s_opt.any():
+        s_opt = u1 if determined else S[:, int(np.argmax(log_w))].copy()
+        reasons.append("the realigned axes sum to zero; s_opt fell back to u1 or the best axis")
+    f_opt = optimal_ratios(B, d, s_opt)
+    return CombineResult(
+        B=B,
+        d=d,
+        S=S,
+        f=f,
+        log_w=log_w,
+        S_w=S_w,
+        u1=u1,
+        S_aligned=S_aligned,
+        s_opt=s_opt,
+        f_opt=f_opt,
+        log_w_opt=log_weight_opt(f_opt),
+        degenerate=bool(reasons),
+        reasons=tuple(reasons),
+        tied=tied,
+        weighted=weighted,
+    )

@@ -1,0 +1,166 @@
+"""Screws: revolute twist columns, the matrix C, and changes of reference point and frame.
+
+Conventions (see the book's chapter on screws): a twist is ``[omega; v]`` with ``v`` the velocity
+of the platform point P; a wrench ``N`` acts on a twist by the plain dot product ``N . [omega; v]``,
+so a force ``F`` through a point X is ``N = [(X - P) x F; F]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .checks import check_axis, check_matrix, check_rotation, check_vector
+
+__all__ = [
+    "skew",
+    "revolute_column",
+    "prismatic_column",
+    "moment_matrix",
+    "twist_transform",
+    "wrench_transform",
+]
+
+
+def skew(v):
+    """Skew-symmetric matrix ``[v]x`` with ``[v]x w = v x w``.
+
+    Parameters
+    ----------
+    v : array_like, shape (3,)
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+
+    Examples
+    --------
+    >>> skew([1, 2, 3]) @ [4, 5, 6]
+    array([-3.,  6., -3.])
+    """
+    x, y, z = check_vector(v, "v")
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def revolute_column(axis, p):
+    r"""Twist column of a revolute joint, eq. (5) (and the revolute columns of eq. (1)).
+
+    .. math::
+
+        \mathbf{c}_r\left({}^{i}_{-j+r}J\right) =
+        \begin{bmatrix} {}^{i}_{-j}\mathbf{a}_r \\ {}^{i}_{-j}\mathbf{a}_r \times {}^{i}\mathbf{p}_r
+        \end{bmatrix}
+
+    Parameters
+    ----------
+    axis : array_like, shape (3,)
+        Direction of the joint axis ``a`` (normalized here; must be nonzero).
+    p : array_like, shape (3,)
+        ``p = P - A``: the platform point P relative to a point A on the axis.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6,)
+        ``[a; a x p]``: the twist of the platform (angular velocity, velocity of P) for a unit
+        joint rate.
+
+    Raises
+    ------
+    ValueError
+        If ``axis`` is zero or either argument has the wrong shape or non-finite entries.
+
+    Examples
+    --------
+    >>> revolute_column([0, 0, 2], [1, 0, 0])
+    array([0., 0., 1., 0., 1., 0.])
+    """
+    a = check_axis(axis, "axis")
+    p = check_vector(p, "p")
+    return np.concatenate([a, np.cross(a, p)])
+
+
+def prismatic_column(axis):
+    """Twist column ``[0; a]`` of a prismatic joint along the unit ``axis`` (eq. (1)).
+
+    Examples
+    --------
+    >>> prismatic_column([0, 3, 0])
+    array([0., 0., 0., 0., 1., 0.])
+    """
+    a = check_axis(axis, "axis")
+    return np.concatenate([np.zeros(3), a])
+
+
+def moment_matrix(p):
+    r"""The 6x3 matrix ``C`` of eq. (8), with ``C a = [a; a x p]`` for every axis ``a``.
+
+    .. math::
+
+        C = \begin{bmatrix} 1 & 0 & 0 \\ 0 & 1 & 0 \\ 0 & 0 & 1 \\
+        0 & p_z & -p_y \\ -p_z & 0 & p_x \\ p_y & -p_x & 0 \end{bmatrix}
+
+    Parameters
+    ----------
+    p : array_like, shape (3,)
+        ``{}^i\mathbf{p}_r``: the platform point P relative to the backup joint's point.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 3)
+
+    Examples
+    --------
+    >>> C = moment_matrix([0.3, 0.0, 0.416])
+    >>> bool(np.allclose(C @ [0, 1, 0], revolute_column([0, 1, 0], [0.3, 0.0, 0.416])))
+    True
+    """
+    p = check_vector(p, "p")
+    return np.vstack([np.eye(3), -skew(p)])
+
+
+def twist_transform(R=None, t=None):
+    r"""6x6 map of twists ``[omega; v_P]`` under a change of frame and of reference point.
+
+    A rigid change of world frame rotates both parts, ``omega' = R omega`` and ``v' = R v``; moving
+    the reference point from P to Q adds ``omega' x (Q - P) = t x omega'`` with ``t = P - Q``
+    expressed in the new frame:
+
+    .. math::
+
+        \begin{bmatrix}\omega' \\ v'\end{bmatrix} =
+        \begin{bmatrix} R & 0 \\ [t]_\times R & R \end{bmatrix}
+        \begin{bmatrix}\omega \\ v\end{bmatrix}
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3), optional
+        Rotation of the new frame (identity if omitted).
+    t : array_like, shape (3,), optional
+        Offset ``P - Q`` of the old reference point from the new one, in the new frame.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 6)
+        ``T`` with ``twist' = T @ twist``. Wrenches transform with :func:`wrench_transform`,
+        ``inv(T).T``, so that the dot product ``N . c`` is invariant.
+    """
+    R = check_rotation(R, "R")
+    t = np.zeros(3) if t is None else check_vector(t, "t")
+    T = np.zeros((6, 6))
+    T[:3, :3] = R
+    T[3:, 3:] = R
+    T[3:, :3] = skew(t) @ R
+    return T
+
+
+def wrench_transform(R=None, t=None):
+    """6x6 map of wrenches matching :func:`twist_transform`: ``inv(T).T``, keeping ``N . c``.
+
+    Examples
+    --------
+    >>> R = np.array([[0.0, -1, 0], [1, 0, 0], [0, 0, 1]])
+    >>> T, W = twist_transform(R, [1, 2, 3]), wrench_transform(R, [1, 2, 3])
+    >>> bool(np.allclose(W.T @ T, np.eye(6)))
+    True
+    """
+    T = twist_transform(R, t)
+    return check_matrix(np.linalg.inv(T).T, "T", 6, 6)
