@@ -263,7 +263,11 @@ def weighted_axis_set(S, log_w):
 
 
 def principal_direction(S_w, tol=TOL):
-    r"""The left singular vector ``u1(S_w)`` of the largest singular value (text after eq. 17).
+    r"""The left singular vector ``u1(S_w)`` of the largest singular value, after eq. (17).
+
+    .. math::
+
+        {}^{i}S_w = U\,\Sigma\,V^{T},\qquad \mathbf{u}_1({}^{i}S_w) = U_{:,1}
 
     Parameters
     ----------
@@ -297,7 +301,12 @@ def principal_direction(S_w, tol=TOL):
 
 
 def realign_axes(S, u1, determined=True, tol=TOL):
-    r"""Choose the sense of every ``s_k`` from ``u1`` (text after eq. 17).
+    r"""Choose the sense of every ``s_k`` from ``u1``, the realignment after eq. (17).
+
+    .. math::
+
+        {}^{i}\mathbf{s}_k \leftarrow \operatorname{sign}\left(\mathbf{u}_1^{T}\,
+        {}^{i}\mathbf{s}_k\right)\,{}^{i}\mathbf{s}_k
 
     Of ``+-s_k``, the sense with a negative product with ``u1(S_w)`` is eliminated. A vector
     with ``|u1 . s_k| <= tol``, or every vector when ``u1`` is undetermined, keeps the sense it

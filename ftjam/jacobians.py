@@ -224,7 +224,12 @@ def parallel_jacobian_inverse(branch_jacobians, active):
 
     Row ``k`` of :math:`{}^{i}J^{-1}` maps the platform twist to the rate of joint ``k`` of branch
     ``i``. Stacking the rows of the active joints of all branches gives
-    :math:`\dot{\mathbf{q}}_a = J_a^{-1}\dot{\mathbf{x}}`.
+
+    .. math::
+
+        \dot{\mathbf{q}}_a = J_a^{-1}\dot{\mathbf{x}},\qquad
+        J_a^{-1} = \begin{bmatrix} ({}^{1}J^{-1})_{a} \\ \vdots \\ ({}^{L}J^{-1})_{a}
+        \end{bmatrix}
 
     Parameters
     ----------

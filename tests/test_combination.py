@@ -1,0 +1,211 @@
+import numpy as np
+import pytest
+from conftest import random_unit, seeds
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+import ftjam
+from ftjam.checks import TOL
+
+
+def random_cases(seed, K=None):
+    """Random (B, d): K failure cases with generic directions."""
+    rng = np.random.default_rng(seed)
+    K = int(rng.integers(2, 40)) if K is None else K
+    B = rng.normal(size=(K, 3)) * rng.uniform(0.2, 2.0, size=(K, 1))
+    d = rng.uniform(0.2, 2.0, size=K)
+    return B, d, rng
+
+
+def _same_axis(u, v, atol=1e-9):
+    return np.allclose(u, v, atol=atol) or np.allclose(u, -v, atol=atol)
+
+
+def test_paper_example_is_degenerate_and_keeps_the_given_senses():
+    # rows built from the printed null vectors and p_r of Section 4 (values of the paper)
+    p = [0.300, 0.0, 0.416]
+    N1 = [0, 0.044, 0, -0.973, 0, 0.225]
+    N3 = [0.001, 0, 0.196, 0, -0.981, 0]
+    B = np.array([ftjam.backup_row(N1, p), ftjam.backup_row(N3, p)])
+    r = ftjam.combine(B, [1.0, 1.0])
+    assert r.degenerate
+    assert np.all(r.log_w == -np.inf)
+    np.testing.assert_array_equal(r.S_w, 0.0)
+    np.testing.assert_array_equal(r.u1, 0.0)
+    np.testing.assert_array_equal(r.S_aligned, r.S)
+    expected = (r.S[:, 0] + r.S[:, 1]) / np.linalg.norm(r.S[:, 0] + r.S[:, 1])
+    np.testing.assert_allclose(r.s_opt, expected)
+    # the mirror image gives the same ratios
+    mirror = (r.S[:, 0] - r.S[:, 1]) / np.linalg.norm(r.S[:, 0] - r.S[:, 1])
+    np.testing.assert_allclose(ftjam.optimal_ratios(B, [1.0, 1.0], mirror), r.f_opt)
+
+
+def test_rounding_noise_does_not_pick_a_sense():
+    """An orthogonal pair perturbed at rounding level gives exactly zero weights."""
+    B = np.array([[0.0, -0.428, 0.0], [0.409, 1e-17, -0.098]])
+    r = ftjam.combine(B, [0.33, 0.24])
+    assert r.degenerate and np.all(r.log_w == -np.inf)
+    r2 = ftjam.combine(B * [[1.0], [1.0 + 1e-15]], [0.33, 0.24])
+    np.testing.assert_allclose(r.s_opt, r2.s_opt, atol=1e-12)  # same sense, not the mirror
+
+
+@given(seeds)
+def test_G_is_the_matrix_of_ratios(seed):
+    B, d, rng = random_cases(seed, K=12)
+    r = ftjam.combine(B, d)
+    for g in range(3):
+        for k in range(3):
+            assert r.G[g, k] == pytest.approx(ftjam.axis_ratio(B[g], d[g], r.S[:, k]), rel=1e-12)
+    np.testing.assert_allclose(np.diag(r.G), r.f, rtol=1e-12)
+    np.testing.assert_allclose(r.log_w, np.log(r.G).sum(axis=0), rtol=1e-10)
+    assert r.f.max() == pytest.approx(np.max(np.linalg.norm(B, axis=1) / d))
+
+
+@given(seeds, st.sampled_from([1, 7, 64, 10_000]))
+def test_log_weights_do_not_depend_on_the_chunking(seed, chunk):
+    B, d, _ = random_cases(seed)
+    full = ftjam.log_weights(B, d)
+    np.testing.assert_allclose(ftjam.log_weights(B, d, chunk_entries=chunk), full, rtol=1e-12)
+
+
+def test_log_space_survives_20000_cases_near_one_half():
+    rng = np.random.default_rng(7)
+    K = 20_000
+    base = random_unit(rng)
+    B = 0.5 * (base + 0.01 * rng.normal(size=(K, 3)))
+    d = np.linalg.norm(B, axis=1) / rng.uniform(0.45, 0.55, size=K)  # ratios about 0.5
+    r = ftjam.combine(B, d)
+    assert np.prod(r.f) == 0.0  # the plain product underflows
+    assert np.all(np.isfinite(r.log_w)) and not r.degenerate
+    assert r.log_w.max() == pytest.approx(K * np.log(0.5), rel=0.02)
+    # u1 and s_opt point along the cluster
+    assert _same_axis(r.s_opt, base, atol=1e-3)
+    assert r.log_w_opt >= r.log_w.max() - 1e-6 * abs(r.log_w.max())
+    assert np.isfinite(r.log_w_opt)
+
+
+@given(seeds)
+def test_combine_is_invariant_under_permutation_and_sign_flips(seed):
+    B, d, rng = random_cases(seed)
+    r = ftjam.combine(B, d)
+    assume(not r.degenerate)
+    perm = rng.permutation(len(d))
+    flips = rng.choice([-1.0, 1.0], size=(len(d), 1))
+    q = ftjam.combine(B[perm] * flips, d[perm])
+    assert not q.degenerate
+    assert _same_axis(q.s_opt, r.s_opt, atol=1e-9)
+    np.testing.assert_allclose(q.f_opt, r.f_opt[perm], rtol=1e-9)
+    np.testing.assert_allclose(q.log_w, r.log_w[perm], rtol=1e-9)
+    assert q.log_w_opt == pytest.approx(r.log_w_opt, rel=1e-9, abs=1e-12)
+
+
+@given(seeds)
+def test_realigned_axes_face_u1(seed):
+    B, d, _ = random_cases(seed)
+    r = ftjam.combine(B, d)
+    assume(not r.degenerate)
+    assert np.all(r.u1 @ r.S_aligned > 0)
+    assert np.isclose(np.linalg.norm(r.s_opt), 1.0)
+    # eq. (18): s_opt is along the plain sum of the realigned unit vectors
+    total = r.S_aligned.sum(axis=1)
+    np.testing.assert_allclose(r.s_opt, total / np.linalg.norm(total))
+    # eq. (19)-(20)
+    np.testing.assert_allclose(r.f_opt, np.abs(B @ r.s_opt) / d)
+    assert r.log_w_opt == pytest.approx(np.sum(np.log(r.f_opt)))
+
+
+@given(seeds)
+def test_weighted_variant_sums_the_weighted_vectors(seed):
+    B, d, _ = random_cases(seed, K=6)
+    r = ftjam.combine(B, d, weighted=True)
+    assume(not r.degenerate)
+    w = np.exp(r.log_w - r.log_w.max())
+    total = r.S_aligned @ w
+    np.testing.assert_allclose(r.s_opt, total / np.linalg.norm(total), atol=1e-12)
+    assert r.weighted
+
+
+def test_single_case_ratios_are_the_diagonal_of_G():
+    B, d, _ = random_cases(3, K=5)
+    f = ftjam.single_case_ratios(B, d)
+    np.testing.assert_allclose(f, np.diag(ftjam.ratio_matrix(B, d)), rtol=1e-12)
+    np.testing.assert_allclose(f, np.linalg.norm(B, axis=1) / d)
+
+
+def test_single_case():
+    r = ftjam.combine([[0.0, 3.0, 4.0]], [2.0])
+    np.testing.assert_allclose(r.s_opt, [0.0, 0.6, 0.8])
+    assert r.f_opt[0] == pytest.approx(2.5) and not r.degenerate
+
+
+def test_tie_in_u1_is_flagged():
+    # three mutually orthogonal axes with equal weights: sigma_1 = sigma_2 = sigma_3
+    B = np.array([[1.0, 1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+    r = ftjam.combine(B, [1.0, 1.0, 1.0])
+    assert r.degenerate
+
+
+def test_axis_orthogonal_to_u1_is_flagged():
+    # a dominant cluster along x and one axis along z, orthogonal to u1
+    B = np.array([[1.0, 0.1, 0.0], [1.0, -0.1, 0.0], [0.0, 0.0, 1.0]])
+    S = ftjam.axis_set(B)
+    u1 = np.array([1.0, 0.0, 0.0])
+    S_al, tied = ftjam.realign_axes(S, u1)
+    assert tied.tolist() == [False, False, True]
+    np.testing.assert_array_equal(S_al[:, 2], S[:, 2])
+
+
+def test_principal_direction_sign_is_canonical():
+    S_w = np.array([[-1.0, -0.9], [0.0, 0.1], [0.0, 0.0]])
+    u1, determined = ftjam.principal_direction(S_w)
+    assert determined and u1[0] > 0
+    u1b, _ = ftjam.principal_direction(-S_w)
+    np.testing.assert_allclose(u1, u1b)
+
+
+def test_weighted_axis_set_scales_to_the_largest_weight():
+    S = np.eye(3)
+    S_w = ftjam.weighted_axis_set(S, [-1000.0, -1001.0, -np.inf])
+    np.testing.assert_allclose(np.linalg.norm(S_w, axis=0), [1.0, np.exp(-1.0), 0.0])
+    with pytest.raises(ValueError, match="log_w must have shape"):
+        ftjam.weighted_axis_set(S, [0.0, 0.0])
+    with pytest.raises(ValueError, match="NaN"):
+        ftjam.weighted_axis_set(S, [0.0, np.nan, 0.0])
+
+
+def test_resultant_of_opposite_axes_is_zero():
+    S = np.array([[1.0, -1.0], [0.0, 0.0], [0.0, 0.0]])
+    np.testing.assert_array_equal(ftjam.resultant_axis(S), np.zeros(3))
+
+
+@pytest.mark.parametrize(
+    "B, d, match",
+    [
+        (np.zeros((0, 3)), np.zeros(0), "K = 0"),
+        ([[1.0, 0.0]], [1.0], r"B must have shape \(K, 3\)"),
+        ([[1.0, 0.0, 0.0]], [0.0], r"d\[0\] = 0"),
+        ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], [1.0, -1.0], r"d\[1\]"),
+        ([[1.0, 0.0, 0.0], [0.0, 0.0, 0.0]], [1.0, 1.0], r"B\[1\] is zero"),
+        ([[np.nan, 0.0, 0.0]], [1.0], "finite"),
+        ([[1.0, 0.0, 0.0]], [1.0, 2.0], r"d must have shape \(1,\)"),
+        ([[1.0, 0.0, 0.0]], [np.inf], "finite"),
+    ],
+)
+def test_combine_rejects_bad_cases(B, d, match):
+    with pytest.raises(ValueError, match=match):
+        ftjam.combine(B, d)
+
+
+def test_optimal_ratios_and_log_weight_opt_errors():
+    with pytest.raises(ValueError, match="unit axis"):
+        ftjam.optimal_ratios([[1.0, 0.0, 0.0]], [1.0], [2.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="non-negative"):
+        ftjam.log_weight_opt([-1.0])
+    assert ftjam.log_weight_opt([0.0, 2.0]) == -np.inf
+
+
+def test_zero_ratio_threshold_is_the_named_tolerance():
+    B = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    S = np.array([[1.0, np.sqrt(1 - (2 * TOL) ** 2)], [0.0, 2 * TOL], [0.0, 0.0]])
+    G = ftjam.ratio_matrix(B, [1.0, 1.0], S)
+    assert G[1, 0] == 0.0 and G[1, 1] > 0.0

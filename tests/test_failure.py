@@ -1,0 +1,147 @@
+import numpy as np
+import pytest
+from conftest import branch_counts, random_branch, random_manipulator, random_unit, seeds
+from hypothesis import assume, given
+
+import ftjam
+
+
+def _case(seed, n_branches=3):
+    """A random manipulator, a failed branch i, an active jammed joint j and a backup point."""
+    made = random_manipulator(seed, n_branches)
+    assume(made is not None)
+    Js, active = made
+    rng = np.random.default_rng(seed + 1)
+    i = int(rng.integers(len(Js)))
+    j = int(rng.choice(active[i]))
+    p = rng.uniform(-1, 1, size=3)
+    return Js, active, i, j, p, rng
+
+
+@given(seeds)
+def test_constraint_wrench_is_reciprocal_to_the_healthy_joints(seed):
+    rng = np.random.default_rng(seed)
+    J = random_branch(rng)
+    assume(np.linalg.cond(J) < 1e4)
+    j = int(rng.integers(6))
+    N = ftjam.constraint_wrench(J, j)
+    assert np.isclose(np.linalg.norm(N), 1.0)
+    np.testing.assert_allclose(np.delete(J, j, axis=1).T @ N, 0.0, atol=1e-10)
+    assert abs(N @ J[:, j]) > 0
+    # the sense rule: first non-negligible component positive, whatever the column order
+    first = N[np.argmax(np.abs(N) > 1e-9)]
+    assert first > 0
+
+
+def test_constraint_wrench_rejects_non_one_dimensional_null_space():
+    J = np.eye(6)
+    J[:, 1] = J[:, 0]  # dependent healthy columns: 2-D null space after jamming joint 5
+    with pytest.raises(ValueError, match="dimension 2"):
+        ftjam.constraint_wrench(J, 5)
+    with pytest.raises(ValueError, match="dimension 2"):
+        ftjam.constraint_wrench(np.eye(6)[:, :5], 0)  # a five-joint branch
+    with pytest.raises(ValueError, match="out of range"):
+        ftjam.constraint_wrench(np.eye(6), 6)
+    with pytest.raises(ValueError, match="J must have shape"):
+        ftjam.constraint_wrench(np.eye(5), 0)
+
+
+@given(seeds, branch_counts)
+def test_literal_ratio_equals_branch_identity(seed, n_branches):
+    Js, active, i, j, p, rng = _case(seed, n_branches)
+    column = ftjam.revolute_column(random_unit(rng), p)
+    literal = ftjam.fault_tolerance_ratio_det(Js, active, i, j, column)
+    identity = ftjam.fault_tolerance_ratio(Js[i], j, column)
+    assert literal == pytest.approx(identity, rel=1e-9, abs=1e-12)
+
+
+@given(seeds)
+def test_identity_equals_B_over_d(seed):
+    Js, active, i, j, p, rng = _case(seed)
+    a = random_unit(rng)
+    B, d = ftjam.failure_case(Js[i], j, p)
+    assert ftjam.axis_ratio(B, d, a) == pytest.approx(
+        ftjam.fault_tolerance_ratio(Js[i], j, ftjam.revolute_column(a, p)), rel=1e-12
+    )
+
+
+@given(seeds)
+def test_optimal_axis_is_never_beaten_by_random_axes(seed):
+    Js, active, i, j, p, rng = _case(seed)
+    N = ftjam.constraint_wrench(Js[i], j)
+    a_opt = ftjam.optimal_backup_axis(N, p)
+    best = ftjam.fault_tolerance_ratio(Js[i], j, ftjam.revolute_column(a_opt, p))
+    B, d = ftjam.failure_case(Js[i], j, p)
+    assert best == pytest.approx(np.linalg.norm(B) / d, rel=1e-12)
+    for _ in range(200):
+        a = random_unit(rng)
+        assert ftjam.fault_tolerance_ratio(Js[i], j, ftjam.revolute_column(a, p)) <= best * (
+            1 + 1e-12
+        )
+    # and the literal determinants agree that it is the best of the lot
+    literal = ftjam.fault_tolerance_ratio_det(Js, active, i, j, ftjam.revolute_column(a_opt, p))
+    assert literal == pytest.approx(best, rel=1e-9)
+
+
+def _rotation(rng):
+    R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    if np.linalg.det(R) < 0:
+        R[:, 0] *= -1
+    return R
+
+
+@given(seeds)
+def test_ratio_is_invariant_under_change_of_frame_and_reference_point(seed):
+    Js, active, i, j, p, rng = _case(seed)
+    column = ftjam.revolute_column(random_unit(rng), p)
+    before_det = ftjam.fault_tolerance_ratio_det(Js, active, i, j, column)
+    before_id = ftjam.fault_tolerance_ratio(Js[i], j, column)
+    T = ftjam.twist_transform(_rotation(rng), rng.normal(size=3))
+    moved = [T @ J for J in Js]
+    after_det = ftjam.fault_tolerance_ratio_det(moved, active, i, j, T @ column)
+    after_id = ftjam.fault_tolerance_ratio(moved[i], j, T @ column)
+    assert after_det == pytest.approx(before_det, rel=1e-8)
+    assert after_id == pytest.approx(before_id, rel=1e-8)
+
+
+@given(seeds)
+def test_backup_row_follows_a_rotation_of_the_design_frame(seed):
+    """Eq. (9): B(R) a = B(I) (R a): the row rotates with the link."""
+    rng = np.random.default_rng(seed)
+    N, p, a = random_unit(rng, 6), rng.normal(size=3), random_unit(rng)
+    R_c0, R_c = _rotation(rng), _rotation(rng)
+    R = ftjam.relative_rotation(R_c, R_c0)
+    np.testing.assert_allclose(R, R_c @ R_c0.T, atol=1e-12)
+    assert ftjam.backup_row(N, p, R) @ a == pytest.approx(ftjam.backup_row(N, p) @ (R @ a))
+
+
+def test_failure_errors():
+    J = np.eye(6)
+    with pytest.raises(ValueError, match="B = N\\^T C R is zero"):
+        # a pure force through the backup point: N = [0; f] at p = 0
+        ftjam.optimal_backup_axis([0, 0, 0, 1, 0, 0], [0, 0, 0])
+    with pytest.raises(ValueError, match="N must have shape"):
+        ftjam.backup_row([1, 0, 0], [0, 0, 0])
+    with pytest.raises(ValueError, match="R must be a rotation"):
+        ftjam.backup_row(np.eye(6)[0], [0, 0, 0], 2 * np.eye(3))
+    with pytest.raises(ValueError, match="column must have shape"):
+        ftjam.fault_tolerance_ratio(J, 0, [1, 0, 0])
+    singular = J.copy()
+    singular[:, 0] = singular[:, 1]
+    with pytest.raises(ValueError, match="singular"):
+        ftjam.fault_tolerance_ratio(singular, 2, np.ones(6))
+    with pytest.raises(ValueError, match="must be an active joint"):
+        ftjam.fault_tolerance_ratio_det([J, J], [[0, 1, 2], [3, 4, 5]], 0, 4, np.ones(6))
+    with pytest.raises(ValueError, match="i = 2 is out of range"):
+        ftjam.fault_tolerance_ratio_det([J, J], [[0, 1, 2], [3, 4, 5]], 2, 0, np.ones(6))
+    with pytest.raises(ValueError, match="d must be positive"):
+        ftjam.axis_ratio([1, 0, 0], 0.0, [1, 0, 0])
+    with pytest.raises(ValueError, match="a must be a nonzero axis"):
+        ftjam.axis_ratio([1, 0, 0], 1.0, [0, 0, 0])
+
+
+def test_literal_ratio_is_zero_when_the_backup_cannot_take_over():
+    J = np.eye(6)
+    # backup column inside the span of the healthy columns: the restored branch is singular
+    assert ftjam.fault_tolerance_ratio_det([J, J], [[0, 1, 2], [3, 4, 5]], 0, 0, J[:, 1]) == 0.0
+    assert ftjam.fault_tolerance_ratio(J, 0, J[:, 1]) == 0.0

@@ -1,0 +1,97 @@
+import numpy as np
+import pytest
+from conftest import random_branch, seeds
+from hypothesis import given
+
+import ftjam
+
+
+def test_branch_jacobian_columns_are_eq_5_columns(rng):
+    axes, points, P = rng.normal(size=(6, 3)), rng.normal(size=(6, 3)), rng.normal(size=3)
+    J = ftjam.branch_jacobian(axes, points, P)
+    for k in range(6):
+        np.testing.assert_allclose(J[:, k], ftjam.revolute_column(axes[k], P - points[k]))
+
+
+def test_branch_jacobian_errors():
+    with pytest.raises(ValueError, match="points must have shape"):
+        ftjam.branch_jacobian(np.eye(3), np.zeros((2, 3)), np.zeros(3))
+    with pytest.raises(ValueError, match="nonzero"):
+        ftjam.branch_jacobian([[0, 0, 0]], [[0, 0, 0]], np.zeros(3))
+    with pytest.raises(ValueError, match="at least one"):
+        ftjam.branch_jacobian(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(3))
+
+
+@given(seeds)
+def test_reduce_then_insert_restores_the_branch(seed):
+    rng = np.random.default_rng(seed)
+    J = random_branch(rng)
+    j = int(rng.integers(6))
+    Jr = ftjam.reduced_jacobian(J, j)
+    assert Jr.shape == (6, 5)
+    np.testing.assert_array_equal(ftjam.insert_backup_column(Jr, J[:, j], j), J)
+    np.testing.assert_array_equal(ftjam.replace_column(J, j, J[:, j]), J)
+
+
+@given(seeds)
+def test_admissibility_after_jam(seed):
+    """After a jam the branch reaches exactly the twists orthogonal to the constraint wrench."""
+    rng = np.random.default_rng(seed)
+    J = random_branch(rng)
+    if np.linalg.cond(J) > 1e4:
+        return
+    j = int(rng.integers(6))
+    Jr = ftjam.reduced_jacobian(J, j)
+    N = ftjam.constraint_wrench(J, j)
+    inside = Jr @ rng.normal(size=5)
+    assert ftjam.is_twist_admissible(Jr, inside, tol=1e-8)
+    assert not ftjam.is_twist_admissible(Jr, inside + 1e-3 * N, tol=1e-8)
+    assert ftjam.is_twist_admissible(J, N)  # the healthy branch reaches every twist
+
+
+def test_split_active_passive():
+    J = np.arange(36.0).reshape(6, 6)
+    Ja, Jp = ftjam.split_active_passive(J, [2, 0])
+    np.testing.assert_array_equal(Ja, J[:, [2, 0]])
+    np.testing.assert_array_equal(Jp, J[:, [1, 3, 4, 5]])
+    with pytest.raises(ValueError, match="active"):
+        ftjam.split_active_passive(J, [0, 6])
+
+
+@given(seeds)
+def test_parallel_jacobian_maps_active_rates_to_the_twist(seed):
+    """Each branch, driven by its own joint rates, produces the twist J_a qdot_a."""
+    rng = np.random.default_rng(seed)
+    Js = [random_branch(rng) for _ in range(3)]
+    if max(np.linalg.cond(J) for J in Js) > 1e4:
+        return
+    active = [[0, 2], [0, 2], [1, 4]]
+    try:
+        Ja = ftjam.parallel_jacobian(Js, active)
+    except ValueError:
+        return
+    xdot = rng.normal(size=6)
+    qa = np.linalg.solve(Ja, xdot)
+    # the active rates read off each branch's own inverse equal qa
+    stacked = np.concatenate([np.linalg.solve(J, xdot)[a] for J, a in zip(Js, active, strict=True)])
+    np.testing.assert_allclose(stacked, qa, rtol=1e-8, atol=1e-10)
+    Jinv = ftjam.parallel_jacobian_inverse(Js, active)
+    np.testing.assert_allclose(Jinv @ Ja, np.eye(6), atol=1e-8)
+
+
+def test_parallel_jacobian_errors():
+    eye = np.eye(6)
+    with pytest.raises(ValueError, match="six actuated joints"):
+        ftjam.parallel_jacobian([eye, eye], [[0, 1], [2, 3]])
+    with pytest.raises(ValueError, match="one index list per branch"):
+        ftjam.parallel_jacobian([eye, eye], [[0, 1, 2]])
+    singular = eye.copy()
+    singular[:, 5] = singular[:, 4]
+    with pytest.raises(ValueError, match=r"branch_jacobians\[1\] is singular"):
+        ftjam.parallel_jacobian([eye, singular], [[0, 1, 2], [3, 4, 5]])
+    with pytest.raises(ValueError, match="J_a\\^-1"):
+        ftjam.parallel_jacobian([eye, eye], [[0, 1, 2], [0, 1, 2]])
+    with pytest.raises(ValueError, match=r"active\[0\]"):
+        ftjam.parallel_jacobian([eye, eye], [[0, 1, 9], [3, 4, 5]])
+    with pytest.raises(ValueError, match="at least one"):
+        ftjam.parallel_jacobian([], [])

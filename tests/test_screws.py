@@ -1,0 +1,88 @@
+import numpy as np
+import pytest
+from conftest import random_unit, seeds
+from hypothesis import given
+
+import ftjam
+from ftjam.screws import skew
+
+
+@given(seeds)
+def test_moment_matrix_maps_axis_to_column(seed):
+    rng = np.random.default_rng(seed)
+    a, p = random_unit(rng), rng.normal(size=3)
+    np.testing.assert_allclose(ftjam.moment_matrix(p) @ a, ftjam.revolute_column(a, p), atol=1e-12)
+
+
+def test_moment_matrix_matches_eq_8_layout():
+    px, py, pz = 0.3, -0.2, 0.416
+    C = ftjam.moment_matrix([px, py, pz])
+    expected = np.array(
+        [[1, 0, 0], [0, 1, 0], [0, 0, 1], [0, pz, -py], [-pz, 0, px], [py, -px, 0]], dtype=float
+    )
+    np.testing.assert_array_equal(C, expected)
+
+
+def test_revolute_column_normalizes_axis():
+    c = ftjam.revolute_column([0, 0, 5], [1, 2, 3])
+    np.testing.assert_allclose(c, [0, 0, 1, -2, 1, 0])
+
+
+@given(seeds)
+def test_revolute_column_is_independent_of_the_point_on_the_axis(seed):
+    rng = np.random.default_rng(seed)
+    a, A, P = random_unit(rng), rng.normal(size=3), rng.normal(size=3)
+    c1 = ftjam.revolute_column(a, P - A)
+    c2 = ftjam.revolute_column(a, P - (A + 2.5 * a))
+    np.testing.assert_allclose(c1, c2, atol=1e-12)
+
+
+def test_column_errors():
+    with pytest.raises(ValueError, match="axis must be a nonzero axis"):
+        ftjam.revolute_column([0, 0, 0], [1, 0, 0])
+    with pytest.raises(ValueError, match="p must have shape"):
+        ftjam.revolute_column([0, 0, 1], [1, 0])
+    with pytest.raises(ValueError, match="finite"):
+        ftjam.moment_matrix([np.nan, 0, 0])
+    with pytest.raises(ValueError, match="nonzero"):
+        ftjam.prismatic_column([0, 0, 0])
+
+
+@given(seeds)
+def test_frame_change_preserves_reciprocal_product(seed):
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=4)
+    q /= np.linalg.norm(q)
+    w, x, y, z = q
+    R = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    t = rng.normal(size=3)
+    T, W = ftjam.twist_transform(R, t), ftjam.wrench_transform(R, t)
+    c, N = rng.normal(size=6), rng.normal(size=6)
+    assert np.isclose((W @ N) @ (T @ c), N @ c, rtol=1e-10, atol=1e-12)
+
+
+@given(seeds)
+def test_twist_transform_moves_column_to_new_frame(seed):
+    """A revolute column transformed by T equals the column built in the new frame."""
+    rng = np.random.default_rng(seed)
+    a, A, P, Q = random_unit(rng), rng.normal(size=3), rng.normal(size=3), rng.normal(size=3)
+    R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    if np.linalg.det(R) < 0:
+        R[:, 0] *= -1
+    # new frame: x' = R x; new reference point Q (given in the new frame)
+    c_old = ftjam.revolute_column(a, P - A)
+    T = ftjam.twist_transform(R, R @ P - Q)
+    c_new = ftjam.revolute_column(R @ a, Q - R @ A)
+    np.testing.assert_allclose(T @ c_old, c_new, atol=1e-10)
+
+
+def test_skew():
+    v, w = np.array([1.0, -2.0, 0.5]), np.array([0.3, 0.1, -4.0])
+    np.testing.assert_allclose(skew(v) @ w, np.cross(v, w))
+    np.testing.assert_allclose(skew(v), -skew(v).T)
