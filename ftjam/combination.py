@@ -524,6 +524,10 @@ def combine(B, d, *, weighted=False, tol=TOL, chunk_entries=CHUNK_ENTRIES):
     (True, array([ 0.688, -0.707, -0.165]))
     """
     B, d = check_cases(B, d)
+    if not (np.isfinite(tol) and 0 < tol < 1):
+        raise ValueError(f"tol must be a small positive number, got {tol!r}")
+    if not isinstance(weighted, bool | np.bool_):
+        raise ValueError(f"weighted must be True or False, got {weighted!r}")
     S = axis_set(B)
     f = single_case_ratios(B, d)
     log_w = log_weights(B, d, S, chunk_entries)

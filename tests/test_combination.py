@@ -209,3 +209,10 @@ def test_zero_ratio_threshold_is_the_named_tolerance():
     S = np.array([[1.0, np.sqrt(1 - (2 * TOL) ** 2)], [0.0, 2 * TOL], [0.0, 0.0]])
     G = ftjam.ratio_matrix(B, [1.0, 1.0], S)
     assert G[1, 0] == 0.0 and G[1, 1] > 0.0
+
+
+def test_combine_rejects_bad_options():
+    with pytest.raises(ValueError, match="tol"):
+        ftjam.combine([[1.0, 0.0, 0.0]], [1.0], tol=-1.0)
+    with pytest.raises(ValueError, match="weighted"):
+        ftjam.combine([[1.0, 0.0, 0.0]], [1.0], weighted="yes")
