@@ -44,6 +44,17 @@ from .jacobians import (
     replace_column,
     split_active_passive,
 )
+from .model import (
+    ACTIVE,
+    EXAMPLE_POSE,
+    LOCATION_A,
+    BackupLocation,
+    Geometry,
+    ThreeBranchManipulator,
+    default_backup_locations,
+    example_manipulator,
+    platform_rotation,
+)
 from .screws import (
     moment_matrix,
     prismatic_column,
@@ -56,6 +67,15 @@ from .screws import (
 __version__ = "0.1.0"
 
 __all__ = [
+    "ACTIVE",
+    "EXAMPLE_POSE",
+    "LOCATION_A",
+    "BackupLocation",
+    "Geometry",
+    "ThreeBranchManipulator",
+    "default_backup_locations",
+    "example_manipulator",
+    "platform_rotation",
     "TOL",
     "EQUATIONS",
     "CombineResult",
