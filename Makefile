@@ -27,8 +27,9 @@ browser-deps:
 	@if [ -n "$$CI" ] && ! command -v chromium >/dev/null 2>&1; then \
 		apt-get update -qq && apt-get install -y -qq chromium >/dev/null; fi
 
+# --all re-reads every page, so a warning in an unchanged page still fails the build.
 book: venv
-	$(BIN)/jupyter-book build . -W -n --keep-going
+	$(BIN)/jupyter-book build . -W -n --keep-going --all
 
 test: venv lint browser-deps
 	$(BIN)/python -m ftjam reproduce

@@ -1,0 +1,92 @@
+"""Sphinx helpers for the ftjam book, loaded through ``sphinx.local_extensions`` in _config.yml.
+
+Two small fixes for building the API pages with ``-n`` (every reference must resolve):
+
+* **Public aliases.** ``ftjam`` re-exports its functions (``ftjam.combine`` is
+  ``ftjam.combination.combine``, ``ftjam.plotting.plot_axis_sets`` lives in
+  ``ftjam.plotting.sphere``). The API pages document each object once, in its home module. A
+  reference to a public alias is resolved to the documented object it is bound to, and so is a
+  short name in a docstring that its module imports (``MethodResult.to_dict`` in a module that
+  imports ``MethodResult``). A name that is bound to nothing documented still fails the build.
+* **Doc comments of module constants.** Napoleon reads the first line of an attribute's doc
+  comment as ``type: description`` when it contains a colon, so ``#: The pose of Section 4:
+  ...`` would render with the type "The pose of Section 4". The package's constants carry no
+  inline types, so their doc comments are kept as written (napoleon's rewrite is undone).
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__all__ = ["setup"]
+
+
+def _lookup(name):
+    """The Python object a dotted name ``ftjam....`` is bound to, or None."""
+    parts = name.split(".")
+    for cut in range(len(parts) - 1, 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for attr in parts[cut:]:
+            obj = getattr(obj, attr, None)
+            if obj is None:
+                return None
+        return obj
+    return None
+
+
+def _resolve_public_alias(app, env, node, contnode):
+    if node.get("refdomain") != "py":
+        return None
+    target = node.get("reftarget", "").lstrip(".~")
+    if not target.startswith("ftjam."):
+        # A name used inside a docstring of an ftjam module means what that module binds it to.
+        module = node.get("py:module") or ""
+        if not module.startswith("ftjam."):
+            return None
+        target = f"{module}.{target}"
+    obj = _lookup(target)
+    if obj is None:
+        return None
+    domain = env.get_domain("py")
+    attr = target.rsplit(".", 1)[1]
+    homes = [
+        name
+        for name in domain.objects
+        if name != target
+        and name.startswith("ftjam.")
+        and name.rsplit(".", 1)[1] == attr
+        and _lookup(name) is obj
+    ]
+    if len(homes) != 1:
+        return None
+    new = node.deepcopy()
+    new["reftarget"] = homes[0]
+    return domain.resolve_xref(
+        env, node["refdoc"], app.builder, node["reftype"], homes[0], new, contnode
+    )
+
+
+#: Doc comments of module constants, as written, keyed by the constant's full name.
+_ORIGINAL = {}
+
+
+def _keep_constant_doc(app, what, name, obj, options, lines):
+    if what in ("data", "attribute") and name.startswith("ftjam."):
+        _ORIGINAL[name] = list(lines)
+
+
+def _restore_constant_doc(app, what, name, obj, options, lines):
+    original = _ORIGINAL.pop(name, None)
+    if original is not None:
+        lines[:] = original
+
+
+def setup(app):
+    app.connect("missing-reference", _resolve_public_alias)
+    # Napoleon listens with the default priority 500: keep the text before, restore it after.
+    app.connect("autodoc-process-docstring", _keep_constant_doc, priority=100)
+    app.connect("autodoc-process-docstring", _restore_constant_doc, priority=900)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
