@@ -63,6 +63,7 @@ from .screws import (
     twist_transform,
     wrench_transform,
 )
+from .study import read_poses, run_study, sample_poses
 
 __version__ = "0.1.0"
 
@@ -114,4 +115,7 @@ __all__ = [
     "twist_transform",
     "weighted_axis_set",
     "wrench_transform",
+    "read_poses",
+    "run_study",
+    "sample_poses",
 ]

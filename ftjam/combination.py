@@ -212,18 +212,24 @@ def log_weights(B, d, S=None, chunk_entries=CHUNK_ENTRIES):
     B, d = check_cases(B, d)
     S = axis_set(B) if S is None else _check_axes(S, "S")
     Bn = np.linalg.norm(B, axis=1)
-    U = B / Bn[:, None]
+    UT = np.ascontiguousarray((B / Bn[:, None]).T)  # (3, K): a chunk's rows are contiguous
     base = float(np.sum(np.log(Bn / d)))
     K, M = B.shape[0], S.shape[1]
     step = max(1, int(chunk_entries) // K)
+    # log(c_1 c_2 ... c_16) = sum of the 16 logs: one log per group of 16 cosines. In a column
+    # without a zero ratio every |cos| > TOL, so a product of 16 is above TOL**16 = 1e-144,
+    # far from underflow; a column with a zero ratio is set to -inf whatever its product.
+    group = 16
+    KG = K - K % group
     out = np.empty(M)
     for k0 in range(0, M, step):
-        cos = U @ S[:, k0 : k0 + step]
+        cos = np.ascontiguousarray(S[:, k0 : k0 + step].T) @ UT  # (m, K): column k of G, row-wise
+        m = cos.shape[0]
         np.abs(cos, out=cos)
-        zero = cos.min(axis=0) <= TOL
+        zero = cos.min(axis=1) <= TOL
+        prod = np.multiply.reduce(cos[:, :KG].reshape(m, group, KG // group), axis=1)
         with np.errstate(divide="ignore"):
-            np.log(cos, out=cos)
-        col = cos.sum(axis=0) + base
+            col = np.log(prod).sum(axis=1) + np.log(cos[:, KG:]).sum(axis=1) + base
         col[zero] = -np.inf
         out[k0 : k0 + step] = col
     return out

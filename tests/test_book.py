@@ -107,6 +107,18 @@ def test_chapters_cite_every_equation():
         assert f"{{eq}}`{label}`" in text, f"{label} is never cited"
 
 
+def test_api_page_documents_every_public_module():
+    api = (BOOK / "api.md").read_text()
+    documented = set(re.findall(r"automodule:: (ftjam[\w.]*)", api))
+    modules = {
+        "ftjam." + ".".join(p.relative_to(ROOT / "ftjam").with_suffix("").parts)
+        for p in (ROOT / "ftjam").rglob("*.py")
+        if not p.name.startswith("_")
+    }
+    modules |= {"ftjam", "ftjam.plotting"}
+    assert modules - documented == set(), "modules without an API section"
+
+
 def test_mathjax_is_a_local_copy_with_its_licence():
     config = yaml.safe_load((ROOT / "_config.yml").read_text())["sphinx"]["config"]
     assert config["html_extra_path"] == ["book/_extra"]

@@ -4,6 +4,7 @@ Each helper creates its figure and axes when none is given, imports matplotlib l
 calls ``plt.show()``.
 """
 
+from .baseline import plot_baseline_times
 from .manipulator import plot_manipulator, wrench_line
 from .sphere import (
     direction_angles,
@@ -18,8 +19,19 @@ from .sphere import (
     sphere_directions,
     twist_axis,
 )
+from .study import (
+    plot_location_ranking,
+    plot_method_comparison,
+    plot_scaling,
+    plot_workspace_ratio_map,
+)
 
 __all__ = [
+    "plot_baseline_times",
+    "plot_location_ranking",
+    "plot_method_comparison",
+    "plot_scaling",
+    "plot_workspace_ratio_map",
     "plot_manipulator",
     "wrench_line",
     "direction_angles",

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..checks import TOL, check_array, check_index, check_vector
 from ..model import platform_rotation
+from ._axes import axes3d
 
 __all__ = ["wrench_line", "plot_manipulator"]
 
@@ -68,20 +69,6 @@ def wrench_line(N, P=None, tol=TOL):
     if np.sqrt(F2) <= tol * max(1.0, float(np.linalg.norm(m))):
         raise ValueError("N has a zero force part: a pure couple has no line of action")
     return F / np.sqrt(F2), P + np.cross(F, m) / F2 + 0.0
-
-
-def _axes3d(ax, figsize=(6.5, 6.0)):
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        fig = plt.figure(figsize=figsize)
-        return fig.add_subplot(projection="3d")
-    if getattr(ax, "name", None) != "3d":
-        raise ValueError(
-            "ax must be a 3-D Axes (fig.add_subplot(projection='3d')), got "
-            f"{type(ax).__name__} with projection {getattr(ax, 'name', None)!r}"
-        )
-    return ax
 
 
 def _cube(ax, points, margin=0.08):
@@ -181,7 +168,7 @@ def plot_manipulator(
     R = platform_rotation(*pose[:3])
     P = pose[3:]
     corners = P + (R @ (base / g.b * g.e).T).T  # platform corners: radius e about P
-    ax = _axes3d(ax)
+    ax = axes3d(ax, figsize=(6.5, 6.0))
     drawn = [base, corners, points.reshape(-1, 3)]
 
     loop = np.vstack([base, base[:1]]).T

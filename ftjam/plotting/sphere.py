@@ -28,6 +28,8 @@ import numpy as np
 
 from ..checks import TOL, check_array, check_index, check_matrix, check_vector
 from ..combination import CombineResult
+from ._axes import axes2d as _axes2d
+from ._axes import axes3d as _axes3d
 
 __all__ = [
     "twist_axis",
@@ -215,34 +217,6 @@ def _check_labels(labels, K, name="labels"):
 # --------------------------------------------------------------------------------------------
 # Axes handling
 # --------------------------------------------------------------------------------------------
-
-
-def _axes3d(ax, figsize=(5.5, 5.0)):
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        fig = plt.figure(figsize=figsize)
-        return fig.add_subplot(projection="3d")
-    if getattr(ax, "name", None) != "3d":
-        raise ValueError(
-            "ax must be a 3-D Axes (fig.add_subplot(projection='3d')), got "
-            f"{type(ax).__name__} with projection {getattr(ax, 'name', None)!r}"
-        )
-    return ax
-
-
-def _axes2d(ax, figsize=(7.0, 3.8)):
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        _, ax = plt.subplots(figsize=figsize)
-        return ax
-    if getattr(ax, "name", None) != "rectilinear":
-        raise ValueError(
-            f"ax must be a 2-D Axes, got {type(ax).__name__} with projection "
-            f"{getattr(ax, 'name', None)!r}"
-        )
-    return ax
 
 
 def _has_gid(ax, gid):

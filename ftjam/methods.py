@@ -1,0 +1,847 @@
+r"""How good is the paper's answer? Other ways to choose the backup axis from the same cases.
+
+Every method here takes the same failure cases ``(B, d)`` of one branch and location (eqs.
+7-10; ``f_g(s) = |B_g . s| / d_g`` for a unit axis ``s``) and returns an axis, its log weight
+``log w(s) = sum_g log f_g(s)`` (eq. 20 evaluated at ``s``), its worst-case ratio
+``min_g f_g(s)`` and the wall time it took (:class:`MethodResult`):
+
+``paper``
+    Eqs. (13)-(18): the resultant of the realigned single-case optima
+    (:func:`ftjam.combination.combine`).
+``weighted``
+    The same with the weighted sum ``sum_k w_k s_k`` in eq. (18) (``combine(weighted=True)``).
+``best_single``
+    The single-case optimum ``s_k`` of largest weight ``w_k`` (eq. 16).
+``global_max``
+    The maximum of ``log w(s)`` over the whole unit sphere, by branch and bound on a geodesic
+    triangulation, with local Newton refinement and a **certified gap** (below).
+``max_min``
+    The axis that maximizes the worst-case ratio ``min_g f_g(s)``, by the same branch and
+    bound with an exact refinement inside each cell (a small quadratic programme).
+``lagrange``
+    Ref. [4]'s Lagrange-multiplier approach, through
+    :func:`ftjam.symbolic.lagrange_backup_axis`, where it finishes within its time limit.
+
+Certified bounds
+----------------
+The sphere is covered by spherical triangles (a subdivided icosahedron; since
+``f_g(s) = f_g(-s)`` only the triangles that meet the upper hemisphere are needed). Each
+triangle lies in the cap of angular radius ``rho`` about its normalized centroid ``c``. For
+``s`` in that cap, ``|B_g . (s - c)| <= |B_g| 2 sin(rho/2)``, so
+
+.. math::
+
+    |B_g\,\mathbf{s}| \le \min\left(|B_g\,\mathbf{c}| + \|B_g\|\,2\sin\frac{\rho}{2},\;
+    \|B_g\|\right).
+
+That bounds every case whose great circle ``B_g . s = 0`` may cross the cap
+(``|B_g . c| <= |B_g| sin rho``). For the other cases the sign of ``B_g . s`` is constant on
+the cap and ``sum log|B_g . x|`` is concave on the cone over it; writing
+``s = (s . c)(c + t)`` with ``t`` orthogonal to ``c`` and ``|t| <= tan rho``, the tangent-plane
+inequality gives
+
+.. math::
+
+    \sum_{far} \log|B_g\,\mathbf{s}| \le \sum_{far}\log|B_g\,\mathbf{c}|
+    + \left\|P_{\perp c}\sum_{far}\frac{B_g^T}{B_g\,\mathbf{c}}\right\|\tan\rho .
+
+Triangles whose bound is below the best value found are discarded, the others are split in
+four, until the largest remaining bound is within ``gap_tol`` of the best value or the
+evaluation budget is spent. The global maximum then lies in ``[log_w, upper_bound]``. The
+max-min bound uses the first inequality for every case.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy.optimize import minimize
+
+from .checks import TOL, check_array
+from .combination import check_cases, combine, log_weights
+from .study import CHUNK_COLUMNS
+
+__all__ = [
+    "METHODS",
+    "MethodResult",
+    "log_weight_of",
+    "worst_ratio_of",
+    "hemisphere_triangles",
+    "subdivide_triangles",
+    "triangle_caps",
+    "log_weight_bounds",
+    "worst_ratio_bounds",
+    "refine_log_weight",
+    "refine_worst_ratio",
+    "paper_method",
+    "weighted_method",
+    "best_single_method",
+    "global_max_method",
+    "max_min_method",
+    "lagrange_method",
+    "Comparison",
+    "compare_methods",
+]
+
+#: The methods of :func:`compare_methods`, in the order of the comparison table.
+METHODS = ("paper", "weighted", "best_single", "global_max", "max_min", "lagrange")
+
+#: Candidate axes evaluated at once by the bounds (rows of a chunk of ``B S``).
+_ROWS = 8
+
+
+@dataclass(frozen=True, eq=False)
+class MethodResult:
+    """One method's backup axis and how good it is on the failure cases.
+
+    Attributes
+    ----------
+    name : str
+    axis : numpy.ndarray, shape (3,)
+        Unit axis (it stands for both senses).
+    log_w : float
+        ``sum_g log f_g(axis)``: eq. (20) at the axis (``-inf`` if a ratio is zero).
+    min_f : float
+        The worst-case ratio ``min_g f_g(axis)``.
+    seconds : float
+        Wall time of the method.
+    upper_bound : float or None
+        For ``global_max``: a certified upper bound on the largest ``log w`` over the sphere;
+        for ``max_min``: on the largest worst-case ratio. ``None`` for the other methods.
+    details : dict
+        Method-specific information (iterations, triangles evaluated, ...).
+    """
+
+    name: str
+    axis: np.ndarray
+    log_w: float
+    min_f: float
+    seconds: float
+    upper_bound: float | None = None
+    details: dict = field(default_factory=dict)
+
+    @property
+    def gap(self):
+        """``upper_bound`` minus the method's own objective value (``None`` without a bound)."""
+        if self.upper_bound is None:
+            return None
+        own = self.min_f if self.name == "max_min" else self.log_w
+        return float(self.upper_bound - own)
+
+    def to_dict(self):
+        """A JSON-ready row (``-inf`` becomes ``None``)."""
+
+        def num(x):
+            return None if x is None or not np.isfinite(x) else float(x)
+
+        return {
+            "method": self.name,
+            "axis": [float(x) for x in self.axis],
+            "log_w": num(self.log_w),
+            "min_f": float(self.min_f),
+            "seconds": float(self.seconds),
+            "upper_bound": num(self.upper_bound),
+            "gap": num(self.gap),
+        }
+
+
+# ------------------------------------------------------------------------------------------
+# Objectives
+# ------------------------------------------------------------------------------------------
+
+
+def _unit(s, name="s"):
+    s = check_array(s, name, shape=(3,))
+    n = float(np.linalg.norm(s))
+    if n <= TOL:
+        raise ValueError(f"{name} must be a nonzero axis")
+    return s / n
+
+
+def log_weight_of(B, d, s):
+    r"""``log w(s) = sum_g log f_g(s)``: the log weight of eq. (20) at any unit axis ``s``.
+
+    .. math::
+
+        \log {}^{i}w(\mathbf{s}) = \sum_{g} \log\frac{|B_g\,\mathbf{s}|}{d_g}
+
+    A ratio with ``|cos(B_g, s)| <= TOL`` counts as zero (``-inf``), the rule of
+    :func:`ftjam.combination.log_weights`.
+
+    Examples
+    --------
+    >>> float(log_weight_of([[0, 1.0, 0], [0, 0, 1.0]], [1, 1], [0, 1, 1]))
+    -0.693147...
+    """
+    B, d = check_cases(B, d)
+    s = _unit(s)
+    cos = np.abs(B @ s) / np.linalg.norm(B, axis=1)
+    if cos.min() <= TOL:
+        return -np.inf
+    return float(np.sum(np.log(np.abs(B @ s) / d)))
+
+
+def worst_ratio_of(B, d, s):
+    """The worst-case ratio ``min_g |B_g . s| / d_g`` at a unit axis ``s``.
+
+    Examples
+    --------
+    >>> worst_ratio_of([[0, 2.0, 0], [0, 0, 1.0]], [1, 1], [0, 1, 0])
+    0.0
+    """
+    B, d = check_cases(B, d)
+    return float(np.min(np.abs(B @ _unit(s)) / d))
+
+
+# ------------------------------------------------------------------------------------------
+# A geodesic triangulation of the sphere and its caps
+# ------------------------------------------------------------------------------------------
+
+_PHI = (1.0 + 5.0**0.5) / 2.0
+_ICO_VERTICES = np.array(
+    [
+        [-1, _PHI, 0],
+        [1, _PHI, 0],
+        [-1, -_PHI, 0],
+        [1, -_PHI, 0],
+        [0, -1, _PHI],
+        [0, 1, _PHI],
+        [0, -1, -_PHI],
+        [0, 1, -_PHI],
+        [_PHI, 0, -1],
+        [_PHI, 0, 1],
+        [-_PHI, 0, -1],
+        [-_PHI, 0, 1],
+    ]
+)
+_ICO_FACES = np.array(
+    [
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ]
+)
+
+
+def _normalize_rows(V):
+    return V / np.linalg.norm(V, axis=-1, keepdims=True)
+
+
+def subdivide_triangles(T):
+    """Split each spherical triangle in four at its (normalized) edge midpoints.
+
+    Parameters
+    ----------
+    T : array_like, shape (n, 3, 3)
+        Triangles as their three unit vertices.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4 n, 3, 3)
+        The children exactly tile their parents.
+    """
+    T = check_array(T, "T", shape=(None, 3, 3))
+    a, b, c = T[:, 0], T[:, 1], T[:, 2]
+    ab, bc, ca = (_normalize_rows(x + y) for x, y in ((a, b), (b, c), (c, a)))
+    kids = np.stack(
+        [np.stack(v, axis=1) for v in ((a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca))],
+        axis=1,
+    )
+    return kids.reshape(-1, 3, 3)
+
+
+def hemisphere_triangles(level):
+    """Geodesic triangles (an icosahedron split ``level`` times) that meet ``z >= 0``.
+
+    A spherical triangle whose vertices all have ``z < 0`` lies in the open lower hemisphere,
+    so the triangles kept cover the closed upper hemisphere, and with it every axis up to
+    sense.
+
+    Parameters
+    ----------
+    level : int
+        Number of subdivisions; ``20 * 4**level`` triangles cover the sphere.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 3, 3)
+
+    Examples
+    --------
+    >>> T = hemisphere_triangles(2)
+    >>> T.shape[1:], bool(T.shape[0] < 20 * 4**2)
+    ((3, 3), True)
+    """
+    if isinstance(level, bool) or not isinstance(level, int) or not 0 <= level <= 9:
+        raise ValueError(f"level must be an integer in 0..9, got {level!r}")
+    T = _normalize_rows(_ICO_VERTICES.astype(float))[_ICO_FACES]
+    for _ in range(level):
+        T = subdivide_triangles(T)
+    return T[T[:, :, 2].max(axis=1) >= 0.0]
+
+
+def triangle_caps(T):
+    """Centre ``c`` and angular radius ``rho`` of a cap containing each spherical triangle.
+
+    ``c`` is the normalized centroid; ``rho`` the largest angle from ``c`` to a vertex (a cap
+    of radius below 90 degrees is spherically convex, so it holds the triangle when it holds
+    the vertices), widened by a relative ``1e-9`` against rounding.
+
+    Returns
+    -------
+    C : numpy.ndarray, shape (n, 3)
+    rho : numpy.ndarray, shape (n,)
+    """
+    T = check_array(T, "T", shape=(None, 3, 3))
+    C = _normalize_rows(T.sum(axis=1))
+    chord = np.linalg.norm(T - C[:, None, :], axis=2).max(axis=1)
+    rho = 2.0 * np.arcsin(np.minimum(chord / 2.0, 1.0))
+    return C, rho * (1.0 + 1e-9) + 1e-15
+
+
+# ------------------------------------------------------------------------------------------
+# Values and certified bounds over caps
+# ------------------------------------------------------------------------------------------
+
+
+def log_weight_bounds(B, d, C, rho):
+    r"""``log w`` at cap centres and a certified upper bound of ``log w`` over each cap.
+
+    See the module notes for the bound.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+    d : array_like, shape (K,)
+    C : array_like, shape (n, 3)
+        Unit cap centres.
+    rho : array_like, shape (n,)
+        Angular radii (radians, below ``pi / 2``).
+
+    Returns
+    -------
+    value : numpy.ndarray, shape (n,)
+        ``log w(C[m])`` (``-inf`` where a ratio is zero by the ``TOL`` rule).
+    upper : numpy.ndarray, shape (n,)
+        ``upper[m] >= log w(s)`` for every unit ``s`` within ``rho[m]`` of ``C[m]``.
+
+    Examples
+    --------
+    >>> B, d = np.array([[1.0, 0, 0], [0, 1.0, 0]]), np.ones(2)
+    >>> v, u = log_weight_bounds(B, d, [[0.6, 0.8, 0]], [0.1])
+    >>> bool(u[0] >= v[0]), bool(u[0] >= np.log(0.5))
+    (True, True)
+    """
+    B, d = check_cases(B, d)
+    C = check_array(C, "C", shape=(None, 3))
+    rho = check_array(rho, "rho", shape=(C.shape[0],))
+    if np.any(rho < 0) or np.any(rho >= np.pi / 2):
+        raise ValueError("rho must lie in [0, pi/2)")
+    nb = np.linalg.norm(B, axis=1)
+    base = float(np.sum(np.log(d)))
+    value = np.empty(C.shape[0])
+    upper = np.empty(C.shape[0])
+    BT = np.ascontiguousarray(B.T)
+    for m0 in range(0, C.shape[0], _ROWS):
+        c = C[m0 : m0 + _ROWS]
+        r = rho[m0 : m0 + _ROWS, None]
+        bc = c @ BT  # (m, K)
+        a = np.abs(bc)
+        near = a <= nb * np.sin(r)
+        zero = (a <= TOL * nb).any(axis=1)
+        arg = np.where(near, np.minimum(a + nb * (2.0 * np.sin(r / 2.0)), nb), a)
+        with np.errstate(divide="ignore"):
+            total = np.log(arg).sum(axis=1)
+            rows, cols = np.nonzero(near)
+            corr = np.log(a[rows, cols]) - np.log(arg[rows, cols])
+        val = total + np.bincount(rows, weights=corr, minlength=c.shape[0])
+        val[zero] = -np.inf
+        with np.errstate(divide="ignore"):
+            inv = np.where(near, 0.0, 1.0 / np.where(near, 1.0, bc))
+        grad = inv @ B  # (m, 3)
+        grad -= np.sum(grad * c, axis=1, keepdims=True) * c
+        slack = 1e-12 * (np.abs(np.log(arg)).sum(axis=1) + 1.0)
+        value[m0 : m0 + _ROWS] = val - base
+        upper[m0 : m0 + _ROWS] = (
+            total + np.linalg.norm(grad, axis=1) * np.tan(r[:, 0]) + slack - base
+        )
+    return value, upper
+
+
+def worst_ratio_bounds(B, d, C, rho):
+    r"""The worst-case ratio at cap centres and a certified upper bound over each cap.
+
+    .. math::
+
+        \min_g f_g(\mathbf{s}) \le \min_g \frac{\min\left(|B_g\,\mathbf{c}| +
+        \|B_g\|\,2\sin(\rho/2),\ \|B_g\|\right)}{d_g}
+
+    Returns
+    -------
+    value : numpy.ndarray, shape (n,)
+    upper : numpy.ndarray, shape (n,)
+    """
+    B, d = check_cases(B, d)
+    C = check_array(C, "C", shape=(None, 3))
+    rho = check_array(rho, "rho", shape=(C.shape[0],))
+    A = B / d[:, None]
+    na = np.linalg.norm(A, axis=1)
+    AT = np.ascontiguousarray(A.T)
+    value = np.empty(C.shape[0])
+    upper = np.empty(C.shape[0])
+    for m0 in range(0, C.shape[0], _ROWS):
+        c = C[m0 : m0 + _ROWS]
+        r = rho[m0 : m0 + _ROWS, None]
+        a = np.abs(c @ AT)
+        value[m0 : m0 + _ROWS] = a.min(axis=1)
+        bound = np.minimum(a + na * (2.0 * np.sin(r / 2.0)), na).min(axis=1)
+        upper[m0 : m0 + _ROWS] = bound * (1.0 + 1e-12)
+    return value, upper
+
+
+# ------------------------------------------------------------------------------------------
+# Local refinement
+# ------------------------------------------------------------------------------------------
+
+
+def _tangent_basis(s):
+    e = np.eye(3)[int(np.argmin(np.abs(s)))]
+    e1 = np.cross(s, e)
+    e1 /= np.linalg.norm(e1)
+    return np.column_stack([e1, np.cross(s, e1)])
+
+
+def refine_log_weight(B, d, s0, max_iter=60):
+    r"""Newton ascent of ``log w(s)`` on the sphere from ``s0``, inside ``s0``'s cell.
+
+    On a cell of the arrangement of the great circles ``B_g . s = 0`` the function is the
+    restriction of a concave function on a cone, so its maximum there is unique; the
+    Riemannian Newton step (gradient ``P sum_g B_g^T / (B_g s)``, Hessian
+    ``-P (sum_g B_g^T B_g / (B_g s)^2 + K I) P``) with backtracking converges to it.
+
+    Returns
+    -------
+    s : numpy.ndarray, shape (3,)
+        Never worse than ``s0``.
+    value : float
+        ``log w(s)``.
+    """
+    B, d = check_cases(B, d)
+    s = _unit(s0, "s0")
+    F = log_weight_of(B, d, s)
+    if not np.isfinite(F):
+        return s, F
+    K = B.shape[0]
+    for _ in range(max_iter):
+        b = B @ s
+        w = 1.0 / b
+        grad = w @ B
+        E = _tangent_basis(s)
+        g2 = E.T @ grad
+        if np.linalg.norm(g2) <= 1e-13 * (np.abs(w) @ np.linalg.norm(B, axis=1) + K):
+            break
+        H = -(B * (w * w)[:, None]).T @ B
+        Hr = E.T @ H @ E - K * np.eye(2)
+        step = E @ np.linalg.solve(Hr, -g2)
+        alpha, improved = 1.0, False
+        while alpha > 1e-12:
+            cand = s + alpha * step
+            cand /= np.linalg.norm(cand)
+            Fc = log_weight_of(B, d, cand)
+            if Fc > F:
+                s, F, improved = cand, Fc, True
+                break
+            alpha /= 2.0
+        if not improved:
+            break
+    return s, F
+
+
+def refine_worst_ratio(B, d, s0, max_rounds=60):
+    r"""The best worst-case ratio in ``s0``'s cell, by a cutting-plane quadratic programme.
+
+    With the signs ``sigma_g`` of ``B_g . s0`` fixed and ``a_g = sigma_g B_g / d_g``, the
+    largest ``min_g a_g . s`` over unit ``s`` of the cell is ``1 / |x*|`` for
+
+    .. math::
+
+        x^* = \arg\min \|x\|^2 \quad\text{s.t.}\quad a_g\,x \ge 1\ (\text{all } g),
+
+    solved on a growing working set of constraints (the most violated are added) until no
+    constraint is violated.
+
+    Returns
+    -------
+    s : numpy.ndarray, shape (3,)
+        Never worse than ``s0``.
+    value : float
+        ``min_g f_g(s)``.
+    """
+    B, d = check_cases(B, d)
+    s0 = _unit(s0, "s0")
+    A = B / d[:, None]
+    m0 = float(np.min(np.abs(A @ s0)))
+    if m0 <= TOL * float(np.linalg.norm(A, axis=1).min()):
+        return s0, m0
+    A = A * np.sign(A @ s0)[:, None]
+    x = s0 / m0
+    work = list(np.argsort(A @ s0)[:8])
+    for _ in range(max_rounds):
+        Aw = A[work]
+        res = minimize(
+            lambda y: y @ y,
+            x,
+            jac=lambda y: 2.0 * y,
+            constraints=[
+                {"type": "ineq", "fun": lambda y, Aw=Aw: Aw @ y - 1.0, "jac": lambda y, Aw=Aw: Aw}
+            ],
+            method="SLSQP",
+            options={"ftol": 1e-15, "maxiter": 200},
+        )
+        x_new = res.x
+        margin = A @ x_new - 1.0
+        viol = np.flatnonzero(margin < -1e-12)
+        x = x_new
+        if viol.size == 0:
+            break
+        worst = viol[np.argsort(margin[viol])[:8]]
+        work.extend(int(g) for g in worst if g not in work)
+    s = x / np.linalg.norm(x)
+    m = float(np.min(np.abs(B @ s) / d))
+    return (s, m) if m > m0 else (s0, m0)
+
+
+# ------------------------------------------------------------------------------------------
+# Methods
+# ------------------------------------------------------------------------------------------
+
+
+def _result(name, B, d, s, t0, **kw):
+    return MethodResult(
+        name=name,
+        axis=np.asarray(s, dtype=float) + 0.0,
+        log_w=log_weight_of(B, d, s),
+        min_f=worst_ratio_of(B, d, s),
+        seconds=time.perf_counter() - t0,
+        **kw,
+    )
+
+
+def paper_method(B, d):
+    """The paper's ``s_opt`` of eq. (18) (:func:`ftjam.combination.combine`).
+
+    Examples
+    --------
+    >>> r = paper_method([[0, -0.428, 0], [0.409, 0, -0.098]], [0.331, 0.2443])
+    >>> r.name, np.round(r.axis, 3)
+    ('paper', array([ 0.688, -0.707, -0.165]))
+    """
+    t0 = time.perf_counter()
+    B, d = check_cases(B, d)
+    r = combine(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
+    return _result("paper", B, d, r.s_opt, t0, details={"degenerate": r.degenerate})
+
+
+def weighted_method(B, d):
+    """The weighted-sum variant of eq. (18): ``sum_k w_k s_k`` (``combine(weighted=True)``)."""
+    t0 = time.perf_counter()
+    B, d = check_cases(B, d)
+    r = combine(B, d, weighted=True, chunk_entries=CHUNK_COLUMNS * B.shape[0])
+    return _result("weighted", B, d, r.s_opt, t0, details={"degenerate": r.degenerate})
+
+
+def best_single_method(B, d):
+    """The single-case optimum ``s_k`` (eq. 13) with the largest weight ``w_k`` (eq. 16)."""
+    t0 = time.perf_counter()
+    B, d = check_cases(B, d)
+    lw = log_weights(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
+    k = int(np.argmax(lw))
+    s = B[k] / np.linalg.norm(B[k])
+    return _result("best_single", B, d, s, t0, details={"k": k})
+
+
+def _branch_and_bound(B, d, bounds, refine, seeds, level, gap_tol, relative, max_entries, starts):
+    """Maximize an objective over the sphere by branch and bound; see the module notes."""
+    K = B.shape[0]
+    best_s, best = None, -np.inf
+    cells = set()
+    for s in seeds:
+        s, v = refine(B, d, s)
+        if v > best:
+            best_s, best = s, v
+    T = hemisphere_triangles(level)
+    entries, rounds, evaluated = 0, 0, 0
+    upper = np.inf
+    while True:
+        C, rho = triangle_caps(T)
+        val, ub = bounds(B, d, C, rho)
+        entries += K * C.shape[0]
+        evaluated += C.shape[0]
+        rounds += 1
+        finite = np.flatnonzero(np.isfinite(val))
+        tried = 0
+        for m in finite[np.argsort(-val[finite])]:
+            cell = np.signbit(B @ C[m]).tobytes()  # one refinement per cell: its optimum
+            if cell in cells:
+                continue
+            cells.add(cell)
+            s, v = refine(B, d, C[m])
+            if v > best:
+                best_s, best = s, v
+            tried += 1
+            if tried >= starts:
+                break
+        keep = ub > best
+        T, ub = T[keep], ub[keep]
+        upper = float(ub.max()) if ub.size else best
+        tol = gap_tol * max(abs(best), 1.0) if relative else gap_tol
+        if not ub.size or upper - best <= tol or entries + 4 * K * T.shape[0] > max_entries:
+            break
+        T = subdivide_triangles(T)
+    if best_s is None:  # every candidate had a zero ratio: fall back to the best centre
+        best_s = C[int(np.argmax(val))]
+    details = {
+        "rounds": rounds,
+        "triangles": evaluated,
+        "entries": entries,
+        "open_triangles": int(T.shape[0]),
+    }
+    return best_s, max(upper, best), details
+
+
+def global_max_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10**8, starts=4):
+    r"""The global maximum of ``log w(s)`` over the unit sphere, with a certified gap.
+
+    .. math::
+
+        \mathbf{s}^* = \arg\max_{\|\mathbf{s}\| = 1} \sum_g \log\frac{|B_g\,\mathbf{s}|}{d_g}
+
+    Branch and bound over geodesic triangles (module notes), Newton refinement
+    (:func:`refine_log_weight`) from the best triangle centres of each round and from
+    ``seeds``.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+    d : array_like, shape (K,)
+    seeds : sequence of array_like, shape (3,), optional
+        Axes to refine as well (for instance the other methods' answers).
+    level : int, optional
+        Subdivisions of the starting icosahedron.
+    gap_tol : float, optional
+        Stop when the certified gap is at most ``gap_tol`` (absolute, in ``log w``).
+    max_entries : int, optional
+        Budget of ``(case, candidate)`` evaluations.
+    starts : int, optional
+        Newton starts per round.
+
+    Returns
+    -------
+    MethodResult
+        ``upper_bound`` bounds ``log w`` over the whole sphere; ``gap = upper_bound - log_w``.
+
+    Examples
+    --------
+    >>> B = np.array([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]])
+    >>> r = global_max_method(B, np.ones(3))
+    >>> np.round(np.abs(r.axis), 6), round(r.log_w, 6), bool(r.gap <= 1e-6)
+    (array([0.57735, 0.57735, 0.57735]), -1.647918, True)
+    """
+    t0 = time.perf_counter()
+    B, d = check_cases(B, d)
+    seeds = [_unit(s, "seeds") for s in seeds]
+    s, upper, details = _branch_and_bound(
+        B,
+        d,
+        log_weight_bounds,
+        refine_log_weight,
+        seeds,
+        level,
+        gap_tol,
+        False,
+        max_entries,
+        starts,
+    )
+    return _result("global_max", B, d, s, t0, upper_bound=upper, details=details)
+
+
+def max_min_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10**8, starts=4):
+    r"""The axis that maximizes the worst-case ratio, with a certified upper bound.
+
+    .. math::
+
+        \mathbf{s}^* = \arg\max_{\|\mathbf{s}\| = 1}\ \min_g \frac{|B_g\,\mathbf{s}|}{d_g}
+
+    Branch and bound over geodesic triangles with :func:`worst_ratio_bounds`, exact
+    refinement in a cell by :func:`refine_worst_ratio`.
+
+    Parameters
+    ----------
+    B, d, seeds, level, max_entries, starts
+        As for :func:`global_max_method`.
+    gap_tol : float, optional
+        Stop when the certified gap is at most ``gap_tol`` times the best worst-case ratio.
+
+    Returns
+    -------
+    MethodResult
+        ``upper_bound`` bounds the worst-case ratio over the sphere.
+
+    Examples
+    --------
+    >>> r = max_min_method(np.eye(3), np.ones(3))
+    >>> round(r.min_f, 6), bool(r.gap <= 1e-6)
+    (0.57735, True)
+    """
+    t0 = time.perf_counter()
+    B, d = check_cases(B, d)
+    seeds = [_unit(s, "seeds") for s in seeds]
+    s, upper, details = _branch_and_bound(
+        B,
+        d,
+        worst_ratio_bounds,
+        refine_worst_ratio,
+        seeds,
+        level,
+        gap_tol,
+        True,
+        max_entries,
+        starts,
+    )
+    return _result("max_min", B, d, s, t0, upper_bound=upper, details=details)
+
+
+def lagrange_method(B, d, timeout=30.0):
+    """Ref. [4]'s Lagrange-multiplier approach, where it finishes within ``timeout`` seconds.
+
+    Calls :func:`ftjam.symbolic.lagrange_backup_axis` (exact solution of the Lagrange
+    conditions of ``prod_g (B_g a / d_g)^2`` on the unit sphere, in a worker process).
+    ``seconds`` is the time of the symbolic work measured by the worker.
+
+    Returns
+    -------
+    result : MethodResult or None
+        ``None`` when the symbolic solution did not finish (or failed).
+    status : str
+        ``"ok"``, ``"timeout"`` or ``"failed"`` (the reason, when it did not finish).
+    """
+    B, d = check_cases(B, d)
+    from .symbolic import lagrange_backup_axis
+
+    out = lagrange_backup_axis(B, d, timeout=timeout)
+    if out.status != "ok" or out.axis is None:
+        return None, out.status
+    s = _unit(out.axis, "axis")
+    res = MethodResult(
+        name="lagrange",
+        axis=s,
+        log_w=log_weight_of(B, d, s),
+        min_f=worst_ratio_of(B, d, s),
+        seconds=float(out.seconds),
+        details={"n_candidates": out.n_candidates, "n_real": out.n_real},
+    )
+    return res, "ok"
+
+
+class Comparison(dict):
+    """The results of :func:`compare_methods` by method name, and why any are missing.
+
+    Attributes
+    ----------
+    skipped : dict of str to str
+        Method name to the reason it has no result (``"timeout"``, ``"failed"``,
+        ``"not attempted"``).
+    """
+
+    def __init__(self, *args, skipped=None, **kw):
+        super().__init__(*args, **kw)
+        self.skipped = dict(skipped or {})
+
+
+def compare_methods(B, d, methods=METHODS, lagrange_timeout=30.0, **search):
+    """Every method on the same cases; the searches are seeded with the others' axes.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+    d : array_like, shape (K,)
+    methods : sequence of str, optional
+        Names from :data:`METHODS`.
+    lagrange_timeout : float or None, optional
+        Time limit of the Lagrange approach; ``None`` skips it.
+    **search
+        Passed to :func:`global_max_method` and :func:`max_min_method` (``level``,
+        ``max_entries``, ...).
+
+    Returns
+    -------
+    Comparison
+        A dict of :class:`MethodResult` by name, in the order of ``methods``; a method without
+        a result (``lagrange`` when it does not finish) is named in ``skipped``.
+
+    Examples
+    --------
+    >>> res = compare_methods([[0, -0.428, 0], [0.409, 0, -0.098]], [0.331, 0.2443],
+    ...                       lagrange_timeout=None)
+    >>> all(res["global_max"].log_w >= r.log_w for r in res.values()), res.skipped
+    (True, {'lagrange': 'not attempted'})
+    """
+    methods = list(methods)
+    unknown = [m for m in methods if m not in METHODS]
+    if unknown:
+        raise ValueError(f"unknown method(s) {unknown}; choose from {list(METHODS)}")
+    B, d = check_cases(B, d)
+    out = {}
+    simple = {"paper": paper_method, "weighted": weighted_method, "best_single": best_single_method}
+    for name in methods:
+        if name in simple:
+            out[name] = simple[name](B, d)
+    skipped = {}
+    if "lagrange" in methods:
+        if lagrange_timeout is None:
+            skipped["lagrange"] = "not attempted"
+        else:
+            r, status = lagrange_method(B, d, lagrange_timeout)
+            if r is None:
+                skipped["lagrange"] = status
+            else:
+                out["lagrange"] = r
+    seeds = [r.axis for r in out.values()]
+    if "max_min" in methods:
+        out["max_min"] = max_min_method(B, d, seeds=seeds, **search)
+        seeds.append(out["max_min"].axis)
+    if "global_max" in methods:
+        out["global_max"] = global_max_method(B, d, seeds=seeds, **search)
+    if "max_min" in out and "global_max" in out:
+        # the global maximum's axis is one more start for the max-min refinement
+        t0 = time.perf_counter()
+        s, v = refine_worst_ratio(B, d, out["global_max"].axis)
+        mm = out["max_min"]
+        if v > mm.min_f:
+            out["max_min"] = replace(
+                mm,
+                axis=s + 0.0,
+                log_w=log_weight_of(B, d, s),
+                min_f=worst_ratio_of(B, d, s),
+                seconds=mm.seconds + time.perf_counter() - t0,
+            )
+    return Comparison({name: out[name] for name in methods if name in out}, skipped=skipped)

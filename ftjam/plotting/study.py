@@ -1,0 +1,304 @@
+r"""Pictures of the design study: ratio maps, method comparison, scaling and location ranking.
+
+* :func:`plot_workspace_ratio_map`: the ratio of eq. (19) at ``s_opt`` over the task poses of
+  a study, projected on two pose coordinates (worst active joint per pose by default);
+* :func:`plot_method_comparison`: a quality measure of each method of :mod:`ftjam.methods`
+  (mean log ratio per case, ``log w / K``, or the worst-case ratio) against ``c_t``;
+* :func:`plot_scaling`: wall time of each method against ``c_t``, log-log;
+* :func:`plot_location_ranking`: the candidate backup locations of one branch drawn on the
+  manipulator, coloured by ``log w_opt / K`` (eq. 20) and numbered by rank, with the best
+  location's ``s_opt``.
+
+The comparison and scaling plots take the rows of :func:`ftjam.bench.run_comparison` (or of
+the JSON file it writes): dicts with ``c_t``, ``K``, ``method``, ``status``, ``log_w``,
+``min_f``, ``seconds`` and, for the global maximum, ``upper_bound``.
+
+Every ``plot_*`` takes ``ax=None``: it creates its figure and axes when none is given and
+returns the Axes it drew on; matplotlib is imported inside the functions and no helper calls
+``plt.show()``. Drawn groups carry a ``gid`` so that a figure can be inspected.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..checks import check_index
+from ..model import EXAMPLE_POSE
+from ..study import POSE_COLUMNS, LocationResult, StudyResult
+from ._axes import axes2d
+
+__all__ = [
+    "METHOD_STYLES",
+    "plot_workspace_ratio_map",
+    "plot_method_comparison",
+    "plot_scaling",
+    "plot_location_ranking",
+]
+
+#: Colour and marker of each method in the comparison plots.
+METHOD_STYLES = {
+    "paper": ("tab:blue", "o"),
+    "weighted": ("tab:orange", "s"),
+    "best_single": ("tab:green", "^"),
+    "global_max": ("tab:red", "D"),
+    "max_min": ("tab:purple", "v"),
+    "lagrange": ("tab:brown", "P"),
+}
+
+_METRICS = {
+    "log_w_per_case": ("mean log ratio per case, log w / K", lambda r: r["log_w"] / r["K"]),
+    "min_f": ("worst-case ratio, min f", lambda r: r["min_f"]),
+}
+
+
+def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=None, cmap="viridis"):
+    """The ratio at ``s_opt`` (eq. 19) over the study's task poses, as a coloured scatter.
+
+    Parameters
+    ----------
+    result : LocationResult
+        One branch and location of a study.
+    poses : array_like, shape (c_t, 6)
+        The study's poses.
+    ax : Axes, optional
+    x, y : str, optional
+        Pose coordinates for the axes, names of :data:`ftjam.study.POSE_COLUMNS`.
+    joint : int, optional
+        Colour by the ratio of this active joint's jam (0-based joint index); by default the
+        worst active joint at each pose.
+    cmap : str, optional
+
+    Returns
+    -------
+    Axes
+        With a colour bar; the points have ``gid="ratio_map"``.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from ftjam.study import run_study, sample_poses
+    >>> from ftjam.model import LOCATION_A
+    >>> poses = sample_poses(20, seed=0)
+    >>> res = run_study(poses, branches=[0], locations=[LOCATION_A])
+    >>> ax = plot_workspace_ratio_map(res.results[0, "A"], poses)
+    >>> [c.get_gid() for c in ax.collections]
+    ['ratio_map']
+    """
+    if not isinstance(result, LocationResult):
+        raise ValueError(f"result must be a LocationResult, got {type(result).__name__}")
+    poses = np.asarray(poses, dtype=float)
+    ratios = result.pose_ratios
+    if poses.shape != (ratios.shape[0], 6):
+        raise ValueError(f"poses must have shape ({ratios.shape[0]}, 6), got {poses.shape}")
+    for name, value in (("x", x), ("y", y)):
+        if value not in POSE_COLUMNS:
+            raise ValueError(f"{name} must be one of {POSE_COLUMNS}, got {value!r}")
+    active = sorted(np.unique(result.cases.joint).tolist())
+    if joint is None:
+        colour = ratios.min(axis=1)
+        label = "worst-case ratio at s_opt (over the active joints)"
+    else:
+        if joint not in active:
+            raise ValueError(f"joint must be an active joint of the branch {active}, got {joint}")
+        colour = ratios[:, active.index(joint)]
+        label = f"ratio at s_opt, joint {joint + 1} jammed"
+    ax = axes2d(ax, figsize=(6.0, 4.5))
+    units = {c: ("deg" if c.startswith("theta") else "m") for c in POSE_COLUMNS}
+    sc = ax.scatter(
+        poses[:, POSE_COLUMNS.index(x)],
+        poses[:, POSE_COLUMNS.index(y)],
+        c=colour,
+        cmap=cmap,
+        s=12,
+    )
+    sc.set_gid("ratio_map")
+    ax.figure.colorbar(sc, ax=ax, label=label)
+    ax.set_xlabel(f"{x} [{units[x]}]")
+    ax.set_ylabel(f"{y} [{units[y]}]")
+    ax.set_title(f"branch {result.branch + 1}, location {result.location.name}")
+    return ax
+
+
+def _ok_rows(rows):
+    rows = [dict(r) for r in rows]
+    for r in rows:
+        missing = {"c_t", "method"} - set(r)
+        if missing:
+            raise ValueError(f"each row needs c_t and method, missing {sorted(missing)}")
+    return [r for r in rows if r.get("status", "ok") == "ok"]
+
+
+def _methods_in(rows):
+    return [m for m in METHOD_STYLES if any(r["method"] == m for r in rows)] + sorted(
+        {r["method"] for r in rows} - set(METHOD_STYLES)
+    )
+
+
+def plot_method_comparison(rows, metric="log_w_per_case", ax=None):
+    """A quality measure of each method against ``c_t`` (log scale in ``c_t``).
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Rows of :func:`ftjam.bench.run_comparison`.
+    metric : {"log_w_per_case", "min_f"}, optional
+        ``log w / K`` (the mean log ratio per case: eq. 20 per case) or the worst-case ratio.
+        With ``log_w_per_case`` the certified upper bound of the global maximum is drawn too.
+    ax : Axes, optional
+
+    Returns
+    -------
+    Axes
+        One line per method (``gid`` = the method's name).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> pairs = (("paper", 1.0), ("global_max", 2.0))
+    >>> rows = [{"c_t": c, "K": 2 * c, "method": m, "log_w": v * c, "min_f": 0.1,
+    ...          "seconds": 0.01} for c in (1, 10) for m, v in pairs]
+    >>> ax = plot_method_comparison(rows)
+    >>> sorted(ln.get_gid() for ln in ax.lines)
+    ['global_max', 'paper']
+    """
+    if metric not in _METRICS:
+        raise ValueError(f"metric must be one of {list(_METRICS)}, got {metric!r}")
+    label, value = _METRICS[metric]
+    rows = _ok_rows(rows)
+    ax = axes2d(ax, figsize=(6.0, 4.5))
+    for m in _methods_in(rows):
+        pts = sorted(
+            (r["c_t"], value(r))
+            for r in rows
+            if r["method"] == m and (metric == "min_f" or r.get("log_w") is not None)
+        )
+        if not pts:
+            continue
+        colour, marker = METHOD_STYLES.get(m, ("k", "."))
+        (ln,) = ax.plot(*zip(*pts, strict=True), color=colour, marker=marker, label=m)
+        ln.set_gid(m)
+        if m == "global_max" and metric == "log_w_per_case":
+            ub = sorted(
+                (r["c_t"], r["upper_bound"] / r["K"])
+                for r in rows
+                if r["method"] == m and r.get("upper_bound") is not None
+            )
+            if ub:
+                ax.scatter(*zip(*ub, strict=True), marker="_", s=200, color=colour).set_gid(
+                    "upper_bound"
+                )
+    ax.set_xscale("log")
+    ax.set_xlabel("task poses c_t")
+    ax.set_ylabel(label)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_scaling(rows, ax=None):
+    """Wall time of each method against ``c_t``, log-log.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Rows of :func:`ftjam.bench.run_comparison` (methods that did not finish are left out).
+    ax : Axes, optional
+
+    Returns
+    -------
+    Axes
+        One line per method (``gid`` = the method's name).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> rows = [{"c_t": c, "K": 2 * c, "method": "paper", "log_w": 1.0, "min_f": 0.1,
+    ...          "seconds": 1e-4 * c} for c in (1, 10, 100)]
+    >>> ax = plot_scaling(rows)
+    >>> ax.get_xscale(), ax.get_yscale(), [ln.get_gid() for ln in ax.lines]
+    ('log', 'log', ['paper'])
+    """
+    rows = _ok_rows(rows)
+    ax = axes2d(ax, figsize=(6.0, 4.5))
+    for m in _methods_in(rows):
+        pts = sorted((r["c_t"], max(r["seconds"], 1e-6)) for r in rows if r["method"] == m)
+        colour, marker = METHOD_STYLES.get(m, ("k", "."))
+        (ln,) = ax.plot(*zip(*pts, strict=True), color=colour, marker=marker, label=m)
+        ln.set_gid(m)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("task poses c_t")
+    ax.set_ylabel("wall time [s]")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_location_ranking(result, branch=0, model=None, pose=EXAMPLE_POSE, ax=None):
+    """The candidate backup locations of one branch on the manipulator, ranked by eq. (20).
+
+    Each location is drawn at its point at ``pose``, coloured by ``log w_opt / K`` (the mean
+    log ratio per failure case at its ``s_opt``) and labelled with its rank (1 = best); the best
+    location's ``s_opt`` is drawn through it (rotated to ``pose`` if its link moves). A key in
+    the corner lists the ranks, names and ``log w_opt / K``.
+
+    Parameters
+    ----------
+    result : StudyResult
+    branch : int, optional
+    model : ThreeBranchManipulator, optional
+        The example manipulator if omitted.
+    pose : array_like, shape (6,), optional
+        Where to draw the manipulator (the design pose by default).
+    ax : Axes3D, optional
+
+    Returns
+    -------
+    Axes3D
+        The locations have ``gid="locations"``, the best axis ``gid="best_axis"``.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from ftjam.study import run_study, sample_poses
+    >>> res = run_study(sample_poses(5, seed=0), branches=[0])
+    >>> ax = plot_location_ranking(res, 0)
+    >>> "locations" in {c.get_gid() for c in ax.collections}
+    True
+    """
+    from ..model import example_manipulator
+    from .manipulator import plot_manipulator
+
+    if not isinstance(result, StudyResult):
+        raise ValueError(f"result must be a StudyResult, got {type(result).__name__}")
+    model = example_manipulator() if model is None else model
+    branch = check_index(branch, model.n_branches, "branch")
+    ranking = result.ranking(branch)
+    ax = plot_manipulator(model, pose, ax=ax, branch=branch, labels=False)
+    runs = [result.results[branch, name] for name in ranking]
+    points = np.array([r.location.position(model, pose, branch) for r in runs])
+    score = np.array([r.log_w_opt / r.cases.K for r in runs])
+    finite = np.isfinite(score)
+    floor = score[finite].min() if finite.any() else 0.0
+    score = np.where(finite, score, floor)
+    sc = ax.scatter(*points.T, c=score, cmap="plasma", s=70, depthshade=False, edgecolors="k")
+    sc.set_gid("locations")
+    ax.figure.colorbar(sc, ax=ax, shrink=0.6, pad=0.1, label="log w_opt / K")
+    key = []
+    for rank, (r, X) in enumerate(zip(runs, points, strict=True), start=1):
+        ax.text(*(X + [0.0, 0.0, 0.02]), str(rank), fontsize=8, fontweight="bold")
+        value = r.log_w_opt / r.cases.K
+        key.append(f"{rank}: {r.location.name} ({value:+.3f})" if np.isfinite(value) else
+                   f"{rank}: {r.location.name} (-inf)")  # fmt: skip
+    ax.text2D(-0.05, 0.95, "\n".join(key), transform=ax.transAxes, fontsize=7, va="top")
+    best = runs[0]
+    s = best.s_opt
+    if best.location.link != "base":
+        s = best.location.R_r(model, pose, branch=branch) @ s
+    seg = np.column_stack([points[0] - 0.12 * s, points[0] + 0.12 * s])
+    (ln,) = ax.plot(*seg, color="red", linewidth=2.5, label=f"s_opt at {best.location.name}")
+    ln.set_gid("best_axis")
+    ax.set_title(f"backup locations of branch {branch + 1}, ranked by eq. (20)")
+    return ax

@@ -1,0 +1,730 @@
+r"""``python -m ftjam verify-derivations``: every SymPy derivation checked against the numeric code.
+
+Each check returns a :class:`CheckResult` (name, equation, largest absolute error, tolerance,
+passed). Two kinds of check:
+
+* **symbolic** checks prove an identity: the residual is simplified or reduced to a normal form
+  and must be exactly zero; their error is 0 when proved, otherwise the largest value of the
+  residual at a seeded random point.
+* **numeric** checks substitute or ``lambdify`` a symbolic result and compare it with the
+  numeric library (:mod:`ftjam.screws`, :mod:`ftjam.failure`, :mod:`ftjam.model`) at seeded
+  random inputs. The tolerance is :data:`ftjam.checks.TOL` (absolute, for quantities of order 1
+  computed in double precision, where rounding leaves about ``1e-15``), except where a check
+  states another and why.
+
+``--baseline`` runs Ref. [4]'s Lagrange approach (:func:`ftjam.symbolic.lagrange_backup_axis`)
+on the failure cases of ``1, 2, ..., N`` poses of the example manipulator next to the paper's
+algebraic method (:func:`ftjam.combine`) and prints the table of times and results.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import sympy as sp
+
+from . import symbolic as sym
+from .checks import TOL, check_index
+from .combination import combine
+from .failure import (
+    backup_row,
+    failure_case,
+    fault_tolerance_ratio,
+    fault_tolerance_ratio_det,
+    optimal_backup_axis,
+)
+from .model import EXAMPLE_POSE, LOCATION_A, Geometry, example_manipulator
+from .screws import moment_matrix, revolute_column
+
+__all__ = [
+    "CheckResult",
+    "CHECKS",
+    "run_checks",
+    "format_table",
+    "baseline_poses",
+    "baseline_cases",
+    "BaselineRow",
+    "run_baseline",
+    "format_baseline",
+    "read_baseline",
+    "register",
+]
+
+#: Seed of every random input of the checks.
+SEED = 20240
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """The outcome of one check.
+
+    Attributes
+    ----------
+    name : str
+    equation : str
+        The paper's equation number(s), e.g. ``"5, 8"``.
+    max_abs_error : float
+        Largest absolute error (0 for a proved symbolic identity).
+    tolerance : float
+        The stated tolerance (0 for symbolic checks: the residual must vanish exactly).
+    passed : bool
+    detail : str
+        What was compared, and on how many inputs.
+    """
+
+    name: str
+    equation: str
+    max_abs_error: float
+    tolerance: float
+    passed: bool
+    detail: str = ""
+
+    def to_json(self):
+        """The object printed by ``--json``: keys ``name, equation, max_abs_error, passed``."""
+        return {
+            "name": self.name,
+            "equation": self.equation,
+            "max_abs_error": float(self.max_abs_error)
+            if math.isfinite(self.max_abs_error)
+            else None,
+            "passed": bool(self.passed),
+        }
+
+
+def _numeric(name, equation, errors, tol, detail):
+    err = float(np.max(errors)) if np.size(errors) else math.inf
+    return CheckResult(name, equation, err, tol, bool(np.isfinite(err) and err <= tol), detail)
+
+
+def _residual_size(residual, symbols, rng):
+    """Zero for an exactly zero residual; else its largest value at a random point."""
+    M = sp.Matrix(residual) if not isinstance(residual, sp.Expr) else sp.Matrix([residual])
+    M = M.applyfunc(sp.expand)
+    if M.is_zero_matrix:
+        return 0.0
+    values = {s: float(rng.uniform(-1, 1)) for s in symbols}
+    return float(max(abs(complex(sp.N(x.subs(values)))) for x in M))
+
+
+def _symbolic(name, equation, residuals, symbols, detail, proved=None):
+    rng = np.random.default_rng(SEED)
+    err = max((_residual_size(r, symbols, rng) for r in residuals), default=0.0)
+    ok = err == 0.0 and (proved is None or bool(proved))
+    return CheckResult(name, equation, err, 0.0, ok, detail)
+
+
+def _unit_vectors(rng, n):
+    v = rng.normal(size=(n, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+# ------------------------------------------------------------------------------------------
+# Eqs. (5), (8)
+# ------------------------------------------------------------------------------------------
+
+
+def check_column_identity():
+    """Symbolic: ``C`` is the Jacobian of ``[a; a x p]``, equals eq. (8), and ``C a`` the column."""
+    d = sym.derive_moment_matrix()
+    return _symbolic(
+        "C a = [a; a x p] (symbolic)",
+        "5, 8",
+        [d.residual, d.C_derived - d.C_paper],
+        [*d.a, *d.p],
+        "C a - [a; a x p] and dc/da - C(paper) expand to zero",
+        d.proved,
+    )
+
+
+def check_column_numeric(n=200):
+    """Numeric: the lambdified column and ``C`` against ``revolute_column`` / ``moment_matrix``."""
+    d = sym.derive_moment_matrix()
+    col = sp.lambdify([*d.a, *d.p], d.column, modules="numpy")
+    C = sp.lambdify([*d.p], d.C_derived, modules="numpy")
+    rng = np.random.default_rng(SEED)
+    errors = []
+    for a, p in zip(_unit_vectors(rng, n), rng.uniform(-1, 1, size=(n, 3)), strict=True):
+        errors.append(np.abs(np.ravel(col(*a, *p)) - revolute_column(a, p)).max())
+        errors.append(np.abs(np.array(C(*p), dtype=float) - moment_matrix(p)).max())
+    return _numeric(
+        "column and C vs revolute_column, moment_matrix",
+        "5, 8",
+        errors,
+        TOL,
+        f"{n} seeded random unit axes a and points p in [-1, 1]^3",
+    )
+
+
+# ------------------------------------------------------------------------------------------
+# Eqs. (1), (5): the branch Jacobian by differentiation
+# ------------------------------------------------------------------------------------------
+
+
+def check_branch_jacobian_symbolic():
+    """Symbolic: differentiating the chain gives the screw columns (all dimensions symbolic)."""
+    proof = sym.prove_branch_jacobian()
+    return _symbolic(
+        "branch Jacobian by differentiation (symbolic)",
+        "1, 5",
+        [proof.angular, proof.linear, proof.unit_axes],
+        [],
+        "vee(dR/dq_k R^T) - a_k, dP/dq_k - a_k x (P - A_k), |a_k|^2 - 1 reduce to zero "
+        "modulo cos^2 + sin^2 = 1, for all six joints",
+        proof.proved,
+    )
+
+
+def _branch_functions():
+    ch = sym.branch_chain_expr()
+    s = ch.symbols
+    args = [*s.q, *s.lengths, s.psi]
+    funcs = {
+        "J_diff": sym.branch_jacobian_by_differentiation(ch),
+        "J_screw": sym.branch_jacobian_from_screws(ch),
+        "centre": ch.centre,
+        "P": ch.P,
+        "R": ch.R,
+        "axes": ch.axes,
+        "points": ch.points,
+    }
+    return s, {k: sp.lambdify(args, v, modules="numpy", cse=True) for k, v in funcs.items()}
+
+
+def _geometry_args(s, geometry, branch):
+    v = sym.geometry_values(geometry, branch, s)
+    return [v[x] for x in s.lengths] + [v[s.psi]]
+
+
+def _sample_poses(model, n, rng, spread_deg=10.0, spread_m=0.03):
+    """``n`` reachable poses near the example pose (seeded)."""
+    poses = []
+    while len(poses) < n:
+        pose = np.array(EXAMPLE_POSE) + np.concatenate(
+            [rng.uniform(-spread_deg, spread_deg, 3), rng.uniform(-spread_m, spread_m, 3)]
+        )
+        if model.reachable(pose):
+            poses.append(pose)
+    return np.array(poses)
+
+
+def check_forward_kinematics(n=20, geometry=None):
+    """Numeric: the symbolic chain against ``model.branch_forward_kinematics`` at random ``q``."""
+    model = example_manipulator() if geometry is None else _model(geometry)
+    s, f = _branch_functions()
+    rng = np.random.default_rng(SEED)
+    errors = []
+    for i in range(model.n_branches):
+        g = _geometry_args(s, model.geometry, i)
+        for q in rng.uniform(-np.pi, np.pi, size=(n, 6)):
+            ch = model.branch_forward_kinematics(i, q)
+            for key, ref in (("centre", ch.centre), ("P", ch.P), ("R", ch.R)):
+                errors.append(
+                    np.abs(np.array(f[key](*q, *g), dtype=float).reshape(ref.shape) - ref).max()
+                )
+            for key, ref in (("axes", ch.axes), ("points", ch.points)):
+                errors.append(np.abs(np.array(f[key](*q, *g), dtype=float) - ref).max())
+    return _numeric(
+        "branch forward kinematics vs model",
+        "1",
+        errors,
+        TOL,
+        f"S, P, R, joint axes and points; 3 branches x {n} seeded random q in [-pi, pi]^6",
+    )
+
+
+def _model(geometry):
+    from .model import ThreeBranchManipulator
+
+    if not isinstance(geometry, Geometry):
+        raise ValueError(f"geometry must be a Geometry, got {type(geometry).__name__}")
+    return ThreeBranchManipulator(geometry)
+
+
+def check_branch_jacobian_numeric(n=20, geometry=None):
+    """Numeric: the differentiated Jacobian against ``model.branch_jacobians`` at random poses."""
+    model = example_manipulator() if geometry is None else _model(geometry)
+    s, f = _branch_functions()
+    rng = np.random.default_rng(SEED)
+    poses = _sample_poses(model, n, rng)
+    errors = []
+    for pose in poses:
+        q = model.joint_angles(pose)
+        Js = model.branch_jacobians(pose)
+        for i in range(model.n_branches):
+            g = _geometry_args(s, model.geometry, i)
+            J_diff = np.array(f["J_diff"](*q[i], *g), dtype=float)
+            J_screw = np.array(f["J_screw"](*q[i], *g), dtype=float)
+            errors.append(np.abs(J_diff - Js[i]).max())
+            errors.append(np.abs(J_screw - Js[i]).max())
+    return _numeric(
+        "branch Jacobian by differentiation vs model",
+        "1, 5",
+        errors,
+        TOL,
+        f"d(R, P)/dq and the screw columns vs branch_jacobians; {n} seeded reachable poses "
+        "within 10 deg and 0.03 m of the example pose, 3 branches",
+    )
+
+
+# ------------------------------------------------------------------------------------------
+# Eq. (12)
+# ------------------------------------------------------------------------------------------
+
+
+def check_cramer(j=0, n=6):
+    """Symbolic: Cramer's rule on a general ``n x n`` branch (cofactors are the wrench)."""
+    proof = sym.cramer_branch_identity(j=j, n=n)
+    return _symbolic(
+        "Cramer's rule on a general branch (symbolic)",
+        "7, 12",
+        [proof.reciprocity, proof.jammed, proof.restored],
+        [*proof.J, *proof.c_r],
+        f"generic {n}x{n} branch, jammed column j = {j}: N^T c_k = 0 (k != j), "
+        "N^T c_j = det J, det J' = N^T c_r",
+        proof.proved,
+    )
+
+
+def check_stacked_rows():
+    """Symbolic: the row operation on the stack of eq. (6), for the example and other layouts."""
+    layouts = [
+        (((0, 2), (0, 2), (0, 2)), 0, 0),
+        (((0, 2), (0, 2), (0, 2)), 0, 2),
+        (((0, 2), (0, 2), (0, 2)), 2, 2),
+        (((1,), (0, 3, 5), (2, 4)), 1, 3),
+    ]
+    residuals, ok, syms = [], True, []
+    for active, i, j in layouts:
+        p = sym.stacked_rows_identity(active, i, j)
+        residuals += [p.inverse_residual, p.stack_residual, sp.Matrix([p.det_E - 1 / p.x[j]])]
+        syms += list(p.x) + list(p.stack_old.free_symbols)
+        ok = ok and p.proved
+    return _symbolic(
+        "row operation on the stacked rows (symbolic)",
+        "6, 12",
+        residuals,
+        sorted(set(syms), key=str),
+        f"{len(layouts)} layouts: J' = J M, M M^-1 = I, stack' = E stack, det E = 1/x_j",
+        ok,
+    )
+
+
+def check_exact_instances(n=20):
+    """Exact: ``det J_a'/det J_a = N^T c_r / N^T c_j`` on random rational three-branch ``J_a``."""
+    errors, equal = [], []
+    for seed in range(SEED, SEED + n):
+        inst = sym.exact_ratio_instance(seed)
+        errors.append(abs(float(inst.ratio_det - inst.ratio_identity)))
+        equal.append(inst.ratio_det == inst.ratio_identity)
+    return CheckResult(
+        "eq. (12) identity, exact, random rational J_a",
+        "6, 12",
+        float(max(errors)),
+        0.0,
+        all(equal),
+        f"{n} seeded instances, 3 branches, random active sets (six joints), exact rationals",
+    )
+
+
+def check_ratio_numeric(n=20):
+    """Numeric: the exact ratio against ``fault_tolerance_ratio_det`` and ``fault_tolerance_ratio``.
+
+    The error is relative, ``|f_float - f_exact| / max(1, f_exact)``. Floating-point
+    determinants of 6x6 matrices lose about ``cond * 1e-16``; instances whose branch or ``J_a``
+    has a condition number above ``1e4`` are skipped (and counted), so that ``TOL`` bounds the
+    error with a wide margin.
+    """
+    errors, skipped = [], 0
+    for seed in range(SEED, SEED + n):
+        inst = sym.exact_ratio_instance(seed)
+        Js, active, i, j, c_r = inst.as_float_arrays()
+        stack = np.vstack([np.linalg.inv(J)[list(a)] for J, a in zip(Js, active, strict=True)])
+        if max(np.linalg.cond(J) for J in Js) > 1e4 or np.linalg.cond(stack) > 1e4:
+            skipped += 1
+            continue
+        exact = abs(float(inst.ratio_det))
+        scale = max(1.0, exact)
+        errors.append(abs(fault_tolerance_ratio_det(Js, active, i, j, c_r) - exact) / scale)
+        errors.append(abs(fault_tolerance_ratio(Js[i], j, c_r) - exact) / scale)
+    return _numeric(
+        "eq. (12) exact vs fault_tolerance_ratio(_det)",
+        "12",
+        errors,
+        TOL,
+        f"{n - skipped} of {n} seeded rational instances (condition <= 1e4); relative error",
+    )
+
+
+# ------------------------------------------------------------------------------------------
+# Eqs. (10)-(11)
+# ------------------------------------------------------------------------------------------
+
+
+def check_lagrange_single():
+    """Symbolic: the Lagrange conditions of ``max B a, a . a = 1`` give ``a = B/|B|``."""
+    r = sym.lagrange_single_case()
+    norm = sp.sqrt(sum(x**2 for x in r.B))
+    residual = (r.maximizer - r.B.T / norm).applyfunc(sp.simplify)
+    return _symbolic(
+        "Lagrange maximizer of B a is B/|B| (symbolic)",
+        "10, 11",
+        [residual, sp.Matrix([sp.simplify(r.maximum - norm)])],
+        list(r.B),
+        f"{len(r.solutions)} solutions a = +-B/|B|, lambda = +-|B|; maximum |B|",
+        r.proved,
+    )
+
+
+def check_lagrange_single_numeric(n=200):
+    """Numeric: the Lagrange maximizer against ``optimal_backup_axis`` at random ``(N, p)``."""
+    r = sym.lagrange_single_case()
+    f_axis = sp.lambdify(list(r.B), r.maximizer, modules="numpy")
+    f_max = sp.lambdify(list(r.B), r.maximum, modules="numpy")
+    rng = np.random.default_rng(SEED)
+    errors = []
+    for _ in range(n):
+        N = rng.normal(size=6)
+        N /= np.linalg.norm(N)
+        p = rng.uniform(-1, 1, 3)
+        B = backup_row(N, p)
+        a = optimal_backup_axis(N, p)
+        errors.append(np.abs(np.ravel(f_axis(*B)) - a).max())
+        errors.append(abs(float(f_max(*B)) - float(B @ a)))
+    return _numeric(
+        "B/|B| vs optimal_backup_axis",
+        "10, 11",
+        errors,
+        TOL,
+        f"{n} seeded random unit wrenches N and points p",
+    )
+
+
+# ------------------------------------------------------------------------------------------
+# Ref. [4]: one pose, in the default run
+# ------------------------------------------------------------------------------------------
+
+
+def baseline_poses(n, seed=SEED, model=None):
+    """``n`` seeded reachable poses within 10 deg and 0.03 m of the example pose, (n, 6).
+
+    The first ``c`` poses of ``baseline_poses(n)`` are ``baseline_poses(c)``, so the baseline's
+    case sets are nested.
+    """
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ValueError(f"n must be a positive integer number of poses, got {n!r}")
+    model = example_manipulator() if model is None else model
+    return _sample_poses(model, n, np.random.default_rng(seed))
+
+
+def baseline_cases(poses, branch=0, location=LOCATION_A, model=None):
+    """The failure cases ``(B, d)`` of the active joints of ``branch`` at ``poses``.
+
+    Two cases per pose (the paper's joints 1 and 3) for the example manipulator, backup at
+    ``location`` (location A by default).
+
+    Returns
+    -------
+    B : numpy.ndarray, shape (2 c_t, 3)
+    d : numpy.ndarray, shape (2 c_t,)
+    """
+    model = example_manipulator() if model is None else model
+    branch = check_index(branch, model.n_branches, "branch")
+    poses = np.atleast_2d(np.asarray(poses, dtype=float))
+    B, d = [], []
+    for pose in poses:
+        J = model.branch_jacobians(pose)[branch]
+        p = location.p_r(model, pose, branch)
+        R = location.R_r(model, pose, branch=branch)
+        for j in model.active[branch]:
+            b, dj = failure_case(J, j, p, R)
+            B.append(b)
+            d.append(dj)
+    return np.array(B), np.array(d)
+
+
+def _fibonacci_sphere(n):
+    k = np.arange(n) + 0.5
+    z = 1 - 2 * k / n
+    phi = np.pi * (1 + 5**0.5) * k
+    r = np.sqrt(1 - z**2)
+    return np.column_stack([r * np.cos(phi), r * np.sin(phi), z])
+
+
+def check_lagrange_one_pose(timeout=120.0):
+    """Ref. [4] on one pose: the Lagrange axis is the global maximum of ``w`` on the sphere.
+
+    Compared with the best of 20000 near-uniform sphere points; the Lagrange solution uses the
+    cases rounded to 6 decimals, which moves ``log w`` by less than ``1e-5``: that is the stated
+    tolerance (``1e4 * TOL``).
+    """
+    B, d = baseline_cases(baseline_poses(1))
+    res = sym.lagrange_backup_axis(B, d, timeout=timeout)
+    if res.status != "ok":
+        return CheckResult(
+            "Ref. [4] Lagrange axis, one pose, is the maximum",
+            "12, 16",
+            math.inf,
+            1e4 * TOL,
+            False,
+            f"status {res.status}: {res.message}",
+        )
+    grid = _fibonacci_sphere(20000)
+    with np.errstate(divide="ignore"):
+        grid_best = float(np.max(np.sum(np.log(np.abs(grid @ B.T) / d), axis=1)))
+    err = max(0.0, grid_best - res.log_w)
+    return CheckResult(
+        "Ref. [4] Lagrange axis, one pose, is the maximum",
+        "12, 16",
+        err,
+        1e4 * TOL,
+        err <= 1e4 * TOL,
+        f"{res.n_real} real stationary points; log w = {res.log_w:.6f} vs best of 20000 "
+        f"sphere points {grid_best:.6f}",
+    )
+
+
+#: The checks of the default run, in order.
+CHECKS = (
+    check_column_identity,
+    check_column_numeric,
+    check_branch_jacobian_symbolic,
+    check_forward_kinematics,
+    check_branch_jacobian_numeric,
+    check_cramer,
+    check_stacked_rows,
+    check_exact_instances,
+    check_ratio_numeric,
+    check_lagrange_single,
+    check_lagrange_single_numeric,
+    check_lagrange_one_pose,
+)
+
+
+def run_checks(checks=None):
+    """Run the checks (default :data:`CHECKS`); return their :class:`CheckResult` list.
+
+    A check that raises counts as failed, with the exception in its ``detail``.
+    """
+    out = []
+    for check in CHECKS if checks is None else checks:
+        try:
+            out.append(check())
+        except Exception as exc:  # noqa: BLE001 - a crashing check is a failed check
+            name = getattr(check, "__name__", str(check))
+            out.append(CheckResult(name, "?", math.inf, 0.0, False, f"{type(exc).__name__}: {exc}"))
+    return out
+
+
+def format_table(results):
+    """One line per check: name, equation, max abs error, tolerance, pass/fail."""
+    lines = [f"{'check':<50} {'eq.':<7} {'max abs error':>13} {'tolerance':>9}  result"]
+    for r in results:
+        lines.append(
+            f"{r.name:<50} {r.equation:<7} {r.max_abs_error:13.2e} {r.tolerance:9.0e}  "
+            f"{'pass' if r.passed else 'FAIL'}"
+        )
+    n_fail = sum(not r.passed for r in results)
+    lines.append(f"{len(results) - n_fail} of {len(results)} checks passed")
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------------------------------
+# The Ref. [4] baseline table
+# ------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BaselineRow:
+    """One line of the baseline: ``c_t`` poses, ``K = 2 c_t`` cases, both methods."""
+
+    poses: int
+    cases: int
+    status: str
+    lagrange_seconds: float
+    n_candidates: int | None
+    n_real: int | None
+    lagrange_axis: list | None
+    lagrange_log_w: float | None
+    algebraic_seconds: float
+    algebraic_axis: list
+    algebraic_log_w: float
+    message: str = ""
+
+
+def _rounded(x, n=6):
+    return None if x is None else [round(float(v), n) + 0.0 for v in x]
+
+
+def run_baseline(max_poses=5, timeout=60.0, seed=SEED, pose_counts=None, progress=None):
+    """Ref. [4]'s Lagrange approach and the algebraic method on ``1 .. max_poses`` poses.
+
+    Parameters
+    ----------
+    max_poses : int, optional
+    timeout : float, optional
+        Seconds allowed for each Lagrange solve.
+    seed : int, optional
+        Seed of :func:`baseline_poses`.
+    pose_counts : sequence of int, optional
+        Pose counts to run (default ``1 .. max_poses``).
+    progress : callable, optional
+        Called with each finished :class:`BaselineRow`.
+
+    Returns
+    -------
+    list of BaselineRow
+    """
+    if isinstance(max_poses, bool) or not isinstance(max_poses, int) or max_poses < 1:
+        raise ValueError(f"max_poses must be a positive integer, got {max_poses!r}")
+    counts = list(range(1, max_poses + 1)) if pose_counts is None else list(pose_counts)
+    model = example_manipulator()
+    poses = baseline_poses(max(counts), seed, model)
+    rows = []
+    for c in counts:
+        B, d = baseline_cases(poses[:c], model=model)
+        t0 = time.perf_counter()
+        res = combine(B, d)
+        alg_seconds = time.perf_counter() - t0
+        lag = sym.lagrange_backup_axis(B, d, timeout=timeout)
+        row = BaselineRow(
+            poses=c,
+            cases=int(B.shape[0]),
+            status=lag.status,
+            lagrange_seconds=round(lag.seconds, 3),
+            n_candidates=lag.n_candidates,
+            n_real=lag.n_real,
+            lagrange_axis=_rounded(lag.axis),
+            lagrange_log_w=None if lag.log_w is None else round(lag.log_w, 6),
+            algebraic_seconds=round(alg_seconds, 6),
+            algebraic_axis=_rounded(res.s_opt),
+            algebraic_log_w=round(float(res.log_w_opt), 6),
+            message=lag.message,
+        )
+        rows.append(row)
+        if progress is not None:
+            progress(row)
+    return rows
+
+
+def format_baseline(rows):
+    """The baseline table as text."""
+    head = (
+        f"{'poses':>5} {'K':>3} {'status':>8} {'Lagrange s':>11} {'solutions':>9} {'real':>5} "
+        f"{'log w (Lagrange)':>16} {'algebraic s':>11} {'log w (alg.)':>12}"
+    )
+    lines = [head]
+    for r in rows:
+        lw = "-" if r.lagrange_log_w is None else f"{r.lagrange_log_w:.4f}"
+        nc = "-" if r.n_candidates is None else str(r.n_candidates)
+        nr = "-" if r.n_real is None else str(r.n_real)
+        lines.append(
+            f"{r.poses:>5} {r.cases:>3} {r.status:>8} {r.lagrange_seconds:>11.2f} {nc:>9} "
+            f"{nr:>5} {lw:>16} {r.algebraic_seconds:>11.5f} {r.algebraic_log_w:>12.4f}"
+        )
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------------------------------
+# Command line
+# ------------------------------------------------------------------------------------------
+
+
+def register(subparsers):
+    """Add ``verify-derivations`` to the command line."""
+    p = subparsers.add_parser(
+        "verify-derivations",
+        help="check every SymPy derivation against the numeric library",
+        description=(
+            "Run every symbolic-vs-numeric check (one line each: name, equation, max abs "
+            "error, tolerance, pass/fail); exit 1 if any fails. With --baseline, measure Ref. "
+            "[4]'s Lagrange approach against the algebraic method instead."
+        ),
+    )
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.add_argument(
+        "--baseline", action="store_true", help="run the Ref. [4] Lagrange baseline table"
+    )
+    p.add_argument("--max-poses", type=int, default=5, help="baseline: poses 1..N (default 5)")
+    p.add_argument(
+        "--timeout", type=float, default=60.0, help="baseline: seconds per solve (default 60)"
+    )
+    p.add_argument("--seed", type=int, default=SEED, help="baseline: seed of the poses")
+    p.add_argument("--output", default=None, help="baseline: also write the JSON to this file")
+    p.set_defaults(func=run_command)
+    return p
+
+
+def run_command(args):
+    """Run ``verify-derivations``; return the exit code."""
+    if args.baseline:
+        return _run_baseline_command(args)
+    results = run_checks()
+    if args.json:
+        print(json.dumps([r.to_json() for r in results], indent=2))
+    else:
+        print(format_table(results))
+    return 0 if all(r.passed for r in results) else 1
+
+
+def _run_baseline_command(args):
+    if args.max_poses < 1:
+        print("--max-poses must be at least 1", file=sys.stderr)
+        return 2
+    if not args.timeout > 0:
+        print("--timeout must be positive", file=sys.stderr)
+        return 2
+
+    def progress(row):
+        if not args.json:
+            print(format_baseline([row]).splitlines()[1], flush=True)
+
+    if not args.json:
+        print(format_baseline([]), flush=True)
+    rows = run_baseline(args.max_poses, args.timeout, args.seed, progress=progress)
+    doc = {
+        "command": (
+            f"python -m ftjam verify-derivations --baseline --max-poses {args.max_poses} "
+            f"--timeout {args.timeout:g} --seed {args.seed}"
+            + (f" --output {args.output}" if args.output else "")
+        ),
+        "method": "SymPy solve_poly_system (lexicographic Groebner basis), exact rationals "
+        "(cases rounded to 6 decimals), lambda * t = 1 to exclude F = 0",
+        "timeout_seconds": args.timeout,
+        "seed": args.seed,
+        "branch": 0,
+        "location": LOCATION_A.name,
+        "rows": [asdict(r) for r in rows],
+    }
+    if args.output:
+        with open(args.output, "w", encoding="utf-8") as fh:
+            json.dump(doc, fh, indent=2)
+            fh.write("\n")
+    if args.json:
+        print(json.dumps(doc, indent=2))
+    return 0
+
+
+def read_baseline(path):
+    """Read a stored baseline run (the JSON written by ``--baseline --output``).
+
+    Returns
+    -------
+    dict
+        With ``command``, ``method``, ``timeout_seconds`` and ``rows`` (a list of dicts with the
+        fields of :class:`BaselineRow`).
+
+    Raises
+    ------
+    ValueError
+        If the file does not hold a baseline run.
+    """
+    with open(path, encoding="utf-8") as fh:
+        doc = json.load(fh)
+    if not isinstance(doc, dict) or "rows" not in doc or "command" not in doc:
+        raise ValueError(f"{path} does not hold a baseline run (keys 'command' and 'rows')")
+    return doc

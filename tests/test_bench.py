@@ -1,0 +1,96 @@
+import json
+
+import numpy as np
+import pytest
+
+import ftjam
+from ftjam.bench import (
+    floor_log_weights,
+    identity_log_weights,
+    literal_ratios,
+    main,
+    plain_log_weights,
+    run_bench,
+    run_comparison,
+    run_study_process,
+)
+from ftjam.model import LOCATION_A, default_backup_locations, example_manipulator
+from ftjam.study import failure_cases, sample_poses
+
+MODEL = example_manipulator()
+
+
+@pytest.mark.parametrize("location", default_backup_locations()[:3], ids=lambda loc: loc.name)
+def test_identity_and_literal_determinants_agree(location):
+    poses = sample_poses(5, seed=8)
+    cases = failure_cases(MODEL, poses, 1, location)
+    rows, cols = np.arange(cases.K), np.arange(cases.K)
+    lit = literal_ratios(MODEL, poses, cases, rows, cols)
+    S = cases.B / np.linalg.norm(cases.B, axis=1, keepdims=True)
+    G = ftjam.ratio_matrix(cases.B, cases.d, S.T)
+    np.testing.assert_allclose(lit, G, rtol=1e-9)
+    np.testing.assert_allclose(np.diag(lit), ftjam.single_case_ratios(cases.B, cases.d), rtol=1e-9)
+
+
+def test_the_kernels_compute_the_log_weights():
+    cases = failure_cases(MODEL, sample_poses(37, seed=9), 2)  # K = 74: not a multiple of 16
+    lw = identity_log_weights(cases.B, cases.d)
+    np.testing.assert_allclose(lw, ftjam.log_weights(cases.B, cases.d), rtol=1e-12)
+    log_d = np.sum(np.log(cases.d))
+    np.testing.assert_allclose(floor_log_weights(cases.B) - log_d, lw, rtol=1e-11)
+    np.testing.assert_allclose(plain_log_weights(cases.B) - log_d, lw, rtol=1e-11)
+
+
+def test_run_bench_figures():
+    fig = run_bench(c_t=30, seed=1, literal_entries=40, repeat=1)
+    assert fig["K"] == 60 and fig["G_entries"] == 3600
+    assert fig["literal_subsample_entries"] == 40
+    assert fig["max_disagreement"] <= 1e-9
+    assert fig["max_disagreement"] == max(
+        fig["max_disagreement_literal"], fig["max_disagreement_floor"]
+    )
+    for key in ("identity_seconds", "floor_seconds", "literal_seconds_extrapolated"):
+        assert fig[key] > 0
+    assert fig["speedup_vs_literal"] == pytest.approx(
+        fig["literal_seconds_extrapolated"] / fig["identity_seconds"]
+    )
+    assert fig["ratio_to_floor"] == pytest.approx(fig["identity_seconds"] / fig["floor_seconds"])
+
+
+def test_cli_json_keys(capsys, tmp_path):
+    out_file = tmp_path / "bench.json"
+    assert main(["--poses", "20", "--no-study", "--json", "--output", str(out_file)]) == 0
+    fig = json.loads(capsys.readouterr().out)
+    keys = {"speedup_vs_literal", "ratio_to_floor", "max_disagreement", "identity_seconds"}
+    keys |= {"floor_seconds", "literal_seconds_extrapolated", "K", "c_t"}
+    assert keys <= set(fig)
+    assert json.loads(out_file.read_text()) == fig
+    assert main(["--poses", "20", "--no-study"]) == 0
+    assert "speed-up over literal" in capsys.readouterr().out
+    assert main(["--poses", "0"]) == 2
+    assert main(["--location", "Z"]) == 2
+
+
+def test_the_study_process_reports_time_and_memory():
+    fig = run_study_process(c_t=10, seed=0)
+    assert fig["study_branches"] == [0, 1, 2] and fig["study_locations"] == ["A"]
+    assert fig["study_seconds"] > 0 and 10 < fig["study_peak_memory_mb"] < 1024
+    assert fig["study_timing"]["total"] <= fig["study_seconds"]
+
+
+def test_comparison_rows():
+    rows = run_comparison((1, 3), seed=0, location=LOCATION_A, lagrange_timeout=None)
+    assert {(r["c_t"], r["method"]) for r in rows} == {
+        (c, m)
+        for c in (1, 3)
+        for m in ("paper", "weighted", "best_single", "global_max", "max_min", "lagrange")
+    }
+    for r in rows:
+        if r["method"] == "lagrange":
+            assert r["status"] == "not attempted"
+        else:
+            assert r["status"] == "ok" and r["K"] == 2 * r["c_t"] and len(r["axis"]) == 3
+    top = {r["c_t"]: r for r in rows if r["method"] == "global_max"}
+    for r in rows:
+        if r["status"] == "ok":
+            assert r["log_w"] <= top[r["c_t"]]["upper_bound"]

@@ -1,0 +1,219 @@
+import numpy as np
+import pytest
+from conftest import random_unit, seeds
+from hypothesis import given, settings
+
+import ftjam
+from ftjam.methods import (
+    METHODS,
+    best_single_method,
+    compare_methods,
+    global_max_method,
+    hemisphere_triangles,
+    log_weight_bounds,
+    log_weight_of,
+    max_min_method,
+    paper_method,
+    refine_log_weight,
+    refine_worst_ratio,
+    subdivide_triangles,
+    triangle_caps,
+    weighted_method,
+    worst_ratio_bounds,
+    worst_ratio_of,
+)
+from ftjam.model import EXAMPLE_POSE, example_manipulator
+from ftjam.study import failure_cases, sample_poses
+
+#: A small search budget: the bounds stay certified, the gaps may stay wider.
+SEARCH = {"level": 3, "max_entries": 10**6}
+
+
+def random_cases(seed, K=None):
+    rng = np.random.default_rng(seed)
+    K = int(rng.integers(1, 25)) if K is None else K
+    B = rng.normal(size=(K, 3)) * rng.uniform(0.2, 2.0, size=(K, 1))
+    d = rng.uniform(0.2, 2.0, size=K)
+    return B, d, rng
+
+
+def random_directions(rng, n):
+    v = rng.normal(size=(n, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def angle(u, v):
+    return 2.0 * np.arcsin(np.minimum(np.linalg.norm(u - v, axis=-1) / 2.0, 1.0))
+
+
+# -- the triangulation and its caps ----------------------------------------------------------
+
+
+def test_hemisphere_triangles_cover_every_axis_up_to_sense():
+    rng = np.random.default_rng(0)
+    T = hemisphere_triangles(3)
+    C, rho = triangle_caps(T)
+    s = random_directions(rng, 4000)
+    ang = np.minimum(angle(s[:, None], C[None]), angle(-s[:, None], C[None]))
+    assert np.all((ang <= rho[None]).any(axis=1))
+    assert T.shape[0] < 20 * 4**3  # only the triangles that meet z >= 0
+
+
+def test_children_tile_their_parent():
+    rng = np.random.default_rng(1)
+    T = hemisphere_triangles(0)[:3]
+    kids = subdivide_triangles(T)
+    assert kids.shape == (12, 3, 3)
+    np.testing.assert_allclose(np.linalg.norm(kids, axis=2), 1.0)
+    Ck, rk = triangle_caps(kids)
+    for t, tri in enumerate(T):
+        w = rng.dirichlet(np.ones(3), size=500)  # points of the spherical triangle
+        pts = w @ tri
+        pts /= np.linalg.norm(pts, axis=1, keepdims=True)
+        ang = angle(pts[:, None], Ck[None, 4 * t : 4 * t + 4])
+        assert np.all((ang <= rk[None, 4 * t : 4 * t + 4]).any(axis=1))
+
+
+@given(seeds)
+def test_cap_bounds_hold_at_every_point_of_the_cap(seed):
+    B, d, rng = random_cases(seed)
+    C = random_directions(rng, 6)
+    rho = rng.uniform(1e-4, 0.5, size=6)
+    value, upper = log_weight_bounds(B, d, C, rho)
+    mvalue, mupper = worst_ratio_bounds(B, d, C, rho)
+    for m in range(6):
+        assert value[m] == pytest.approx(log_weight_of(B, d, C[m]), rel=1e-9, abs=1e-9)
+        assert mvalue[m] == pytest.approx(worst_ratio_of(B, d, C[m]), rel=1e-12)
+        # points of the cap, the boundary included
+        t = random_directions(rng, 300)
+        t -= (t @ C[m])[:, None] * C[m]
+        t /= np.linalg.norm(t, axis=1, keepdims=True)
+        th = rho[m] * np.sqrt(rng.uniform(0, 1, 300))
+        th[:20] = rho[m]
+        S = np.cos(th)[:, None] * C[m] + np.sin(th)[:, None] * t
+        f = np.abs(S @ B.T) / d
+        with np.errstate(divide="ignore"):
+            assert np.all(np.log(f).sum(axis=1) <= upper[m])
+        assert np.all(f.min(axis=1) <= mupper[m])
+
+
+# -- local refinement ------------------------------------------------------------------------
+
+
+@given(seeds)
+def test_newton_refinement_reaches_a_local_maximum_of_its_cell(seed):
+    B, d, rng = random_cases(seed)
+    s0 = random_unit(rng)
+    s, v = refine_log_weight(B, d, s0)
+    assert v >= log_weight_of(B, d, s0)
+    assert v == pytest.approx(log_weight_of(B, d, s), rel=1e-12)
+    for _ in range(20):  # nearby axes are not better
+        e = s + 1e-4 * random_unit(rng)
+        assert log_weight_of(B, d, e) <= v + 1e-9
+
+
+@given(seeds)
+def test_worst_ratio_refinement_never_loses_and_is_locally_optimal(seed):
+    B, d, rng = random_cases(seed)
+    s0 = random_unit(rng)
+    s, v = refine_worst_ratio(B, d, s0)
+    assert v >= worst_ratio_of(B, d, s0)
+    for _ in range(20):
+        e = s + 1e-5 * random_unit(rng)
+        assert worst_ratio_of(B, d, e) <= v * (1 + 1e-7)
+
+
+# -- the methods -----------------------------------------------------------------------------
+
+
+def test_the_paper_variants_are_the_library_combination():
+    B, d, _ = random_cases(5, K=30)
+    r = ftjam.combine(B, d)
+    np.testing.assert_allclose(paper_method(B, d).axis, r.s_opt)
+    np.testing.assert_allclose(weighted_method(B, d).axis, ftjam.combine(B, d, weighted=True).s_opt)
+    best = best_single_method(B, d)
+    np.testing.assert_allclose(best.axis, r.S[:, r.best_single])
+    assert best.log_w == pytest.approx(r.log_w.max(), rel=1e-9)
+    assert paper_method(B, d).log_w == pytest.approx(r.log_w_opt, rel=1e-12)
+    assert paper_method(B, d).min_f == pytest.approx(r.f_opt.min(), rel=1e-12)
+
+
+@settings(max_examples=25)
+@given(seeds)
+def test_global_max_and_max_min_dominate_within_their_certified_gaps(seed):
+    B, d, rng = random_cases(seed)
+    res = compare_methods(B, d, lagrange_timeout=None, **SEARCH)
+    assert list(res) == [m for m in METHODS if m != "lagrange"]
+    assert res.skipped == {"lagrange": "not attempted"}
+    top, mm = res["global_max"], res["max_min"]
+    assert top.gap >= 0 and mm.gap >= 0
+    for r in res.values():
+        assert r.log_w <= top.upper_bound
+        assert r.log_w <= top.log_w + 1e-9  # seeded with the others' axes
+        assert r.min_f <= mm.upper_bound
+        assert r.min_f <= mm.min_f * (1 + 1e-12)
+        np.testing.assert_allclose(np.linalg.norm(r.axis), 1.0)
+    # the bounds hold on the whole sphere, not only at the methods' axes
+    f = np.abs(random_directions(rng, 2000) @ B.T) / d
+    with np.errstate(divide="ignore"):
+        assert np.all(np.log(f).sum(axis=1) <= top.upper_bound)
+    assert np.all(f.min(axis=1) <= mm.upper_bound)
+
+
+def test_orthogonal_cases_have_the_known_optima():
+    B = np.diag([1.0, 2.0, 3.0])
+    d = np.array([1.0, 2.0, 3.0])  # f_g(s) = |s_g|
+    top = global_max_method(B, d)
+    np.testing.assert_allclose(np.abs(top.axis), np.full(3, 3**-0.5), atol=1e-7)
+    assert top.log_w == pytest.approx(3 * np.log(3**-0.5), abs=1e-9)
+    assert top.gap <= 1e-6
+    mm = max_min_method(B, d)
+    assert mm.min_f == pytest.approx(3**-0.5, rel=1e-7)
+    assert mm.gap <= 1e-6
+
+
+def test_a_single_case_is_solved_by_eq_11():
+    B, d = np.array([[0.3, -0.4, 1.2]]), np.array([0.5])
+    for r in (paper_method(B, d), global_max_method(B, d), max_min_method(B, d)):
+        assert r.min_f == pytest.approx(np.linalg.norm(B) / 0.5, rel=1e-9)
+
+
+def test_study_cases_of_the_manipulator():
+    model = example_manipulator()
+    cases = failure_cases(model, sample_poses(40, seed=2), 0)
+    res = compare_methods(cases.B, cases.d, lagrange_timeout=None)
+    assert res["global_max"].log_w >= res["paper"].log_w
+    assert res["max_min"].min_f >= res["paper"].min_f
+    assert res["global_max"].gap <= 1e-6
+
+
+def test_lagrange_agrees_with_the_global_maximum_on_the_example():
+    model = example_manipulator()
+    cases = failure_cases(model, [EXAMPLE_POSE], 0)
+    res = compare_methods(cases.B, cases.d, lagrange_timeout=60, **SEARCH)
+    lag = res["lagrange"]
+    assert lag.log_w <= res["global_max"].upper_bound
+    # its inputs are rounded to 6 digits: it lands on the global maximum to that precision
+    assert lag.log_w == pytest.approx(res["global_max"].log_w, abs=1e-5)
+    # B_1 and B_2 are orthogonal here, and |B_1 s| |B_2 s| is largest half-way between their
+    # directions: the paper's s_opt (or its mirror image) is the global maximum
+    assert res["paper"].log_w == pytest.approx(res["global_max"].log_w, abs=1e-9)
+
+
+def test_objectives_and_errors():
+    B = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
+    assert log_weight_of(B, [1, 1], [0, 1, 0]) == -np.inf
+    assert log_weight_of(B, [1, 1], [1e-12, 1, 0]) == -np.inf  # |cos| <= TOL counts as zero
+    s = np.array([1.0, 1.0, 0.0]) / 2**0.5
+    assert log_weight_of(B, [1, 1], s) == pytest.approx(np.log(0.5))
+    assert worst_ratio_of(B, [1, 2], s) == pytest.approx(0.5**0.5 / 2)
+    with pytest.raises(ValueError, match="nonzero axis"):
+        log_weight_of(B, [1, 1], [0, 0, 0])
+    with pytest.raises(ValueError, match="unknown method"):
+        compare_methods(B, [1, 1], methods=["paper", "newton"])
+    with pytest.raises(ValueError, match="level must be"):
+        hemisphere_triangles(12)
+    with pytest.raises(ValueError, match="rho must lie"):
+        log_weight_bounds(B, [1, 1], [[0, 0, 1.0]], [2.0])
+    with pytest.raises(ValueError, match="B\\[0\\] is zero"):
+        global_max_method([[0, 0, 0], [1.0, 0, 0]], [1, 1])
