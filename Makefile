@@ -25,7 +25,7 @@ format: venv
 # Headless Chromium for the browser test of the built book (Debian package; CI only).
 browser-deps:
 	@if [ -n "$$CI" ] && ! command -v chromium >/dev/null 2>&1; then \
-		apt-get update -qq && apt-get install -y -qq chromium >/dev/null; fi
+		export DEBIAN_FRONTEND=noninteractive; apt-get update -qq && apt-get install -y -qq chromium >/dev/null; fi
 
 # --all re-reads every page, so a warning in an unchanged page still fails the build.
 book: venv
