@@ -5,6 +5,10 @@ matplotlib is imported only when a figure has to be made.
 
 from __future__ import annotations
 
+import numpy as np
+
+from ..checks import TOL
+
 
 def axes3d(ax, figsize=(5.5, 5.0)):
     """Return ``ax``, or a new 3-D Axes of a new figure; raise ``ValueError`` for a 2-D one."""
@@ -34,3 +38,18 @@ def axes2d(ax, figsize=(7.0, 3.8)):
             f"{getattr(ax, 'name', None)!r}"
         )
     return ax
+
+
+def equal_aspect_3d(ax, points, margin=0.1, unit="m"):
+    """Give a 3-D Axes one scale on all three axes, a cube around ``points`` (shape (..., 3))."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = (lo + hi) / 2
+    half = max(float(np.max(hi - lo)) / 2, TOL) * (1 + margin)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel(f"x [{unit}]")
+    ax.set_ylabel(f"y [{unit}]")
+    ax.set_zlabel(f"z [{unit}]")

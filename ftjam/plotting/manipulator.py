@@ -18,7 +18,7 @@ import numpy as np
 
 from ..checks import TOL, check_array, check_index, check_vector
 from ..model import platform_rotation
-from ._axes import axes3d
+from ._axes import axes3d, equal_aspect_3d
 
 __all__ = ["wrench_line", "plot_manipulator"]
 
@@ -69,20 +69,6 @@ def wrench_line(N, P=None, tol=TOL):
     if np.sqrt(F2) <= tol * max(1.0, float(np.linalg.norm(m))):
         raise ValueError("N has a zero force part: a pure couple has no line of action")
     return F / np.sqrt(F2), P + np.cross(F, m) / F2 + 0.0
-
-
-def _cube(ax, points, margin=0.08):
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    centre = (lo + hi) / 2
-    half = max(float(np.max(hi - lo)) / 2, TOL) * (1 + margin)
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
 
 
 def plot_manipulator(
@@ -217,5 +203,5 @@ def plot_manipulator(
         label = None if wrench_labels is None else wrench_labels[k]
         (ln,) = ax.plot(*seg, color=f"C{k + 3}", linewidth=1.8, linestyle="-.", label=label)
         ln.set_gid(f"wrench_{k}")
-    _cube(ax, np.vstack(drawn))
+    equal_aspect_3d(ax, np.vstack(drawn), margin=0.08)
     return ax

@@ -30,6 +30,7 @@ from ..checks import TOL, check_array, check_index, check_matrix, check_vector
 from ..combination import CombineResult
 from ._axes import axes2d as _axes2d
 from ._axes import axes3d as _axes3d
+from ._axes import equal_aspect_3d
 
 __all__ = [
     "twist_axis",
@@ -232,25 +233,6 @@ def _sphere_frame(ax, radius):
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel("z")
-
-
-def _equal_3d(ax, points, margin=0.1):
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    centre = (lo + hi) / 2
-    half = max(float(np.max(hi - lo)) / 2, TOL) * (1 + margin)
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
-
-
-# --------------------------------------------------------------------------------------------
-# The unit sphere and axes on it
-# --------------------------------------------------------------------------------------------
 
 
 def plot_unit_sphere(ax=None, resolution=24, color="0.55", alpha=0.35, linewidth=0.4):
@@ -859,7 +841,7 @@ def plot_twist_axis(
     if label is not None:
         ax.text(*(A0 + 1.08 * length * a), label, color=color, fontsize=9)
     drawn = [np.array(ln.get_data_3d()).T for ln in ax.lines]
-    _equal_3d(ax, np.vstack(drawn))
+    equal_aspect_3d(ax, np.vstack(drawn))
     return ax
 
 
@@ -943,5 +925,5 @@ def plot_branch_axes(J, P=None, ax=None, jammed=None, labels=None, length=0.15, 
     dot.set_gid("P")
     ax.text(*(P + 0.02), "P", color="k", fontsize=10)
     drawn = [np.array(ln.get_data_3d()).T for ln in ax.lines] + [P[None, :]]
-    _equal_3d(ax, np.vstack(drawn))
+    equal_aspect_3d(ax, np.vstack(drawn))
     return ax
