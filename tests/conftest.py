@@ -28,8 +28,14 @@ def random_unit(rng, n=3):
     return v / np.linalg.norm(v)
 
 
-def random_branch(rng, P=None):
-    """A random six-revolute branch Jacobian (6, 6): random unit axes through random points."""
+def random_branch(rng, P=None, kind="revolute"):
+    """A random branch Jacobian (6, 6).
+
+    ``kind="revolute"``: six revolute joints, random unit axes through random points;
+    ``kind="twist"``: six random unit twists (general screws, any pitch).
+    """
+    if kind == "twist":
+        return np.column_stack([random_unit(rng, 6) for _ in range(6)])
     P = np.zeros(3) if P is None else np.asarray(P, float)
     axes = np.array([random_unit(rng) for _ in range(6)])
     points = rng.uniform(-1.0, 1.0, size=(6, 3))
@@ -44,10 +50,10 @@ def random_active_sets(rng, n_branches):
     return [sorted(rng.choice(6, size=c, replace=False).tolist()) for c in counts]
 
 
-def random_manipulator(seed, n_branches=3):
+def random_manipulator(seed, n_branches=3, kind="revolute"):
     """A random well-conditioned manipulator (branch_jacobians, active), or None."""
     rng = np.random.default_rng(seed)
-    Js = [random_branch(rng) for _ in range(n_branches)]
+    Js = [random_branch(rng, kind=kind) for _ in range(n_branches)]
     active = random_active_sets(rng, n_branches)
     if max(np.linalg.cond(J) for J in Js) > MAX_COND:
         return None
@@ -62,6 +68,7 @@ def random_manipulator(seed, n_branches=3):
 
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 branch_counts = st.sampled_from([2, 3, 6])
+branch_kinds = st.sampled_from(["revolute", "twist"])
 
 
 @pytest.fixture

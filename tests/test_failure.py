@@ -1,14 +1,21 @@
 import numpy as np
 import pytest
-from conftest import branch_counts, random_branch, random_manipulator, random_unit, seeds
+from conftest import (
+    branch_counts,
+    branch_kinds,
+    random_branch,
+    random_manipulator,
+    random_unit,
+    seeds,
+)
 from hypothesis import assume, given
 
 import ftjam
 
 
-def _case(seed, n_branches=3):
+def _case(seed, n_branches=3, kind="revolute"):
     """A random manipulator, a failed branch i, an active jammed joint j and a backup point."""
-    made = random_manipulator(seed, n_branches)
+    made = random_manipulator(seed, n_branches, kind)
     assume(made is not None)
     Js, active = made
     rng = np.random.default_rng(seed + 1)
@@ -46,10 +53,12 @@ def test_constraint_wrench_rejects_non_one_dimensional_null_space():
         ftjam.constraint_wrench(np.eye(5), 0)
 
 
-@given(seeds, branch_counts)
-def test_literal_ratio_equals_branch_identity(seed, n_branches):
-    Js, active, i, j, p, rng = _case(seed, n_branches)
-    column = ftjam.revolute_column(random_unit(rng), p)
+@given(seeds, branch_counts, branch_kinds)
+def test_literal_ratio_equals_branch_identity(seed, n_branches, kind):
+    Js, active, i, j, p, rng = _case(seed, n_branches, kind)
+    column = (
+        ftjam.revolute_column(random_unit(rng), p) if kind == "revolute" else random_unit(rng, 6)
+    )
     literal = ftjam.fault_tolerance_ratio_det(Js, active, i, j, column)
     identity = ftjam.fault_tolerance_ratio(Js[i], j, column)
     assert literal == pytest.approx(identity, rel=1e-9, abs=1e-12)
@@ -90,9 +99,9 @@ def _rotation(rng):
     return R
 
 
-@given(seeds)
-def test_ratio_is_invariant_under_change_of_frame_and_reference_point(seed):
-    Js, active, i, j, p, rng = _case(seed)
+@given(seeds, branch_kinds)
+def test_ratio_is_invariant_under_change_of_frame_and_reference_point(seed, kind):
+    Js, active, i, j, p, rng = _case(seed, kind=kind)
     column = ftjam.revolute_column(random_unit(rng), p)
     before_det = ftjam.fault_tolerance_ratio_det(Js, active, i, j, column)
     before_id = ftjam.fault_tolerance_ratio(Js[i], j, column)
