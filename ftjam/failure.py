@@ -18,13 +18,20 @@ import numpy as np
 from .checks import (
     TOL,
     canonical_sign,
+    check_array,
     check_axis,
     check_index,
     check_matrix,
     check_rotation,
     check_vector,
 )
-from .jacobians import _check_square_branch, parallel_jacobian, replace_column
+from .jacobians import (
+    _check_sequence,
+    _check_square_branch,
+    check_branches,
+    parallel_jacobian,
+    replace_column,
+)
 from .screws import moment_matrix
 
 __all__ = [
@@ -271,9 +278,10 @@ def axis_ratio(B, d, a):
     0.8
     """
     B = check_vector(B, "B", 3)
-    if not np.isfinite(d) or d <= 0:
+    d = float(check_array(d, "d", shape=()))
+    if d <= 0:
         raise ValueError(f"d must be positive and finite, got {d!r}")
-    return abs(float(B @ check_axis(a, "a"))) / float(d)
+    return abs(float(B @ check_axis(a, "a"))) / d
 
 
 def fault_tolerance_ratio(J, j, column):
@@ -350,13 +358,14 @@ def fault_tolerance_ratio_det(branch_jacobians, active, i, j, column):
     >>> fault_tolerance_ratio_det([np.eye(6)] * 2, [[0, 1, 2], [3, 4, 5]], 0, 0, [2, 0, 0, 0, 0, 0])
     2.0
     """
-    branch_jacobians = [
-        check_matrix(Jb, f"branch_jacobians[{k}]", 6, 6) for k, Jb in enumerate(branch_jacobians)
-    ]
+    branch_jacobians = check_branches(branch_jacobians)
     column = check_vector(column, "column", 6)
     i = check_index(i, len(branch_jacobians), "i")
     j = check_index(j, branch_jacobians[i].shape[1], "j")
-    if len(active) != len(branch_jacobians) or j not in list(active[i]):
+    active = _check_sequence(active, "active")
+    if len(active) != len(branch_jacobians) or j not in list(
+        _check_sequence(active[i], "active[i]")
+    ):
         raise ValueError(f"j = {j} must be an active joint of branch i = {i}")
     Ja = parallel_jacobian(branch_jacobians, active)
     failed = list(branch_jacobians)

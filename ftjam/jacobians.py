@@ -18,6 +18,7 @@ __all__ = [
     "insert_backup_column",
     "split_active_passive",
     "branch_inverse",
+    "check_branches",
     "parallel_jacobian_inverse",
     "parallel_jacobian",
     "replace_column",
@@ -214,6 +215,30 @@ def _check_square_branch(J, name):
     return J
 
 
+def _check_sequence(x, name):
+    if isinstance(x, str | bytes | dict) or not hasattr(x, "__len__"):
+        raise ValueError(f"{name} must be a sequence, got {type(x).__name__}")
+    return list(x)
+
+
+def check_branches(branch_jacobians, name="branch_jacobians"):
+    """Check a non-empty sequence of 6x6 branch Jacobians; return them as a list of arrays.
+
+    Examples
+    --------
+    >>> len(check_branches(np.stack([np.eye(6)] * 3)))
+    3
+    >>> check_branches(5)
+    Traceback (most recent call last):
+    ...
+    ValueError: branch_jacobians must be a sequence, got int
+    """
+    items = _check_sequence(branch_jacobians, name)
+    if not items:
+        raise ValueError(f"{name} must hold at least one branch Jacobian")
+    return [check_matrix(J, f"{name}[{k}]", 6, 6) for k, J in enumerate(items)]
+
+
 def branch_inverse(J, name="J"):
     """Inverse of a square 6x6 branch Jacobian, raising ``ValueError`` if it is singular."""
     return np.linalg.inv(_check_square_branch(J, name))
@@ -242,8 +267,8 @@ def parallel_jacobian_inverse(branch_jacobians, active):
     -------
     numpy.ndarray, shape (6, 6)
     """
-    if len(branch_jacobians) == 0:
-        raise ValueError("branch_jacobians must hold at least one branch Jacobian")
+    branch_jacobians = check_branches(branch_jacobians)
+    active = _check_sequence(active, "active")
     if len(active) != len(branch_jacobians):
         raise ValueError(
             f"active must give one index list per branch: {len(active)} lists for "

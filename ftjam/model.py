@@ -177,7 +177,7 @@ def platform_rotation(theta_x, theta_y, theta_z):
     True
     """
     tx, ty, tz = (
-        check_array(np.radians(np.asarray(t, dtype=float)), name)
+        np.radians(check_array(t, name))
         for t, name in ((theta_x, "theta_x"), (theta_y, "theta_y"), (theta_z, "theta_z"))
     )
     return _rot(2, tz) @ _rot(1, ty) @ _rot(0, tx)

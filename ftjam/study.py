@@ -35,6 +35,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from dataclasses import dataclass, field
@@ -215,6 +216,8 @@ def read_poses(path):
         is not a number or not finite, or the header names other columns. The message names
         the file and the line.
     """
+    if not isinstance(path, str | os.PathLike):
+        raise ValueError(f"path must be a file path, got {type(path).__name__}")
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"poses file {str(path)!r} does not exist")

@@ -154,3 +154,12 @@ def test_literal_ratio_is_zero_when_the_backup_cannot_take_over():
     # backup column inside the span of the healthy columns: the restored branch is singular
     assert ftjam.fault_tolerance_ratio_det([J, J], [[0, 1, 2], [3, 4, 5]], 0, 0, J[:, 1]) == 0.0
     assert ftjam.fault_tolerance_ratio(J, 0, J[:, 1]) == 0.0
+
+
+def test_non_sequence_arguments_raise_value_errors():
+    with pytest.raises(ValueError, match="branch_jacobians must be a sequence"):
+        ftjam.fault_tolerance_ratio_det(None, [[0]], 0, 0, np.ones(6))
+    with pytest.raises(ValueError, match="active must be a sequence"):
+        ftjam.fault_tolerance_ratio_det([np.eye(6)], 7, 0, 0, np.ones(6))
+    with pytest.raises(ValueError, match="d must"):
+        ftjam.axis_ratio([1, 0, 0], "x", [1, 0, 0])

@@ -95,3 +95,9 @@ def test_parallel_jacobian_errors():
         ftjam.parallel_jacobian([eye, eye], [[0, 1, 9], [3, 4, 5]])
     with pytest.raises(ValueError, match="at least one"):
         ftjam.parallel_jacobian([], [])
+
+
+@pytest.mark.parametrize("branches, active", [(5, [[0]]), (None, [[0]]), ([np.eye(6)], 3)])
+def test_parallel_jacobian_rejects_non_sequences(branches, active):
+    with pytest.raises(ValueError, match="must be a sequence"):
+        ftjam.parallel_jacobian(branches, active)

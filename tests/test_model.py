@@ -372,3 +372,9 @@ def test_default_locations_have_unique_names_on_every_link():
     assert len({loc.name for loc in locs}) == len(locs)
     assert {loc.link for loc in locs} == {"base", "link1", "forearm"}
     assert locs[0] is LOCATION_A
+
+
+@pytest.mark.parametrize("bad", [{"a": 1}, "x", np.nan])
+def test_platform_rotation_rejects_bad_angles(bad):
+    with pytest.raises(ValueError, match="theta_y"):
+        platform_rotation(0.0, bad, 0.0)

@@ -282,3 +282,9 @@ def test_cli_rejects_an_unreachable_pose_in_a_file(tmp_path, capsys):
     assert "pose 1" in capsys.readouterr().err
     assert cli_main(["study", "--poses-file", str(f), "--poses", "3"]) == 2
     assert "asks for more poses" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("bad", [None, 3.0, {"f": 1}])
+def test_read_poses_rejects_a_non_path(bad):
+    with pytest.raises(ValueError, match="path must be a file path"):
+        read_poses(bad)
