@@ -1,0 +1,63 @@
+"""Execute notebooks in place and store their outputs, with no timings in the file.
+
+Usage (from the repository root)::
+
+    .venv/bin/python scripts/execute_notebooks.py notebooks/example.ipynb [...]
+    .venv/bin/python scripts/execute_notebooks.py --strip notebooks/*.ipynb   # metadata only
+
+Each notebook runs in its own folder (so ``data/...`` paths resolve) with the ``python3``
+kernel. Execution timestamps are neither recorded nor kept, so a re-run changes a notebook only
+where its outputs change. Then check it with ``pytest notebooks/<name>.ipynb`` (nbval).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import nbclient
+import nbformat
+
+
+def strip_timings(nb):
+    """Remove per-cell execution timestamps; return the number of cells changed."""
+    changed = 0
+    for cell in nb.cells:
+        if "execution" in cell.get("metadata", {}):
+            del cell.metadata["execution"]
+            changed += 1
+    return changed
+
+
+def execute(path):
+    """Run the notebook at ``path`` top to bottom and write it back with its outputs."""
+    nb = nbformat.read(path, as_version=4)
+    client = nbclient.NotebookClient(
+        nb,
+        timeout=600,
+        kernel_name="python3",
+        record_timing=False,
+        resources={"metadata": {"path": str(Path(path).parent)}},
+    )
+    client.execute()
+    strip_timings(nb)
+    nbformat.write(nb, path)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("notebooks", nargs="+", type=Path)
+    parser.add_argument("--strip", action="store_true", help="only remove stored timings")
+    args = parser.parse_args(argv)
+    for path in args.notebooks:
+        if args.strip:
+            nb = nbformat.read(path, as_version=4)
+            if strip_timings(nb):
+                nbformat.write(nb, path)
+        else:
+            execute(path)
+        print(path)
+
+
+if __name__ == "__main__":
+    main()
