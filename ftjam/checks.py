@@ -161,15 +161,29 @@ def canonical_sign(v, tol=TOL):
     magnitude. This is the deterministic sense rule for null-space bases: the basis vector of a
     one-dimensional null space is defined only up to sign, and this rule fixes it.
 
+    Parameters
+    ----------
+    v : array_like, shape (..., n)
+        One vector, or a batch with the vectors along the last axis (each signed on its own).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n)
+        A zero vector stays zero; ``-0.0`` becomes ``0.0``.
+
     Examples
     --------
     >>> canonical_sign([0.0, -0.5, 0.2])
     array([ 0. ,  0.5, -0.2])
+    >>> canonical_sign([[0.0, -0.5, 0.2], [1.0, 2.0, 0.0]])
+    array([[ 0. ,  0.5, -0.2],
+           [ 1. ,  2. ,  0. ]])
     """
     v = np.asarray(v, dtype=float)
-    scale = np.max(np.abs(v)) if v.size else 0.0
-    if scale == 0.0:
+    if v.size == 0:
         return v.copy()
-    idx = int(np.argmax(np.abs(v) > tol * scale))
-    out = -v if v[idx] < 0 else v.copy()
-    return out + 0.0  # turns -0.0 into 0.0
+    mag = np.abs(v)
+    scale = mag.max(axis=-1, keepdims=True)
+    first = np.argmax(mag > tol * scale, axis=-1)[..., None]
+    lead = np.take_along_axis(v, first, axis=-1)
+    return v * np.where(lead < 0, -1.0, 1.0) + 0.0  # + 0.0 turns -0.0 into 0.0

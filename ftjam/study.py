@@ -44,7 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .checks import TOL, check_array, check_index
+from .checks import TOL, canonical_sign, check_array, check_index
 from .combination import CombineResult, combine
 from .model import (
     EXAMPLE_POSE,
@@ -62,7 +62,6 @@ __all__ = [
     "DEFAULT_WORKSPACE",
     "sample_poses",
     "read_poses",
-    "batched_canonical_sign",
     "batched_constraint_wrenches",
     "batched_backup_rows",
     "FailureCases",
@@ -271,31 +270,6 @@ def _check_count(n, name):
 # ------------------------------------------------------------------------------------------
 
 
-def batched_canonical_sign(V, tol=TOL):
-    """:func:`~ftjam.checks.canonical_sign` for each row of ``V``: first significant entry > 0.
-
-    Parameters
-    ----------
-    V : array_like, shape (M, n)
-    tol : float, optional
-
-    Returns
-    -------
-    numpy.ndarray, shape (M, n)
-
-    Examples
-    --------
-    >>> batched_canonical_sign([[0.0, -0.5, 0.2], [1.0, 2.0, 0.0]])
-    array([[ 0. ,  0.5, -0.2],
-           [ 1. ,  2. ,  0. ]])
-    """
-    V = check_array(V, "V", ndim=2)
-    scale = np.abs(V).max(axis=1, keepdims=True)
-    first = np.argmax(np.abs(V) > tol * scale, axis=1)
-    lead = V[np.arange(V.shape[0]), first]
-    return V * np.where(lead < 0, -1.0, 1.0)[:, None] + 0.0
-
-
 def batched_constraint_wrenches(J, j):
     r"""Constraint wrenches ``N`` (eq. 7) and ``d = |N^T c_j|`` of a batch of branches.
 
@@ -343,7 +317,7 @@ def batched_constraint_wrenches(J, j):
             "inverse at that pose"
         )
     r = np.linalg.inv(J)[:, j, :]
-    N = batched_canonical_sign(r / np.linalg.norm(r, axis=1, keepdims=True))
+    N = canonical_sign(r / np.linalg.norm(r, axis=1, keepdims=True))
     d = np.abs(np.einsum("mk,mk->m", N, J[:, :, j]))
     return N, d
 

@@ -13,7 +13,6 @@ from ftjam.study import (
     POSE_COLUMNS,
     Workspace,
     batched_backup_rows,
-    batched_canonical_sign,
     batched_constraint_wrenches,
     failure_cases,
     read_poses,
@@ -55,7 +54,7 @@ def test_batched_rows_and_signs_equal_the_core_functions(seed):
     p = rng.normal(size=(5, 3))
     R = np.array([ftjam.relative_rotation(_rotation(rng)) for _ in range(5)])
     B = batched_backup_rows(N, p, R)
-    signed = batched_canonical_sign(N)
+    signed = ftjam.checks.canonical_sign(N)
     for m in range(5):
         np.testing.assert_allclose(B[m], ftjam.backup_row(N[m], p[m], R[m]), atol=1e-12)
         np.testing.assert_array_equal(signed[m], ftjam.checks.canonical_sign(N[m]))
