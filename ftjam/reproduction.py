@@ -58,6 +58,7 @@ from .screws import moment_matrix
 __all__ = [
     "Published",
     "PUBLISHED",
+    "align_to_published",
     "TOLERANCE",
     "FIT_DIMENSIONS",
     "example_quantities",
@@ -275,6 +276,41 @@ def _as_list(x):
     return [float(v) for v in np.atleast_1d(np.asarray(x, dtype=float))]
 
 
+def align_to_published(computed, key):
+    """A computed quantity in the sense that best matches its published value.
+
+    Vectors that the paper prints up to sign (``Published.up_to_sign``) are compared with
+    their sign reversed when that matches better; other quantities are left as they are.
+
+    Parameters
+    ----------
+    computed : float or array_like
+        The computed value of the quantity ``key``.
+    key : str
+        A key of :data:`PUBLISHED` (``"N1"``, ``"s_opt"``, ...).
+
+    Returns
+    -------
+    aligned : numpy.ndarray, shape (n,)
+    flipped : bool
+        Whether the sign was reversed.
+
+    Examples
+    --------
+    >>> align_to_published([0.688, -0.707, -0.165], "s_opt")
+    (array([-0.688,  0.707,  0.165]), True)
+    """
+    if key not in _PUBLISHED:
+        raise ValueError(f"key must name a published quantity, got {key!r}")
+    pub = _PUBLISHED[key]
+    value = np.array(pub.value)
+    comp = np.array(_as_list(computed))
+    if comp.shape != value.shape:
+        raise ValueError(f"computed must have shape {value.shape} for {key!r}, got {comp.shape}")
+    flipped = bool(pub.up_to_sign and np.max(np.abs(-comp - value)) < np.max(np.abs(comp - value)))
+    return (-comp if flipped else comp) + 0.0, flipped
+
+
 def reproduction_table(quantities=None):
     """Compare the computed quantities with :data:`PUBLISHED`, one row per printed number.
 
@@ -301,13 +337,7 @@ def reproduction_table(quantities=None):
     rows = []
     for pub in PUBLISHED:
         value = np.array(pub.value)
-        comp = np.array(_as_list(q[pub.key]))
-        sign = 1.0
-        if pub.up_to_sign:
-            dev_plus = np.max(np.abs(comp - value))
-            dev_minus = np.max(np.abs(-comp - value))
-            sign = -1.0 if dev_minus < dev_plus else 1.0
-        aligned = sign * comp + 0.0
+        aligned, flipped = align_to_published(q[pub.key], pub.key)
         for k, (v, c) in enumerate(zip(value, aligned, strict=True)):
             name = pub.label if value.size == 1 else f"{pub.label} [{k}]"
             rows.append(
@@ -317,7 +347,7 @@ def reproduction_table(quantities=None):
                     "published": float(v),
                     "computed": float(c),
                     "deviation": float(abs(c - v)),
-                    "flipped": sign < 0,
+                    "flipped": flipped,
                 }
             )
     return rows

@@ -166,3 +166,16 @@ def test_python_dash_m_ftjam_reproduce_from_a_subprocess():
     )
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["max_deviation"] <= rep.TOLERANCE
+
+
+def test_align_to_published_flips_only_quantities_printed_up_to_sign():
+    from ftjam.reproduction import align_to_published
+
+    aligned, flipped = align_to_published([-0.3, 0.0, -0.416], "p_r")  # p_r has a sign
+    assert not flipped and aligned.tolist() == [-0.3, 0.0, -0.416]
+    aligned, flipped = align_to_published([0.0, 1.0, 0.0], "a1")
+    assert flipped and aligned.tolist() == [0.0, -1.0, 0.0]
+    with pytest.raises(ValueError, match="key must name"):
+        align_to_published([1.0], "nope")
+    with pytest.raises(ValueError, match="computed must have shape"):
+        align_to_published([1.0, 2.0], "s_opt")
