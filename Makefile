@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
+.PHONY: venv test test-suite test-portable lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
 
 venv: $(STAMP)
 
@@ -22,18 +22,27 @@ format: venv
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-# Headless Chromium for the browser test of the built book (Debian package; CI only).
+# Headless Chromium for the browser tests (Debian's package), installed when it is missing and
+# this runs as root with apt-get (a CI machine); otherwise the browser tests skip and say why.
 browser-deps:
-	@if [ -n "$$CI" ] && ! command -v chromium >/dev/null 2>&1; then \
-		export DEBIAN_FRONTEND=noninteractive; apt-get update -qq && apt-get install -y -qq chromium >/dev/null; fi
+	@if ! command -v chromium >/dev/null 2>&1; then \
+		if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+			export DEBIAN_FRONTEND=noninteractive; \
+			apt-get update -qq && apt-get install -y -qq chromium >/dev/null; \
+		else echo "Chromium not found and not installable here: the browser tests will skip"; fi; fi
 
-# --all re-reads every page, so a warning in an unchanged page still fails the build.
+# --all re-reads every page, so a warning in an unchanged page still fails the build; the
+# execution cache is emptied first, so every chapter runs against the library as it is now
+# (`make pdf` right after reuses these executions). MPLBACKEND does not matter: the book's
+# extension removes it before any kernel starts.
 book: venv
+	rm -rf _build/.jupyter_cache
 	$(BIN)/jupyter-book build . -W -n --keep-going --all
 
 # The same book with every exercise solution left out, for handing out (into
 # _build/nosolutions/_build/html; book/_ext/ftjam_sphinx.py reads FTJAM_HIDE_SOLUTIONS).
 book-nosolutions: venv
+	rm -rf _build/nosolutions/_build/.jupyter_cache
 	FTJAM_HIDE_SOLUTIONS=1 $(BIN)/jupyter-book build . -W -n --keep-going --all \
 		--path-output _build/nosolutions
 
@@ -42,9 +51,31 @@ book-nosolutions: venv
 pdf: venv browser-deps
 	$(BIN)/python scripts/build_pdf.py --output _build/pdf/ftjam-book.pdf
 
-# pytest runs `python -m ftjam reproduce` and `verify-derivations` as tests (once each).
+# `make test`: lint, then the whole suite (pytest: unit, property, doctest, nbval, book, browser,
+# PDF and lab tests; it runs `python -m ftjam reproduce` and `verify-derivations` as tests) and,
+# at the same time, the portable check. Each part's output is printed when it is done.
 test: venv lint browser-deps lab-setup
+	@$(MAKE) --no-print-directory -j2 --output-sync=target test-suite test-portable
+
+test-suite: venv lab-setup
 	$(BIN)/python -m pytest
+
+# The portable check: the results must not depend on the processor. Every notebook (nbval), the
+# numeric unit tests with the doctests (test_verify.py runs `verify-derivations`) under numeric
+# environments other than this machine's own: numpy without its top SIMD targets and one BLAS
+# thread (scripts/numeric_variants.py; `--list` shows what a machine offers, and its blas-avx
+# variant is for running by hand: CI must not set OPENBLAS_CORETYPE). MPLBACKEND=Agg on the way:
+# the notebooks must not depend on it either.
+PORTABLE_TESTS := ftjam notebooks tests/test_checks.py tests/test_screws.py \
+	tests/test_jacobians.py tests/test_failure.py tests/test_combination.py \
+	tests/test_equations.py tests/test_methods.py tests/test_planar.py tests/test_description.py \
+	tests/test_kinematics.py tests/test_model.py tests/test_study.py tests/test_reproduction.py \
+	tests/test_symbolic.py tests/test_verify.py tests/test_interactive.py
+PORTABLE_VARIANTS := no-top-simd,one-thread
+
+test-portable: venv lab-setup
+	MPLBACKEND=Agg $(BIN)/python scripts/numeric_variants.py --jobs 2 --only $(PORTABLE_VARIANTS) \
+		-- $(BIN)/python -m pytest -q $(PORTABLE_TESTS)
 
 # JupyterLab from the venv (the `lab` extra, part of `dev`). Its config, data and runtime dirs,
 # IPython's profile and matplotlib's cache live in .venv, the kernel spec is the venv's python

@@ -28,11 +28,13 @@ exclude_patterns:
   - README.md
 
 execute:
-  # The chapters in book/ are MyST-NB text notebooks: executed at every build, so the numbers
-  # their prose quotes (via glue) are always freshly computed. The .ipynb notebooks in
-  # notebooks/ are not executed by the build: pytest's nbval run guarantees that their stored
-  # outputs equal a fresh execution.
-  execute_notebooks: force
+  # The chapters in book/ are MyST-NB text notebooks, executed by the build through the
+  # jupyter-cache in _build/.jupyter_cache: `make book` empties it first, so the numbers their
+  # prose quotes (via glue) are always freshly computed, and a second build into the same
+  # output (the single page printed by `make pdf`) reuses those executions instead of running
+  # every chapter again. The .ipynb notebooks in notebooks/ are not executed by the build:
+  # pytest's nbval run guarantees that their stored outputs equal a fresh execution.
+  execute_notebooks: cache
   exclude_patterns:
     - "notebooks/*.ipynb"
   raise_on_error: true

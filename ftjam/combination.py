@@ -18,23 +18,53 @@ Ties (the ``degenerate`` flag)
 The sense choice after eq. (17) keeps, of ``+-s_k``, the sense with a non-negative product with
 ``u1(S_w)``. It is undetermined when (a) every weight is zero (``S_w = 0``), (b) the two largest
 singular values of ``S_w`` are equal within ``TOL`` (``u1`` not unique), or (c) ``|u1 . s_k| <=
-TOL`` for some ``k``. In each of these cases the rule is: **a vector whose sense is undetermined
-keeps the sense it was given** (the sense of ``B[g]``, which :func:`~ftjam.failure.failure_case`
-fixes by the sign rule of :func:`~ftjam.failure.constraint_wrench`), and ``degenerate`` is set.
-The result is then deterministic, but it is no longer invariant under sign flips of those rows
-of ``B``: a flip may select a mirror-image axis (in the paper's example both mirrors give the
-same ``f_opt``). If the realigned vectors sum to zero, ``s_opt`` falls back to ``u1`` (or, with
-``u1`` undefined, to the axis of largest weight, lowest index first) and ``degenerate`` is set.
+TOL`` for some ``k``. In each of these cases the paper's rule is: **a vector whose sense is
+undetermined keeps the sense it was given** (the sense of ``B[g]``, which
+:func:`~ftjam.failure.failure_case` fixes by the sign rule of
+:func:`~ftjam.failure.constraint_wrench`), and ``degenerate`` is set. If the realigned vectors
+sum to zero, the paper's ``s_opt`` falls back to ``u1`` (or, with ``u1`` undefined, to the axis
+of largest weight, lowest index first among tied weights). This is the paper's ``s_opt``,
+:attr:`CombineResult.paper_s_opt`, kept unchanged for the reproduction of Section 4.
+
+Fragile realignments and the guarantee
+--------------------------------------
+The paper's choice of senses can be *fragile* without being a tie: when the two largest
+singular values of ``S_w`` are close, or some ``|u1 . s_k|`` is small, within
+:data:`~ftjam.checks.REALIGN_TOL` (relative), ``u1`` and with it the senses can swing under a
+change of the inputs far below their accuracy. Near the paper's example (two mirror-image poses
+a degree apart), two candidates that are the same axis up to sense then keep opposite senses and
+cancel in eq. (18): the paper's ``s_opt`` restores none of the cases they came from.
+:func:`combine` therefore returns, as ``s_opt``:
+
+1. the paper's ``s_opt`` when its realignment is not fragile;
+2. otherwise the **robust realignment**: the senses that are not fragile are kept, and the
+   fragile candidates are taken in decreasing order of weight (weights within ``REALIGN_TOL``
+   in index order) and each is given the sense that agrees with the resultant of the vectors
+   already placed ("clustered towards the vectors with the highest weights", the paper's
+   stated objective, without the SVD's fragile vote); a candidate orthogonal to that resultant
+   within ``REALIGN_TOL`` keeps its given sense and the choice is listed in
+   :attr:`CombineResult.ambiguous`, its other resolution in
+   :attr:`CombineResult.alternatives`;
+3. and, **the guarantee**: if the axis of 1-2 leaves a case unrestored (a ratio that is zero by
+   the zero rule) while an axis exists that restores every case, that axis is returned
+   instead: the best single-case axis when its weight is nonzero, else the max-min axis of the
+   certified search (:func:`ftjam.methods.max_min_method`); ``fallback`` names it and
+   ``reasons`` says why. If no axis is found that restores every case, the result says so
+   (``restores_all`` is false, a :class:`UserWarning` unless the search proved that none
+   exists).
+
+The zero rule: a ratio with ``|cos(B_g, s)| <= TOL`` is exactly 0 (the case is not restored).
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
 
-from .checks import TOL, canonical_sign, check_array
+from .checks import REALIGN_TOL, TOL, canonical_sign, check_array, choose_axis, tied_with_best
 
 __all__ = [
     "CombineResult",
@@ -50,6 +80,7 @@ __all__ = [
     "optimal_ratios",
     "log_weight_opt",
     "combine",
+    "MAX_ALTERNATIVES",
 ]
 
 #: Entries of one chunk of G held in memory at once by :func:`log_weights`.
@@ -404,6 +435,8 @@ def optimal_ratios(B, d, s):
         {}^{i}\mathbf{f}_{opt} = \begin{bmatrix} {}^{i}f_{1,opt} & \cdots &
         {}^{i}f_{n_{ia}\times c_t, opt}\end{bmatrix}^T
 
+    A ratio with ``|cos(B_k, s)| <= TOL`` is exactly 0 (the zero rule of the module notes).
+
     Parameters
     ----------
     B : array_like, shape (K, 3)
@@ -422,7 +455,9 @@ def optimal_ratios(B, d, s):
     s = check_array(s, "s", shape=(3,))
     if abs(float(np.linalg.norm(s)) - 1.0) > 1e3 * TOL:
         raise ValueError("s must be a unit axis")
-    return np.abs(B @ s) / d
+    proj = np.abs(B @ s)
+    proj[proj <= TOL * np.linalg.norm(B, axis=1)] = 0.0  # the zero rule: not restored
+    return proj / d
 
 
 def log_weight_opt(f_opt):
@@ -468,21 +503,42 @@ class CombineResult:
     u1 : numpy.ndarray, shape (3,)
         Principal direction of ``S_w``; zero when undetermined.
     S_aligned : numpy.ndarray, shape (3, K)
-        The realigned axes.
+        The realigned axes that ``s_opt`` is the resultant of (the paper's realignment unless
+        it was fragile, see the module notes).
     s_opt : numpy.ndarray, shape (3,)
-        The combined backup axis (eq. 18).
+        The combined backup axis (eq. 18; robust realignment and guarantee of the module notes),
+        in the canonical sense.
     f_opt : numpy.ndarray, shape (K,)
         Ratios at ``s_opt`` (eq. 19).
     log_w_opt : float
         Log weight of ``s_opt`` (eq. 20).
     degenerate : bool
-        The sense choice was a tie (see the module notes).
+        The paper's sense choice was a tie (see the module notes).
     reasons : tuple of str
-        Why, when ``degenerate``.
+        Why, when ``degenerate``, ``fragile`` or a ``fallback`` was taken.
     tied : numpy.ndarray of bool, shape (K,)
-        Cases whose sense kept its given value.
+        Cases whose sense the paper's ``u1`` could not decide (kept as given).
     weighted : bool
         Whether eq. (18) was replaced by the weighted-sum variant.
+    paper_S_aligned : numpy.ndarray, shape (3, K)
+        The paper's realignment (``u1`` and the tie rule), unchanged.
+    paper_s_opt : numpy.ndarray, shape (3,)
+        The paper's ``s_opt`` of eq. (18), unchanged (the reproduction of Section 4).
+    singular_values : numpy.ndarray, shape (3,)
+        Of ``S_w``; the relative gap of the first two decides whether ``u1`` is fragile.
+    fragile : bool
+        Whether the paper's realignment was fragile (``REALIGN_TOL``), so that ``s_opt`` comes
+        from the robust realignment.
+    ambiguous : tuple of int
+        Candidates whose sense the robust realignment found orthogonal to the resultant and
+        kept as given (a true tie: the example's mirror twins).
+    alternatives : tuple of numpy.ndarray
+        ``s_opt`` first, then the axes of the other resolutions of the ambiguous choices
+        (canonical sense, distinct lines, at most :data:`MAX_ALTERNATIVES`).
+    fallback : str or None
+        ``"best_single"`` or ``"max_min"`` when the guarantee replaced the realigned axis.
+    restores_all : bool
+        Whether ``s_opt`` restores every case (no ratio zero by the zero rule).
     """
 
     B: np.ndarray
@@ -500,6 +556,14 @@ class CombineResult:
     reasons: tuple = field(default=())
     tied: np.ndarray = field(default=None, repr=False)
     weighted: bool = False
+    paper_S_aligned: np.ndarray = field(default=None, repr=False)
+    paper_s_opt: np.ndarray = None
+    singular_values: np.ndarray = field(default=None, repr=False)
+    fragile: bool = False
+    ambiguous: tuple = ()
+    alternatives: tuple = ()
+    fallback: str | None = None
+    restores_all: bool = True
 
     @property
     def K(self):
@@ -513,17 +577,134 @@ class CombineResult:
 
     @property
     def best_single(self):
-        """Index of the single-case axis with the largest weight (lowest index on ties)."""
-        return int(np.argmax(self.log_w))
+        """Index of the single-case axis with the largest weight (lowest index on ties).
+
+        Weights within the tie tolerance of the largest (:func:`~ftjam.checks.tied_with_best`)
+        count as tied, so that rounding noise cannot change the index.
+        """
+        return _best_index(self.log_w)
 
     @property
     def worst_case(self):
         """Index of the case with the smallest ratio at ``s_opt``."""
         return int(np.argmin(self.f_opt))
 
+    @cached_property
+    def paper_f_opt(self):
+        """Ratios at the paper's ``s_opt`` (eq. 19), shape (K,)."""
+        return optimal_ratios(self.B, self.d, self.paper_s_opt)
 
-def combine(B, d, *, weighted=False, tol=TOL, chunk_entries=CHUNK_ENTRIES):
+    @property
+    def paper_log_w_opt(self):
+        """Log weight of the paper's ``s_opt`` (eq. 20)."""
+        return log_weight_opt(self.paper_f_opt)
+
+    @property
+    def tie(self):
+        """Whether ``s_opt`` was chosen among tied alternatives (listed in ``alternatives``)."""
+        return len(self.alternatives) > 1
+
+
+#: Largest number of alternative axes :func:`combine` lists for ambiguous sense choices.
+MAX_ALTERNATIVES = 8
+
+
+def _best_index(log_w):
+    """Lowest index among the log weights tied with the largest (the tie rule)."""
+    return int(np.argmax(tied_with_best(log_w)))
+
+
+def _resultant_or_fallback(S_aligned, weights, u1, determined, log_w, S):
+    """Eq. (18) (plain or weighted sum), with the paper's fallbacks when the sum vanishes."""
+    s = resultant_axis(S_aligned, weights)
+    vanished = not s.any()
+    if vanished:
+        s = u1 if determined else S[:, _best_index(log_w)].copy()
+    return canonical_sign(s), vanished
+
+
+def _weight_order(log_w, tol):
+    """Indices by decreasing weight; weights within ``tol`` (relative, in ``w``) in index order."""
+    order = sorted(range(log_w.size), key=lambda k: (-log_w[k], k))
+    groups, top = [], None
+    for k in order:
+        lw = log_w[k]
+        same = groups and (
+            (top == -np.inf and lw == -np.inf) or (top != -np.inf and lw >= top - tol)
+        )
+        if same:
+            groups[-1].append(k)
+        else:
+            groups.append([k])
+            top = lw
+    return [k for g in groups for k in sorted(g)]
+
+
+def _robust_senses(S, log_w, weights, senses, fragile, order, tol, forced=None):
+    """The robust realignment (module notes): fragile senses agree with the running resultant.
+
+    ``senses`` holds the decided senses (+-1) of the candidates that are not fragile. Returns
+    the senses and the indices whose choice was ambiguous (kept as given). ``forced`` maps an
+    index to the sense it must take (to list the other resolution of an ambiguous choice).
+    """
+    senses = senses.copy()
+    w = np.ones(S.shape[1]) if weights is None else weights
+    partial = (S[:, ~fragile] * (senses[~fragile] * w[~fragile])).sum(axis=1)
+    ambiguous = []
+    for k in order:
+        if not fragile[k]:
+            continue
+        dot = float(partial @ S[:, k])
+        if forced is not None and k in forced:
+            senses[k] = forced[k]
+        elif not partial.any():
+            senses[k] = 1.0  # the first vector placed: its sense only sets the overall sign
+        elif abs(dot) <= tol * float(np.linalg.norm(partial)):
+            senses[k] = 1.0  # orthogonal to everything placed so far: keep the given sense
+            ambiguous.append(int(k))
+        else:
+            senses[k] = 1.0 if dot > 0 else -1.0
+        partial = partial + senses[k] * w[k] * S[:, k]
+    return senses, ambiguous
+
+
+def _restoring_alternative(B, d, log_w, S):
+    """An axis that restores every case, for the guarantee: ``(axis, name, proved_none)``.
+
+    The best single-case axis when its weight is nonzero (all its ratios are then positive),
+    else the max-min axis of the certified search when its worst ratio is positive; ``None``
+    with ``proved_none`` true when the search's certified bound on the worst ratio is zero.
+    """
+    k = _best_index(log_w)
+    if np.isfinite(log_w[k]):
+        return canonical_sign(S[:, k]), "best_single", False
+    from .methods import max_min_method  # the certified search, on the same cases
+
+    mm = max_min_method(B, d)
+    if mm.min_f > 0:
+        return mm.axis, "max_min", False
+    return None, None, bool(mm.upper_bound is not None and mm.upper_bound <= 0)
+
+
+def combine(
+    B,
+    d,
+    *,
+    weighted=False,
+    tol=TOL,
+    realign_tol=REALIGN_TOL,
+    guarantee=True,
+    chunk_entries=CHUNK_ENTRIES,
+):
     r"""Combine ``K`` failure cases into one backup axis, eqs. (13)-(20).
+
+    The paper's steps, with its realignment made robust where it is fragile and the guarantee
+    that the axis returned restores every case when some axis does (module notes); the
+    paper's own ``s_opt`` is kept in :attr:`CombineResult.paper_s_opt`.
+
+    .. math::
+
+        {}^{i}\mathbf{s}_{opt} = \frac{\sum_k {}^{i}\mathbf{s}_k}{\|\sum_k {}^{i}\mathbf{s}_k\|}
 
     Parameters
     ----------
@@ -535,7 +716,12 @@ def combine(B, d, *, weighted=False, tol=TOL, chunk_entries=CHUNK_ENTRIES):
         Use the weighted sum ``sum_k w_k s_k`` instead of eq. (18)'s plain sum (a variant for
         comparison; the paper sums the realigned unit vectors).
     tol : float, optional
-        Tie tolerance for ``u1`` and the sense choice.
+        Tie tolerance of the paper's steps for ``u1`` and the sense choice (:data:`TOL`).
+    realign_tol : float, optional
+        Below this relative margin a sense choice is fragile
+        (:data:`~ftjam.checks.REALIGN_TOL`).
+    guarantee : bool, optional
+        Apply the guarantee (module notes); ``False`` returns the realigned axis as it is.
     chunk_entries : int, optional
         Entries of ``G`` evaluated at once.
 
@@ -548,20 +734,29 @@ def combine(B, d, *, weighted=False, tol=TOL, chunk_entries=CHUNK_ENTRIES):
     ValueError
         On malformed ``B`` or ``d``, ``K = 0``, a zero row of ``B`` or ``d[g] <= 0``.
 
+    Warns
+    -----
+    UserWarning
+        When ``s_opt`` leaves a case unrestored and the search neither found an axis that
+        restores every case nor proved that none exists.
+
     Examples
     --------
     The two cases of the paper's example are orthogonal to each other's optimum, so both
-    weights vanish and the senses stay as given:
+    weights vanish and the senses stay as given; the other choice gives the mirror axis:
 
     >>> r = combine([[0, -0.428, 0], [0.409, 0, -0.098]], [0.331, 0.2443])
-    >>> r.degenerate, np.round(r.s_opt, 3)
-    (True, array([ 0.688, -0.707, -0.165]))
+    >>> r.degenerate, np.round(r.s_opt, 3), np.round(r.alternatives[1], 3)
+    (True, array([ 0.688, -0.707, -0.165]), array([ 0.688,  0.707, -0.165]))
     """
     B, d = check_cases(B, d)
     if not (np.isfinite(tol) and 0 < tol < 1):
         raise ValueError(f"tol must be a small positive number, got {tol!r}")
-    if not isinstance(weighted, bool | np.bool_):
-        raise ValueError(f"weighted must be True or False, got {weighted!r}")
+    if not (np.isfinite(realign_tol) and tol <= realign_tol < 1):
+        raise ValueError(f"realign_tol must lie in [tol, 1), got {realign_tol!r}")
+    for name, flag in (("weighted", weighted), ("guarantee", guarantee)):
+        if not isinstance(flag, bool | np.bool_):
+            raise ValueError(f"{name} must be True or False, got {flag!r}")
     S = axis_set(B)
     f = single_case_ratios(B, d)
     log_w = log_weights(B, d, S, chunk_entries)
@@ -575,6 +770,7 @@ def combine(B, d, *, weighted=False, tol=TOL, chunk_entries=CHUNK_ENTRIES):
         reasons.append("the two largest singular values of S_w are equal, so u1 is not unique")
     elif tied.any():
         reasons.append(f"{int(tied.sum())} axis(es) orthogonal to u1 within tolerance")
+    degenerate = bool(reasons)
     weights = None
     if weighted:
         top = float(log_w.max())
@@ -582,11 +778,68 @@ def combine(B, d, *, weighted=False, tol=TOL, chunk_entries=CHUNK_ENTRIES):
         if not weights.any():
             weights = None
             reasons.append("weighted sum with all weights zero: fell back to the plain sum")
-    s_opt = resultant_axis(S_aligned, weights)
-    if not s_opt.any():
-        s_opt = u1 if determined else S[:, int(np.argmax(log_w))].copy()
+    paper_s_opt, vanished = _resultant_or_fallback(S_aligned, weights, u1, determined, log_w, S)
+    if vanished:
         reasons.append("the realigned axes sum to zero; s_opt fell back to u1 or the best axis")
+
+    # -- fragility of the paper's realignment, and the robust realignment ------------------
+    sv = np.linalg.svd(S_w, compute_uv=False)
+    sv = np.concatenate([sv, np.zeros(3 - sv.size)])
+    gap_fragile = not determined or sv[0] - sv[1] <= realign_tol * sv[0]
+    fragile = np.ones(S.shape[1], dtype=bool) if gap_fragile else np.abs(u1 @ S) <= realign_tol
+    senses = np.sign(np.sum(S_aligned * S, axis=0))  # the paper's senses (+-1 per candidate)
+    ambiguous, alternatives = [], [paper_s_opt]
+    s_opt, S_opt_aligned = paper_s_opt, S_aligned
+    if fragile.any():
+        order = _weight_order(log_w, realign_tol)
+        senses, ambiguous = _robust_senses(S, log_w, weights, senses, fragile, order, realign_tol)
+        S_opt_aligned = S * senses
+        s_opt, _ = _resultant_or_fallback(S_opt_aligned, weights, u1, determined, log_w, S)
+        alternatives = [s_opt]
+        for k in ambiguous[:MAX_ALTERNATIVES]:
+            other, _ = _robust_senses(
+                S, log_w, weights, np.sign(np.sum(S_aligned * S, axis=0)), fragile, order,
+                realign_tol, forced={k: -1.0},
+            )  # fmt: skip
+            alternatives.append(_resultant_or_fallback(S * other, weights, u1, True, log_w, S)[0])
+        if gap_fragile and determined:
+            reasons.append(
+                "the two largest singular values of S_w are within REALIGN_TOL: u1 is fragile, "
+                "the senses come from the robust realignment"
+            )
+        elif not gap_fragile:
+            reasons.append(
+                f"{int(fragile.sum())} sense choice(s) within REALIGN_TOL of u1's plane: fragile, "
+                "chosen by the robust realignment"
+            )
+    alternatives = choose_axis(np.array(alternatives)) if len(alternatives) > 1 else [s_opt]
+    alternatives = [s_opt] + [a for a in alternatives if 1.0 - abs(float(a @ s_opt)) > tol]
+
+    # -- the guarantee ----------------------------------------------------------------------
     f_opt = optimal_ratios(B, d, s_opt)
+    fallback = None
+    restores_all = bool(np.all(f_opt > 0))
+    if guarantee and not restores_all:
+        axis, name, proved_none = _restoring_alternative(B, d, log_w, S)
+        if axis is not None:
+            lost = int(np.count_nonzero(f_opt == 0))
+            reasons.append(
+                f"the realigned axis restored {f_opt.size - lost} of {f_opt.size} cases; the "
+                f"{name.replace('_', ' ')} axis restores every case and is returned instead"
+            )
+            s_opt, fallback = axis, name
+            f_opt = optimal_ratios(B, d, s_opt)
+            alternatives = [s_opt]
+            restores_all = True
+        elif proved_none:
+            reasons.append("no axis restores every case (the certified search proves it)")
+        else:
+            message = (
+                "s_opt leaves a case unrestored and no axis restoring every case was found "
+                "(the search's budget ran out before it could prove that none exists)"
+            )
+            reasons.append(message)
+            warnings.warn(message, UserWarning, stacklevel=2)
     return CombineResult(
         B=B,
         d=d,
@@ -595,12 +848,20 @@ def combine(B, d, *, weighted=False, tol=TOL, chunk_entries=CHUNK_ENTRIES):
         log_w=log_w,
         S_w=S_w,
         u1=u1,
-        S_aligned=S_aligned,
+        S_aligned=S_opt_aligned,
         s_opt=s_opt,
         f_opt=f_opt,
         log_w_opt=log_weight_opt(f_opt),
-        degenerate=bool(reasons),
+        degenerate=degenerate,
         reasons=tuple(reasons),
         tied=tied,
         weighted=weighted,
+        paper_S_aligned=S_aligned,
+        paper_s_opt=paper_s_opt,
+        singular_values=sv,
+        fragile=bool(fragile.any()),
+        ambiguous=tuple(ambiguous),
+        alternatives=tuple(alternatives),
+        fallback=fallback,
+        restores_all=restores_all,
     )

@@ -393,7 +393,9 @@ def optimal_backup_axis(N, p, R=None):
     Returns
     -------
     numpy.ndarray, shape (3,)
-        Unit axis, in the sense of ``B`` (the axis stands for both senses ``+-a``).
+        Unit axis ``+-B / |B|`` in the canonical sense of :func:`~ftjam.checks.canonical_sign`
+        (first non-negligible component positive): the axis is a line, and the paper's eq.
+        (11) leaves its sign open.
 
     Raises
     ------
@@ -403,7 +405,7 @@ def optimal_backup_axis(N, p, R=None):
     Examples
     --------
     >>> optimal_backup_axis([0, 0, 0, 0, 1, 0], [0.3, 0, 0.4])
-    array([-0.8,  0. ,  0.6])
+    array([ 0.8,  0. , -0.6])
     """
     B = backup_row(N, p, R)
     norm = float(np.linalg.norm(B))
@@ -412,7 +414,7 @@ def optimal_backup_axis(N, p, R=None):
             "B = N^T C R is zero: no revolute backup at this location can restore the branch "
             "(the constraint wrench passes through the backup point and is a pure force there)"
         )
-    return B / norm
+    return canonical_sign(B / norm)
 
 
 def jammed_projection(J, j, N=None):
@@ -600,15 +602,19 @@ def fault_tolerance_ratio_det(branch_jacobians, active, i, j, column):
         _check_sequence(active[i], "active[i]")
     ):
         raise ValueError(f"j = {j} must be an active joint of branch i = {i}")
-    Ja = parallel_jacobian(branch_jacobians, active)
+    Ja = parallel_jacobian(branch_jacobians, active)  # the healthy J_a (validated, regular)
+    N = _null_wrenches(branch_jacobians[i][None], j, single=True)[0]
+    if abs(float(N @ column)) <= TOL * max(float(np.linalg.norm(column)), TOL):
+        # The backup's column lies in the span of the healthy columns of branch i (N^T c_r = 0):
+        # the restored branch is singular and the backup cannot take over. The ratio is 0.
+        return 0.0
+    # The restored branch is regular; J_a after the switch is the inverse of the stacked active
+    # rows of the branch inverses, eq. (6), computed without the conditioning checks of
+    # parallel_jacobian (a large backup column is well-formed, its ratio is large).
     failed = list(branch_jacobians)
     failed[i] = replace_column(failed[i], j, column)
-    try:
-        Ja_failed = parallel_jacobian(failed, active)
-        det_failed = float(np.linalg.det(Ja_failed))
-    except ValueError:
-        # The restored branch or J_a is singular: the backup cannot take over (ratio 0).
-        det_failed = 0.0
+    rows = [np.linalg.inv(J)[list(a)] for J, a in zip(failed, active, strict=True)]
+    det_failed = 1.0 / float(np.linalg.det(np.vstack(rows)))
     return abs(det_failed / float(np.linalg.det(Ja)))
 
 

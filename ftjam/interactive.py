@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import TOL, check_index
+from .checks import TOL, canonical_sign, check_index
 from .combination import CombineResult, combine
 from .failure import axis_ratio, constraint_wrench, failure_case
 from .model import ACTIVE, EXAMPLE_POSE, default_backup_locations, example_manipulator
@@ -72,8 +72,9 @@ class InteractiveState:
     d : float
         :math:`|N^T\mathbf c_j|`, the denominator of eq. (12).
     a_r : numpy.ndarray, shape (3,), or None
-        Optimal axis, eq. (11), in the sense with :math:`a_z \ge 0`; None when :math:`B = 0`
-        (no axis at this location restores the branch).
+        Optimal axis, eq. (11), in the canonical sense of :func:`~ftjam.checks.canonical_sign`
+        (first non-negligible component positive); None when :math:`B = 0` (no axis at this
+        location restores the branch).
     f : float
         Ratio of eq. (12) at ``a_r`` (:math:`\lVert B\rVert/d`; 0 when :math:`B = 0`).
     result : CombineResult or None
@@ -97,15 +98,6 @@ def _location(name, model):
     if name not in locations:
         raise ValueError(f"location must be one of {sorted(locations)}, got {name!r}")
     return locations[name]
-
-
-def upper(a):
-    """The sense of an axis with non-negative z (then y, then x) component: one per line."""
-    a = np.asarray(a, dtype=float)
-    for k in (2, 1, 0):
-        if abs(a[k]) > TOL:
-            return a if a[k] > 0 else -a
-    return a
 
 
 def interactive_state(
@@ -171,7 +163,7 @@ def interactive_state(
     B, d = cases[joint]
     norm_B = float(np.linalg.norm(B))
     if norm_B > TOL:
-        a_r = upper(B / norm_B)
+        a_r = canonical_sign(B / norm_B)  # the sense rule, as every axis the package returns
         f = axis_ratio(B, d, a_r)
     else:
         a_r, f = None, 0.0
@@ -224,7 +216,7 @@ def format_state(state):
         lines.append("f_opt : none")
     else:
         note = "  (degenerate: senses by the sign rule)" if r.degenerate else ""
-        lines.append(f"s_opt = {_fmt(upper(r.s_opt))}   (eq. 18){note}")
+        lines.append(f"s_opt = {_fmt(r.s_opt)}   (eq. 18){note}")
         lines.append(f"f_opt = {_fmt(r.f_opt)}   (eq. 19, joints 1 and 3)")
     return "\n".join(lines)
 

@@ -69,6 +69,8 @@ __all__ = [
     "STEP_LENGTH",
     "platform_rotation",
     "pose_from_platform",
+    "DRAWS_PER_REACHABLE",
+    "sample_reachable",
     "BranchChain",
     "ParallelManipulator",
 ]
@@ -192,16 +194,18 @@ def _as_poses(pose):
 
 
 def _rotation_error(R_target, R):
-    """Rotation vector of ``R_target R^T`` (world frame), (..., 3), accurate for all angles < pi."""
+    """Rotation vector of ``R_target R^T`` (world frame), (..., 3), for every angle up to pi.
+
+    SciPy's :meth:`~scipy.spatial.transform.Rotation.as_rotvec`: a turn by exactly pi has a
+    rotation vector of length pi (the skew part of ``R_target R^T`` vanishes there, so a formula
+    built on it alone would call the error zero and let Newton's method accept a platform turned
+    by 180 degrees).
+    """
     E = R_target @ np.swapaxes(R, -1, -2)
-    w = 0.5 * np.stack([E[..., 2, 1] - E[..., 1, 2], E[..., 0, 2] - E[..., 2, 0],
-                        E[..., 1, 0] - E[..., 0, 1]], axis=-1)  # fmt: skip
-    s = np.linalg.norm(w, axis=-1)
-    c = 0.5 * (np.trace(E, axis1=-2, axis2=-1) - 1.0)
-    angle = np.arctan2(s, c)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        scale = np.where(s > 1e-12, angle / np.where(s > 0, s, 1.0), 1.0)
-    return w * scale[..., None]
+    flat = E.reshape(-1, 3, 3)
+    if flat.shape[0] == 0:
+        return np.zeros(E.shape[:-1])
+    return Rotation.from_matrix(flat).as_rotvec().reshape(E.shape[:-1])
 
 
 def _mv(R, v):
@@ -279,6 +283,61 @@ def _twists(axes, points, P, prismatic):
     top = np.where(prismatic[..., None], 0.0, axes)
     bottom = np.where(prismatic[..., None], axes, moment)
     return np.swapaxes(np.concatenate([top, bottom], axis=-1), -1, -2)
+
+
+#: The sampler gives up when fewer than one drawn pose in this many is reachable.
+DRAWS_PER_REACHABLE = 1000
+
+
+def sample_reachable(model, low, high, n, seed=0):
+    """The first ``n`` reachable poses of a seeded uniform stream over a box, (n, 6).
+
+    Poses are drawn from ``np.random.default_rng(seed).uniform(low, high)`` in batches; a pose
+    is kept when every branch reaches it without a singularity (``model.reachable``). The
+    stream does not depend on the batch sizes, so the poses kept are the same whatever they
+    are, and a smaller ``n`` gives a prefix. The sampler gives up as soon as fewer than one
+    pose in :data:`DRAWS_PER_REACHABLE` has been reachable: after 1,000 unreachable poses when
+    none is, in about a second, not after ten thousand.
+
+    Parameters
+    ----------
+    model : ParallelManipulator
+        The manipulator whose reachability decides.
+    low, high : array_like, shape (6,)
+        Corners of the box (degrees, metres).
+    n : int
+        Number of poses wanted (at least 1).
+    seed : int, optional
+        Seed of the stream.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 6)
+
+    Raises
+    ------
+    ValueError
+        If fewer than one pose in :data:`DRAWS_PER_REACHABLE` of the box is reachable.
+    """
+    rng = np.random.default_rng(seed)
+    kept, n_kept, drawn = [], 0, 0
+    while n_kept < n:
+        allowed = DRAWS_PER_REACHABLE * (n_kept + 1) - drawn
+        if allowed <= 0:
+            raise ValueError(
+                f"workspace: only {n_kept} of {drawn} sampled poses of {model.name} are "
+                "reachable; choose a box closer to its home pose"
+            )
+        rate = 1.0 if drawn == 0 else max(n_kept / drawn, 1.0 / DRAWS_PER_REACHABLE)
+        # a batch a little larger than what the acceptance so far says is missing saves
+        # inverse kinematics; never more than the rule above allows before giving up
+        batch = min(max(64, int((n - n_kept) / rate * 9 / 8) + 16), allowed)
+        poses = rng.uniform(low, high, size=(batch, 6))
+        drawn += batch
+        ok = model.reachable(poses)
+        kept.append(poses[ok])
+        n_kept += int(ok.sum())
+    return np.concatenate(kept)[:n]
 
 
 # ------------------------------------------------------------------------------------------
@@ -487,7 +546,8 @@ class ParallelManipulator:
         Raises
         ------
         ValueError
-            If ``n < 1`` or fewer than one pose in a hundred of the box is reachable.
+            If ``n < 1`` or fewer than one pose in a thousand of the box is reachable
+            (:func:`sample_reachable`).
 
         Examples
         --------
@@ -498,20 +558,7 @@ class ParallelManipulator:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise ValueError(f"n must be a positive integer number of poses, got {n!r}")
         low, high = self.workspace
-        rng = np.random.default_rng(seed)
-        kept, count, drawn = [], 0, 0
-        while count < n:
-            batch = max(64, 2 * (n - count))
-            poses = rng.uniform(low, high, size=(batch, 6))
-            drawn += batch
-            ok = self.reachable(poses)
-            kept.append(poses[ok])
-            count += int(ok.sum())
-            if drawn >= 100 * (count + 1) and drawn > 10_000:
-                raise ValueError(
-                    f"workspace: only {count} of {drawn} sampled poses of {self.name} are reachable"
-                )
-        return np.concatenate(kept)[:n]
+        return sample_reachable(self, low, high, int(n), seed)
 
     def link_index(self, link):
         """The link index (0: base, ``k``: after joint ``k``) of a link name or index.

@@ -6,8 +6,12 @@ Every method here takes the same failure cases ``(B, d)`` of one branch and loca
 ``min_g f_g(s)`` and the wall time it took (:class:`MethodResult`):
 
 ``paper``
-    Eqs. (13)-(18): the resultant of the realigned single-case optima
-    (:func:`ftjam.combination.combine`).
+    Eqs. (13)-(18) literally: the resultant of the realigned single-case optima
+    (:attr:`ftjam.combination.CombineResult.paper_s_opt`).
+``robust``
+    The library's combination (:func:`ftjam.combination.combine`): the paper's axis unless
+    its realignment is fragile, with the guarantee that it restores every case when some axis
+    does.
 ``weighted``
     The same with the weighted sum ``sum_k w_k s_k`` in eq. (18) (``combine(weighted=True)``).
 ``best_single``
@@ -49,6 +53,18 @@ Triangles whose bound is below the best value found are discarded, the others ar
 four, until the largest remaining bound is within ``gap_tol`` of the best value or the
 evaluation budget is spent. The global maximum then lies in ``[log_w, upper_bound]``. The
 max-min bound uses the first inequality for every case.
+
+Mirror twins and the tie rule
+-----------------------------
+Every axis returned is in the canonical sense of :func:`ftjam.checks.canonical_axis` (first
+non-negligible component positive). A symmetric manipulator has tied optima: the paper's
+example is mirror-symmetric about the plane of branch 1, so its max-min axis and its global
+maximum each come as two mirror twins of equal value. The searches keep every triangle whose
+bound is within the tie tolerance of the best value, refine once in each connected region of
+the triangles left open at the end, and apply the tie rule of :mod:`ftjam.checks`
+(:func:`~ftjam.checks.choose_axis`): the tied axes are listed in
+:attr:`MethodResult.alternatives`, the chosen one first, so that the same axis is returned on
+every machine whatever the order in which floating-point noise let the search find them.
 """
 
 from __future__ import annotations
@@ -59,7 +75,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import minimize
 
-from .checks import TOL, check_array
+from .checks import TOL, canonical_axis, check_array, choose_axis, tied_with_best
 from .combination import check_cases, combine, log_weights
 from .study import CHUNK_COLUMNS
 
@@ -76,6 +92,7 @@ __all__ = [
     "refine_log_weight",
     "refine_worst_ratio",
     "paper_method",
+    "robust_method",
     "weighted_method",
     "best_single_method",
     "global_max_method",
@@ -86,7 +103,7 @@ __all__ = [
 ]
 
 #: The methods of :func:`compare_methods`, in the order of the comparison table.
-METHODS = ("paper", "weighted", "best_single", "global_max", "max_min", "lagrange")
+METHODS = ("paper", "robust", "weighted", "best_single", "global_max", "max_min", "lagrange")
 
 #: Candidate axes evaluated at once by the bounds (rows of a chunk of ``B S``).
 _ROWS = 8
@@ -112,6 +129,9 @@ class MethodResult:
         for ``max_min``: on the largest worst-case ratio. ``None`` for the other methods.
     details : dict
         Method-specific information (iterations, triangles evaluated, ...).
+    alternatives : tuple of numpy.ndarray, each shape (3,)
+        Every axis tied with the method's answer by the tie rule (:mod:`ftjam.checks`), the
+        answer first; a single entry when there is no tie.
     """
 
     name: str
@@ -121,6 +141,20 @@ class MethodResult:
     seconds: float
     upper_bound: float | None = None
     details: dict = field(default_factory=dict)
+    alternatives: tuple = ()
+
+    def __post_init__(self):
+        axis = canonical_axis(self.axis)
+        object.__setattr__(self, "axis", axis)
+        alts = tuple(canonical_axis(a, "alternatives") for a in self.alternatives)
+        if not alts or 1.0 - abs(float(alts[0] @ axis)) > TOL:
+            alts = (axis,) + alts
+        object.__setattr__(self, "alternatives", alts)
+
+    @property
+    def tie(self):
+        """Whether the answer was chosen among tied axes by the tie rule."""
+        return len(self.alternatives) > 1
 
     @property
     def gap(self):
@@ -139,6 +173,8 @@ class MethodResult:
         return {
             "method": self.name,
             "axis": [float(x) for x in self.axis],
+            "tie": self.tie,
+            "alternatives": [[float(x) for x in a] for a in self.alternatives],
             "log_w": num(self.log_w),
             "min_f": float(self.min_f),
             "seconds": float(self.seconds),
@@ -486,7 +522,8 @@ def refine_log_weight(B, d, s0, max_iter=60):
     Returns
     -------
     s : numpy.ndarray, shape (3,)
-        Never worse than ``s0``.
+        Never worse than ``s0`` (to rounding: the final polish may trade 1e-12 of ``log w``
+        for an axis accurate to rounding).
     value : float
         ``log w(s)``.
     """
@@ -496,17 +533,21 @@ def refine_log_weight(B, d, s0, max_iter=60):
     if not np.isfinite(F):
         return s, F
     K = B.shape[0]
-    for _ in range(max_iter):
+
+    def newton(s):
+        """The Riemannian gradient (tangent coordinates), its size scale and the Newton step."""
         b = B @ s
         w = 1.0 / b
-        grad = w @ B
         E = _tangent_basis(s)
-        g2 = E.T @ grad
-        if np.linalg.norm(g2) <= 1e-13 * (np.abs(w) @ np.linalg.norm(B, axis=1) + K):
-            break
+        g2 = E.T @ (w @ B)
         H = -(B * (w * w)[:, None]).T @ B
         Hr = E.T @ H @ E - K * np.eye(2)
-        step = E @ np.linalg.solve(Hr, -g2)
+        return g2, np.abs(w) @ np.linalg.norm(B, axis=1) + K, E @ np.linalg.solve(Hr, -g2)
+
+    for _ in range(max_iter):
+        g2, scale, step = newton(s)
+        if np.linalg.norm(g2) <= 1e-13 * scale:
+            break
         alpha, improved = 1.0, False
         while alpha > 1e-12:
             cand = s + alpha * step
@@ -518,6 +559,21 @@ def refine_log_weight(B, d, s0, max_iter=60):
             alpha /= 2.0
         if not improved:
             break
+    # Polish: near the maximum log w changes by the square of a step, below its rounding, so the
+    # ascent above stops with the axis accurate to about 1e-8 only. Full Newton steps that shrink
+    # the gradient (quadratic convergence) bring it to rounding: the tie rule compares axes of
+    # mirror twins component by component, and they must agree to far better than TOL.
+    for _ in range(8):
+        g2, scale, step = newton(s)
+        if np.linalg.norm(g2) <= 1e-15 * scale:
+            break
+        cand = (s + step) / np.linalg.norm(s + step)
+        Fc = log_weight_of(B, d, cand)
+        if not (np.isfinite(Fc) and Fc >= F - 1e-12 * max(1.0, abs(F))):
+            break
+        if np.linalg.norm(newton(cand)[0]) >= np.linalg.norm(g2):
+            break
+        s, F = cand, Fc
     return s, F
 
 
@@ -581,9 +637,33 @@ def refine_worst_ratio(B, d, s0, max_rounds=60):
             break
         worst = viol[np.argsort(margin[viol])[:8]]
         work.extend(int(g) for g in worst if g not in work)
+    x = _polish_min_norm(A, x)
     s = x / np.linalg.norm(x)
     m = float(np.min(np.abs(B @ s) / d))
     return (s, m) if m > m0 else (s0, m0)
+
+
+def _polish_min_norm(A, x):
+    """The exact minimum-norm point of the active constraints ``A_act x = 1`` near ``x``.
+
+    The quadratic programme's solver stops within its tolerance; at the optimum the active
+    constraints hold with equality, and the minimum-norm solution of those equations, ``x* =
+    A_act^T (A_act A_act^T)^+ 1``, is the exact answer when it is feasible and its multipliers
+    are non-negative. Polishing matters for the sense rule: an axis that is exactly ``y`` by
+    symmetry must come out with zero ``x`` and ``z`` components to rounding, not with the
+    solver's ``1e-9``, which the sense rule would read.
+    """
+    margin = A @ x - 1.0
+    active = np.flatnonzero(margin <= 1e-7 * max(1.0, float(np.abs(A @ x).max())))
+    if active.size == 0:
+        return x
+    Aa = A[active]
+    lam = np.linalg.pinv(Aa @ Aa.T) @ np.ones(active.size)
+    x_star = Aa.T @ lam
+    feasible = np.all(A @ x_star >= 1.0 - 1e-12) and np.all(lam >= -1e-12)
+    if feasible and float(x_star @ x_star) <= float(x @ x) * (1.0 + 1e-9):
+        return x_star
+    return x
 
 
 # ------------------------------------------------------------------------------------------
@@ -603,7 +683,8 @@ def _result(name, B, d, s, t0, **kw):
 
 
 def paper_method(B, d):
-    """The paper's ``s_opt`` of eq. (18) (:func:`ftjam.combination.combine`).
+    """The paper's ``s_opt`` of eq. (18), literally
+    (:attr:`ftjam.combination.CombineResult.paper_s_opt`).
 
     Parameters
     ----------
@@ -620,12 +701,16 @@ def paper_method(B, d):
     """
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
-    r = combine(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
-    return _result("paper", B, d, r.s_opt, t0, details={"degenerate": r.degenerate})
+    r = combine(B, d, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0])
+    return _result("paper", B, d, r.paper_s_opt, t0, details={"degenerate": r.degenerate})
 
 
-def weighted_method(B, d):
-    """The weighted-sum variant of eq. (18): ``sum_k w_k s_k`` (``combine(weighted=True)``).
+def robust_method(B, d):
+    """The library's combination: eqs. (13)-(18) with the robust realignment and the guarantee.
+
+    :func:`ftjam.combination.combine`'s ``s_opt``: the paper's axis unless its realignment is
+    fragile, and never an axis that restores fewer cases than some other axis could (the
+    module notes of :mod:`ftjam.combination`).
 
     Parameters
     ----------
@@ -636,12 +721,36 @@ def weighted_method(B, d):
     """
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
-    r = combine(B, d, weighted=True, chunk_entries=CHUNK_COLUMNS * B.shape[0])
-    return _result("weighted", B, d, r.s_opt, t0, details={"degenerate": r.degenerate})
+    r = combine(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
+    details = {"degenerate": r.degenerate, "fragile": r.fragile, "fallback": r.fallback}
+    return _result("robust", B, d, r.s_opt, t0, details=details, alternatives=r.alternatives)
+
+
+def weighted_method(B, d):
+    """The weighted-sum variant of eq. (18): ``sum_k w_k s_k`` (``combine(weighted=True)``).
+
+    The paper's steps otherwise (its realignment, no guarantee): a variant of eq. (18), not of
+    the library's combination.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+        The rows ``B_g`` of the failure cases (eq. 10), one per case.
+    d : array_like, shape (K,)
+        The positive ``d_g = |N^T c_j|`` of the cases (the denominators of eq. 12).
+    """
+    t0 = time.perf_counter()
+    B, d = check_cases(B, d)
+    r = combine(B, d, weighted=True, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0])
+    return _result("weighted", B, d, r.paper_s_opt, t0, details={"degenerate": r.degenerate})
 
 
 def best_single_method(B, d):
     """The single-case optimum ``s_k`` (eq. 13) with the largest weight ``w_k`` (eq. 16).
+
+    Weights tied with the largest (the tie rule of :mod:`ftjam.checks`) are alternatives; the
+    axis returned is chosen among them by :func:`~ftjam.checks.choose_axis`, and
+    ``details["k"]`` is the lowest index of a case with that axis.
 
     Parameters
     ----------
@@ -653,20 +762,76 @@ def best_single_method(B, d):
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
     lw = log_weights(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
-    k = int(np.argmax(lw))
-    s = B[k] / np.linalg.norm(B[k])
-    return _result("best_single", B, d, s, t0, details={"k": k})
+    S = B / np.linalg.norm(B, axis=1, keepdims=True)
+    alts = choose_axis(S, lw)
+    tied = np.flatnonzero(tied_with_best(lw))
+    k = int(tied[np.argmax(np.abs(S[tied] @ alts[0]) >= 1.0 - TOL)])
+    return _result("best_single", B, d, alts[0], t0, details={"k": k}, alternatives=tuple(alts))
+
+
+#: Largest number of connected regions of the triangles left open at the end of a branch and
+#: bound that are refined to look for tied optima (each region holds at least one triangle
+#: whose bound reaches the best value within the tie tolerance).
+MAX_TIE_REGIONS = 16
+
+
+def _tie_margin(value):
+    """The absolute tie tolerance of a score (:func:`ftjam.checks.tied_with_best`)."""
+    return TOL * max(1.0, abs(value)) if np.isfinite(value) else 0.0
+
+
+def _open_regions(C, rho, val):
+    """Start points of the connected regions of open triangles, best centre first.
+
+    Single linkage: two triangles are in one region when their centres are closer than a
+    linking distance, first a little more than two cap radii (neighbours), multiplied by four
+    until at most :data:`MAX_TIE_REGIONS` regions are left, so that the fragments around one
+    optimum merge before distinct optima do. Returns the centre of each region's best
+    triangle, ordered by that centre's value (ties by position in ``C``).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    n = C.shape[0]
+    if n == 0:
+        return np.zeros((0, 3))
+    tree = cKDTree(C)
+    radius = 2.2 * float(rho.max())
+    while True:
+        pairs = tree.query_pairs(r=radius, output_type="ndarray")
+        graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+        count, label = connected_components(graph, directed=False)
+        if count <= MAX_TIE_REGIONS or radius >= 2.0:
+            break
+        radius *= 4.0
+    starts = []
+    for comp in range(count):
+        members = np.flatnonzero((label == comp) & np.isfinite(val))
+        if members.size:
+            m = members[np.argmax(val[members])]
+            starts.append((-float(val[m]), int(m)))
+    starts.sort()
+    return C[[m for _, m in starts[:MAX_TIE_REGIONS]]]
 
 
 def _branch_and_bound(B, d, bounds, refine, seeds, level, gap_tol, relative, max_entries, starts):
-    """Maximize an objective over the sphere by branch and bound; see the module notes."""
+    """Maximize an objective over the sphere by branch and bound; see the module notes.
+
+    Returns the tied optima (the tie rule of :mod:`ftjam.checks`; the chosen one first), the
+    certified upper bound and the search's statistics.
+    """
     K = B.shape[0]
-    best_s, best = None, -np.inf
+    found_s, found_v = [], []
     cells = set()
+
+    def try_start(s0):
+        s, v = refine(B, d, s0)
+        found_s.append(np.asarray(s, dtype=float))
+        found_v.append(float(v))
+
     for s in seeds:
-        s, v = refine(B, d, s)
-        if v > best:
-            best_s, best = s, v
+        try_start(s)
     T = hemisphere_triangles(level)
     entries, rounds, evaluated = 0, 0, 0
     upper = np.inf
@@ -678,33 +843,44 @@ def _branch_and_bound(B, d, bounds, refine, seeds, level, gap_tol, relative, max
         rounds += 1
         finite = np.flatnonzero(np.isfinite(val))
         tried = 0
-        for m in finite[np.argsort(-val[finite])]:
+        for m in finite[np.argsort(-val[finite], kind="stable")]:
             cell = np.signbit(B @ C[m]).tobytes()  # one refinement per cell: its optimum
             if cell in cells:
                 continue
             cells.add(cell)
-            s, v = refine(B, d, C[m])
-            if v > best:
-                best_s, best = s, v
+            try_start(C[m])
             tried += 1
             if tried >= starts:
                 break
-        keep = ub > best
-        T, ub = T[keep], ub[keep]
+        best = max(found_v, default=-np.inf)
+        # keep what may hold a value tied with the best, not only what may beat it
+        keep = ub >= best - _tie_margin(best)
+        T, C, rho, val, ub = T[keep], C[keep], rho[keep], val[keep], ub[keep]
         upper = float(ub.max()) if ub.size else best
         tol = gap_tol * max(abs(best), 1.0) if relative else gap_tol
         if not ub.size or upper - best <= tol or entries + 4 * K * T.shape[0] > max_entries:
             break
         T = subdivide_triangles(T)
-    if best_s is None:  # every candidate had a zero ratio: fall back to the best centre
-        best_s = C[int(np.argmax(val))]
+    # Tied optima elsewhere on the sphere (a mirror twin): refine once in each open region.
+    regions = _open_regions(C, rho, val)
+    for c in regions:
+        cell = np.signbit(B @ c).tobytes()
+        if cell not in cells:
+            cells.add(cell)
+            try_start(c)
+    best = max(found_v, default=-np.inf)
+    if found_s and np.isfinite(best):
+        alternatives = choose_axis(np.array(found_s), np.array(found_v))
+    else:  # every candidate had a zero ratio: fall back to the best centre
+        alternatives = canonical_axis(C[int(np.argmax(val))] if C.size else [0, 0, 1.0])[None]
     details = {
         "rounds": rounds,
         "triangles": evaluated,
         "entries": entries,
         "open_triangles": int(T.shape[0]),
+        "open_regions": int(regions.shape[0]),
     }
-    return best_s, max(upper, best), details
+    return alternatives, max(upper, best), details
 
 
 def global_max_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10**8, starts=4):
@@ -748,7 +924,7 @@ def global_max_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10*
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
     seeds = [_unit(s, "seeds") for s in seeds]
-    s, upper, details = _branch_and_bound(
+    alts, upper, details = _branch_and_bound(
         B,
         d,
         log_weight_bounds,
@@ -760,7 +936,10 @@ def global_max_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10*
         max_entries,
         starts,
     )
-    return _result("global_max", B, d, s, t0, upper_bound=upper, details=details)
+    return _result(
+        "global_max", B, d, alts[0], t0, upper_bound=upper, details=details,
+        alternatives=tuple(alts),
+    )  # fmt: skip
 
 
 def max_min_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10**8, starts=4):
@@ -794,7 +973,7 @@ def max_min_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10**8,
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
     seeds = [_unit(s, "seeds") for s in seeds]
-    s, upper, details = _branch_and_bound(
+    alts, upper, details = _branch_and_bound(
         B,
         d,
         worst_ratio_bounds,
@@ -806,7 +985,10 @@ def max_min_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10**8,
         max_entries,
         starts,
     )
-    return _result("max_min", B, d, s, t0, upper_bound=upper, details=details)
+    return _result(
+        "max_min", B, d, alts[0], t0, upper_bound=upper, details=details,
+        alternatives=tuple(alts),
+    )  # fmt: skip
 
 
 def lagrange_method(B, d, timeout=30.0):
@@ -846,6 +1028,7 @@ def lagrange_method(B, d, timeout=30.0):
         min_f=worst_ratio_of(B, d, s),
         seconds=float(out.seconds),
         details={"n_candidates": out.n_candidates, "n_real": out.n_real},
+        alternatives=tuple(out.alternatives),
     )
     return res, "ok"
 
@@ -906,7 +1089,12 @@ def compare_methods(B, d, methods=METHODS, lagrange_timeout=30.0, **search):
         raise ValueError(f"unknown method(s) {unknown}; choose from {list(METHODS)}")
     B, d = check_cases(B, d)
     out = {}
-    simple = {"paper": paper_method, "weighted": weighted_method, "best_single": best_single_method}
+    simple = {
+        "paper": paper_method,
+        "robust": robust_method,
+        "weighted": weighted_method,
+        "best_single": best_single_method,
+    }
     for name in methods:
         if name in simple:
             out[name] = simple[name](B, d)
@@ -931,12 +1119,16 @@ def compare_methods(B, d, methods=METHODS, lagrange_timeout=30.0, **search):
         t0 = time.perf_counter()
         s, v = refine_worst_ratio(B, d, out["global_max"].axis)
         mm = out["max_min"]
-        if v > mm.min_f:
+        if v >= mm.min_f - _tie_margin(mm.min_f):
+            axes = np.array([*mm.alternatives, s])
+            values = [worst_ratio_of(B, d, a) for a in axes]
+            alts = choose_axis(axes, values)
             out["max_min"] = replace(
                 mm,
-                axis=s + 0.0,
-                log_w=log_weight_of(B, d, s),
-                min_f=worst_ratio_of(B, d, s),
+                axis=alts[0],
+                log_w=log_weight_of(B, d, alts[0]),
+                min_f=worst_ratio_of(B, d, alts[0]),
                 seconds=mm.seconds + time.perf_counter() - t0,
+                alternatives=tuple(alts),
             )
     return Comparison({name: out[name] for name in methods if name in out}, skipped=skipped)

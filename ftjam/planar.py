@@ -45,6 +45,8 @@ from .checks import (
     check_index,
     check_polygon,
     check_vector,
+    lexicographic_first,
+    tied_with_best,
 )
 from .combination import log_weight_opt
 from .failure import constraint_wrench, jammed_projection
@@ -427,7 +429,10 @@ def best_location_single(w, b, d, region):
     """
     V = check_polygon(region)
     f = planar_ratio(w, b, d, V)
-    k = int(np.argmax(f))
+    # the tie rule: vertices equally far from the force line (a region symmetric about it) are
+    # tied; the lexicographically largest is returned, whatever rounding noise says
+    tied = np.flatnonzero(tied_with_best(f))
+    k = int(tied[lexicographic_first(V[tied])])
     return V[k].copy(), float(f[k])
 
 
@@ -612,9 +617,10 @@ def _cell_maximum(V, W, b, d):
             else:
                 hi = mid
         candidates.append(V[k] + (lo + hi) / 2 * e)
-    values = [F(y) for y in candidates]
-    best = int(np.argmax(values))
-    x, value = candidates[best], values[best]
+    values = np.array([F(y) for y in candidates])
+    tied = np.flatnonzero(tied_with_best(values))
+    best = int(tied[lexicographic_first(np.array(candidates)[tied])])
+    x, value = candidates[best], float(values[best])
     slope = float(np.max((V - x) @ grad(x))) if np.isfinite(value) else np.inf
     return x, value, value + max(slope, 0.0)
 
@@ -669,7 +675,10 @@ def best_location(W, b, d, region):
     for V, signs in arrangement_cells(W, b, region):
         x, value, bound = _cell_maximum(V, W, b, d)
         cells.append(CellOptimum(V, signs, x, value, bound))
-    best = max(cells, key=lambda cell: cell.log_product)
+    # the tie rule: cells whose optima are tied (a symmetric arrangement) give way to the
+    # lexicographically largest location, so rounding noise cannot pick among mirror images
+    tied = np.flatnonzero(tied_with_best([cell.log_product for cell in cells]))
+    best = cells[int(tied[lexicographic_first(np.array([cells[k].A for k in tied]))])]
     f_opt = np.abs(W @ best.A + b) / d
     log_product = log_weight_opt(f_opt)  # eq. (20): log w_opt = sum_k log f_k
     return PlanarLocationResult(

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import TOL
+from .checks import TOL, tied_with_best
 from .combination import combine, optimal_ratios
 from .failure import (
     constraint_wrench,
@@ -258,8 +258,8 @@ def example_quantities(model=None, pose=EXAMPLE_POSE, location=LOCATION_A, branc
         f_det.append(f_lit)
     result = combine(np.array(B), np.array(d))
     out.update(
-        s_opt=result.s_opt,
-        f_opt=result.f_opt,
+        s_opt=result.paper_s_opt,  # the paper's eq. (18), unchanged
+        f_opt=result.paper_f_opt,
         degenerate=result.degenerate,
         f_det=np.array(f_det),
         B=result.B,
@@ -548,7 +548,9 @@ def sensitivity(geometry=None, step=0.001, names=Geometry.LENGTHS):
             raise ValueError(f"names must be fields of Geometry {Geometry.LENGTHS}, got {name!r}")
         res, _ = _signed_residuals(g0.replace(**{name: getattr(g0, name) + step}))
         change = np.abs(res - base)
-        k = int(np.argmax(change))
+        # the tie rule: changes equal within the tolerance (mirror-symmetric components) count
+        # as tied and the first is named, whatever rounding noise says
+        k = int(np.argmax(tied_with_best(change)))
         out.append(
             {
                 "name": name,

@@ -44,6 +44,7 @@ from .checks import (
     check_index,
     check_number,
     check_seed,
+    rank_by_score,
 )
 from .combination import CombineResult, combine
 from .failure import (  # the batched core lives in ftjam.failure; two names stay importable here
@@ -52,6 +53,7 @@ from .failure import (  # the batched core lives in ftjam.failure; two names sta
     batched_failure_cases,
     ratio_unit,
 )
+from .kinematics import sample_reachable
 from .model import (
     EXAMPLE_POSE,  # noqa: F401 (the doctests' pose)
     LOCATION_A,
@@ -75,6 +77,7 @@ __all__ = [
     "failure_cases",
     "LocationResult",
     "StudyResult",
+    "location_table",
     "study_location",
     "run_study",
     "STUDY_BYTES_PER_POSE",
@@ -171,7 +174,8 @@ def sample_poses(c_t, seed=0, model=None, workspace=None):
     """``c_t`` reachable task poses drawn uniformly from a workspace box, reproducibly.
 
     Poses are drawn in batches from ``np.random.default_rng(seed)``; a pose is kept when every
-    branch reaches it without a singularity (``model.reachable``), until ``c_t`` are kept.
+    branch reaches it without a singularity (``model.reachable``), until ``c_t`` are kept
+    (:func:`ftjam.kinematics.sample_reachable`, the one sampler of the package).
 
     Parameters
     ----------
@@ -221,23 +225,7 @@ def sample_poses(c_t, seed=0, model=None, workspace=None):
         high = check_array(high, "workspace high", shape=(6,))
         if np.any(low > high):
             raise ValueError("workspace: low must not exceed high in any coordinate")
-    rng = np.random.default_rng(seed)
-    kept, n_kept, drawn = [], 0, 0
-    while n_kept < c_t:
-        # the kept poses are the first c_t reachable ones of the seeded stream, whatever the
-        # batch sizes; a batch a little larger than what is missing saves inverse kinematics
-        batch = max(64, (c_t - n_kept) * 9 // 8 + 16)
-        poses = rng.uniform(low, high, size=(batch, 6))
-        drawn += batch
-        ok = model.reachable(poses)
-        kept.append(poses[ok])
-        n_kept += int(ok.sum())
-        if drawn >= 1000 * (n_kept + 1) and drawn > 10_000:
-            raise ValueError(
-                f"workspace: only {n_kept} of {drawn} sampled poses of {model.name} are "
-                "reachable; choose a box closer to its home pose"
-            )
-    return np.concatenate(kept)[:c_t]
+    return sample_reachable(model, low, high, c_t, seed)
 
 
 def read_poses(path):
@@ -639,21 +627,42 @@ class StudyResult:
     def ranking(self, branch):
         """Location names of one branch, best first, by ``log w_opt`` of eq. (20).
 
-        Ties keep the order in which the locations were given.
+        Scores within the tie tolerance count as equal and are ordered by name (the tie rule
+        of :func:`ftjam.checks.rank_by_score`), so that rounding noise cannot reorder them;
+        :meth:`ties` lists the tied groups.
 
         Parameters
         ----------
         branch : int
             0-based branch that was studied.
         """
+        return self._ranked(branch)[0]
+
+    def ties(self, branch):
+        """The groups of locations of one branch whose ``log w_opt`` are tied, best first.
+
+        Parameters
+        ----------
+        branch : int
+            0-based branch that was studied.
+
+        Returns
+        -------
+        list of tuple of str
+            Only the groups of two or more locations.
+        """
+        return [g for g in self._ranked(branch)[1] if len(g) > 1]
+
+    def _ranked(self, branch):
         items = [(name, r) for (b, name), r in self.results.items() if b == branch]
         if not items:
             raise ValueError(f"branch = {branch!r} was not studied")
-        order = sorted(range(len(items)), key=lambda n: -items[n][1].log_w_opt)
-        return [items[n][0] for n in order]
+        return rank_by_score([n for n, _ in items], [r.log_w_opt for _, r in items])
 
     def best_location(self, branch):
         """The location of one branch with the largest ``log w_opt`` (eq. 20).
+
+        The first of :meth:`ranking` (among tied locations, the first by name).
 
         Parameters
         ----------
@@ -698,8 +707,56 @@ class StudyResult:
             },
             "results": rows,
             "best_location": {str(b): self.best_location(b) for b in self.branches},
+            "ranking": {str(b): self.ranking(b) for b in self.branches},
+            "ties": {str(b): [list(g) for g in self.ties(b)] for b in self.branches},
             "timing": dict(self.timing),
         }
+
+
+def location_table(study, branch):
+    """The ranking of one branch's backup locations as a text table, best first.
+
+    One row per location, in the order of :meth:`StudyResult.ranking`: its rank (``2=`` marks
+    locations tied by the tie rule, ordered by name), ``log w_opt / K`` (eq. 20 per case),
+    the worst ratio ``min f_opt``, the unit of the ratios and the number of cases no axis at
+    the location restores.
+
+    Parameters
+    ----------
+    study : StudyResult
+        A study (:func:`run_study`).
+    branch : int
+        0-based branch that was studied.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> study = run_study([EXAMPLE_POSE], locations=[LOCATION_A])
+    >>> print(location_table(study, 0))
+    rank  location        log w_opt/K   min f_opt   unit   unrestorable cases
+    1     A                    +0.052      0.9150   1          0
+    """
+    if not isinstance(study, StudyResult):
+        raise ValueError(f"study must be a StudyResult, got {type(study).__name__}")
+    order, groups = study._ranked(branch)
+    rank = {}
+    for g in groups:
+        first = 1 + len(rank)
+        for name in g:
+            rank[name] = f"{first}=" if len(g) > 1 else f"{first}"
+    lines = ["rank  location        log w_opt/K   min f_opt   unit   unrestorable cases"]
+    for name in order:
+        r = study.results[branch, name]
+        score = r.log_w_opt / r.cases.K
+        score = "-inf" if not np.isfinite(score) else f"{score:+.3f}"
+        lines.append(
+            f"{rank[name]:5s} {name:14s} {score:>12s}   {r.min_f_opt:9.4f}   {r.unit:4s}   "
+            f"{r.n_unrestorable:5d}"
+        )
+    return "\n".join(lines)
 
 
 def _finite_or_none(x):

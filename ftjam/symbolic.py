@@ -44,7 +44,7 @@ import numpy as np
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
-from .checks import TOL, canonical_sign
+from .checks import TOL, choose_axis
 from .combination import check_cases
 from .model import _chain_lists, _ListAlgebra
 
@@ -1265,6 +1265,9 @@ class LagrangeResult:
         ``log w(axis) = sum_g log(|B_g axis| / d_g)`` on the original (unrounded) cases.
     message : str
         Why it failed, when it did.
+    alternatives : tuple of numpy.ndarray
+        The stationary points tied with ``axis`` by the tie rule of :mod:`ftjam.checks`
+        (``axis`` first; mirror twins of a symmetric manipulator), empty unless ``"ok"``.
     """
 
     axis: np.ndarray | None
@@ -1274,6 +1277,7 @@ class LagrangeResult:
     n_real: int | None = None
     log_w: float | None = None
     message: str = ""
+    alternatives: tuple = ()
 
     def __iter__(self):
         """Unpack as ``(axis, status, seconds)``."""
@@ -1378,8 +1382,8 @@ def lagrange_backup_axis(B, d, timeout=60.0, digits=6):
         )  # fmt: skip
     with np.errstate(divide="ignore"):
         log_w = np.sum(np.log(np.abs(points @ B.T) / d), axis=1)
-    best = canonical_sign(points[int(np.argmax(log_w))])
-    best = best / np.linalg.norm(best)
+    alternatives = choose_axis(points, log_w)  # the tie rule: mirror twins are alternatives
+    best = alternatives[0]
     with np.errstate(divide="ignore"):
         best_log_w = float(np.sum(np.log(np.abs(B @ best) / d)))
     return LagrangeResult(
@@ -1389,6 +1393,7 @@ def lagrange_backup_axis(B, d, timeout=60.0, digits=6):
         n_candidates=int(payload["n_candidates"]),
         n_real=int(points.shape[0]),
         log_w=best_log_w,
+        alternatives=tuple(alternatives),
     )
 
 

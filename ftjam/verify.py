@@ -29,7 +29,7 @@ import numpy as np
 import sympy as sp
 
 from . import symbolic as sym
-from .checks import TOL, check_index
+from .checks import TOL, canonical_sign, check_index
 from .combination import combine
 from .failure import (
     backup_row,
@@ -205,15 +205,30 @@ def _geometry_args(s, geometry, branch):
 
 
 def _sample_poses(model, n, rng, spread_deg=10.0, spread_m=0.03):
-    """``n`` reachable poses near the example pose (seeded)."""
-    poses = []
-    while len(poses) < n:
-        pose = np.array(EXAMPLE_POSE) + np.concatenate(
-            [rng.uniform(-spread_deg, spread_deg, 3), rng.uniform(-spread_m, spread_m, 3)]
-        )
-        if model.reachable(pose):
-            poses.append(pose)
-    return np.array(poses)
+    """``n`` reachable poses near the example pose (seeded), in batches, with a cap.
+
+    Raises
+    ------
+    ValueError
+        If fewer than one drawn pose in :data:`MAX_DRAWS_PER_POSE` is reachable (a geometry
+        whose workspace misses the example pose), instead of drawing for ever.
+    """
+    spread = np.array([spread_deg] * 3 + [spread_m] * 3)
+    kept, drawn = [], 0
+    while sum(len(k) for k in kept) < n:
+        if drawn >= MAX_DRAWS_PER_POSE * n:
+            raise ValueError(
+                f"only {sum(len(k) for k in kept)} of {drawn} poses drawn near the example pose "
+                f"are reachable by {model.name}; the checks need {n}"
+            )
+        batch = np.array(EXAMPLE_POSE) + rng.uniform(-spread, spread, size=(2 * n, 6))
+        drawn += batch.shape[0]
+        kept.append(batch[model.reachable(batch)])
+    return np.concatenate(kept)[:n]
+
+
+#: Poses drawn per pose wanted before :func:`_sample_poses` gives up.
+MAX_DRAWS_PER_POSE = 100
 
 
 def check_forward_kinematics(n=20, geometry=None):
@@ -466,7 +481,8 @@ def check_lagrange_single_numeric(n=200, grid=20_000):
         best = float((S @ B).max())
         errors.append(max(0.0, best - m_star))  # nothing on the sphere beats the maximum
         errors.append(max(0.0, m_star * cos_h - best))  # and the grid reaches it
-        errors.append(np.abs(a_star - optimal_backup_axis(N, p)).max())
+        # the library returns the line in its canonical sense; a* is the maximizer +B/|B|
+        errors.append(np.abs(canonical_sign(a_star) - optimal_backup_axis(N, p)).max())
     return _numeric(
         "B/|B| vs optimal_backup_axis",  # the name the symbolic notebook prints
         "10, 11",
@@ -620,8 +636,13 @@ def check_planar_numeric(n=20):
         P, A_r = values[:2], values[-2:]
         joints = values[2:-2].reshape(3, 3, 2)
         Js = [branch_jacobian([1, 1, 1], pts, P) for pts in joints]
+        # the condition numbers come from singular values, before anything is inverted: an
+        # exactly singular rational branch may round to a tiny pivot or to an exact zero
+        if max(np.linalg.cond(J) for J in Js) > 1e4:
+            skipped += 1
+            continue
         stack = np.vstack([np.linalg.inv(J)[[0]] for J in Js])
-        if max(np.linalg.cond(J) for J in Js) > 1e4 or np.linalg.cond(stack) > 1e4:
+        if np.linalg.cond(stack) > 1e4:
             skipped += 1
             continue
         exact = abs(float(proof.ratio_det_at(values)))

@@ -13,6 +13,7 @@ where its outputs change. Then check it with ``pytest notebooks/<name>.ipynb`` (
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 import nbclient
@@ -29,6 +30,28 @@ def strip_timings(nb):
     return changed
 
 
+def coalesce_streams(nb):
+    """Merge consecutive stream outputs of one name (stdout, stderr) into one.
+
+    A kernel flushes a cell's printing in pieces whose number depends on timing; stored as one
+    output each, the same printing would differ from run to run.
+    """
+    for cell in nb.cells:
+        merged = []
+        for out in cell.get("outputs", []):
+            if (
+                merged
+                and out.get("output_type") == "stream"
+                and merged[-1].get("output_type") == "stream"
+                and merged[-1].get("name") == out.get("name")
+            ):
+                merged[-1]["text"] = merged[-1]["text"] + out["text"]
+            else:
+                merged.append(out)
+        if "outputs" in cell:
+            cell["outputs"] = merged
+
+
 def strip_widgets(nb):
     """Drop stored widget state and widget views (they carry random model ids).
 
@@ -43,7 +66,12 @@ def strip_widgets(nb):
 
 
 def execute(path):
-    """Run the notebook at ``path`` top to bottom and write it back with its outputs."""
+    """Run the notebook at ``path`` top to bottom and write it back with its outputs.
+
+    ``MPLBACKEND`` is removed from the environment first (the kernel inherits it): the stored
+    figures must come from the inline backend, as nbval and the book expect.
+    """
+    os.environ.pop("MPLBACKEND", None)
     nb = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(
         nb,
@@ -53,6 +81,7 @@ def execute(path):
         resources={"metadata": {"path": str(Path(path).parent)}},
     )
     client.execute()
+    coalesce_streams(nb)
     strip_timings(nb)
     strip_widgets(nb)
     nbformat.write(nb, path)

@@ -7,8 +7,12 @@ Run from the repository root::
 * ``paper-3rrrs.toml``: :func:`ftjam.model.example_description` of the default
   :class:`ftjam.model.Geometry` (the reading of Figure 2), numbers written in full precision;
   ``tests/test_description.py`` checks that the file equals the description built in code.
-* ``gough-stewart.toml`` and ``6-rus.toml``: the symmetric designs defined below, rounded to
-  micrometres (the loader normalizes every axis).
+* ``gough-stewart.toml`` and ``6-rus.toml``: the symmetric designs defined below, joint
+  centres rounded to micrometres (the loader normalizes every axis). A point that lies on a
+  line by construction (a backup on a leg or a rod, on the line of the force that a jam leaves)
+  is computed from the rounded centres and written in full precision, so that it lies on that
+  line to rounding, not to a micrometre: such a backup is exactly unrestorable (``B = 0``),
+  which rounding would hide behind ratios of a micrometre.
 
 The files are the data; this script records how they were made.
 """
@@ -64,6 +68,11 @@ def _r(v, nd=6):
     return [round(float(x), nd) + 0.0 for x in v]
 
 
+def _full(v):
+    """A point in full precision (``repr`` of each coordinate when written)."""
+    return [float(x) + 0.0 for x in v]
+
+
 def _unit(v):
     v = np.asarray(v, dtype=float)
     return v / np.linalg.norm(v)
@@ -105,8 +114,9 @@ def gough_stewart():
                 "backups": [
                     {"name": "A", "link": 0, "point": _r(B)},
                     {"name": "base_out", "link": 0, "point": _r(B + 0.1 * radial)},
-                    {"name": "cylinder_mid", "link": 2, "point": _r(B + 0.25 * length * u)},
-                    {"name": "piston_mid", "link": 3, "point": _r(B + 0.75 * length * u)},
+                    # on the leg's line: full precision (module notes)
+                    {"name": "cylinder_mid", "link": 2, "point": _full(B + 0.25 * length * u)},
+                    {"name": "piston_mid", "link": 3, "point": _full(B + 0.75 * length * u)},
                 ],
             }
         )
@@ -155,6 +165,7 @@ def six_rus():
         C = B + RUS_CRANK * radial  # crank tip: the U centre, crank horizontal at home
         S = P + _polar(RUS_PLATFORM_RADIUS, phi_p)
         rod = _unit(S - C)
+        rod_mid = 0.5 * (np.array(_r(C)) + np.array(_r(S)))  # on the rod of the written centres
         a1 = tangent
         a2 = _unit(np.cross(rod, a1))
         branches.append(
@@ -168,7 +179,7 @@ def six_rus():
                     {"name": "A", "link": 0, "point": _r(B)},
                     {"name": "base_in", "link": 0, "point": _r(B - 0.1 * radial)},
                     {"name": "crank_mid", "link": 1, "point": _r(B + 0.5 * RUS_CRANK * radial)},
-                    {"name": "rod_mid", "link": 3, "point": _r(0.5 * (C + S))},
+                    {"name": "rod_mid", "link": 3, "point": _full(rod_mid)},
                 ],
             }
         )

@@ -33,14 +33,7 @@ from hypothesis.extra import numpy as hnp
 
 import ftjam
 
-# -- the notebooks' kernels -----------------------------------------------------------------
-# nbval and the book build start Jupyter kernels that inherit this process's environment. With
-# MPLBACKEND set (CI images often set ``MPLBACKEND=Agg``) a kernel would not use the inline
-# backend, its figures would produce no output and the stored outputs would not match. The
-# kernels must choose their backend themselves, so the variable is removed before any starts.
-NOTEBOOK_ENV_REMOVED = ("MPLBACKEND",)
-for _name in NOTEBOOK_ENV_REMOVED:
-    os.environ.pop(_name, None)
+# The notebooks' kernels: MPLBACKEND is removed by the root conftest.py (loaded by every run).
 
 # -- hypothesis ---------------------------------------------------------------------------------
 _COMMON = {
@@ -51,6 +44,16 @@ settings.register_profile("ci", max_examples=60, derandomize=True, database=None
 settings.register_profile("dev", max_examples=1000, derandomize=False, **_COMMON)
 PROFILE_VARIABLE = "FTJAM_HYPOTHESIS_PROFILE"
 settings.load_profile(os.environ.get(PROFILE_VARIABLE, "ci"))
+
+
+def fewer_examples(divisor):
+    """Settings with ``1 / divisor`` of the loaded profile's examples, for slow properties.
+
+    Scaled from the profile (``ci`` or ``dev``), so that a longer local search reaches the slow
+    properties too; never a fixed local count.
+    """
+    return settings(max_examples=max(3, settings().max_examples // divisor))
+
 
 #: Largest condition number of a random branch or J_a accepted by the property tests.
 MAX_COND = 1e4
@@ -142,6 +145,65 @@ def failure_cases(draw, K=None, min_K=2, max_K=40):
     return B, d
 
 
+# -- tie-prone failure cases: where floating-point noise could decide ----------------------
+
+#: The mirror y -> -y, the symmetry of the paper's example about the plane of branch 1.
+MIRROR_Y = np.diag([1.0, -1.0, 1.0])
+
+
+def _clear_of_thresholds(V):
+    """Every component exactly zero or at least 1e-3 of its row's size: away from the
+    tolerance of the sense and tie rules (a component of about ``TOL`` of its vector decides
+    the sense by its last bit, a true boundary that no rule can avoid)."""
+    A = np.abs(np.atleast_2d(V))
+    scale = A.max(axis=1, keepdims=True)
+    return bool(np.all((A == 0) | (A >= 1e-3 * scale)))
+
+
+def clear_unit_rows(k, n=3):
+    """:func:`unit_rows` whose components are zero or clearly not (:func:`_clear_of_thresholds`)."""
+    return unit_rows(k, n).filter(_clear_of_thresholds)
+
+
+@st.composite
+def tie_prone_cases(draw, max_pairs=6):
+    """``(B, d)`` with exact ties: one of four families, drawn by hypothesis.
+
+    ``mirror``: cases and their mirror images (``B M`` with ``M`` the mirror ``y -> -y``, same
+    ``d``), so every weight comes in equal pairs; ``equal``: one row in every sense and axis
+    permutation, all ratios equal; ``orthogonal``: mutually orthogonal rows (each case's optimum
+    useless for the others, as in the paper's example: every weight zero); ``antiparallel``:
+    rows and their opposites (the same lines).
+    """
+    kind = draw(st.sampled_from(["mirror", "equal", "orthogonal", "antiparallel"]))
+    if kind == "mirror":
+        n = draw(st.integers(1, max_pairs))
+        B = draw(clear_unit_rows(n)) * draw(arrays((n, 1), 0.2, 2.0))
+        d = draw(arrays(n, 0.2, 2.0))
+        return np.vstack([B, B @ MIRROR_Y]), np.concatenate([d, d])
+    if kind == "equal":
+        v = draw(clear_unit_rows(1))[0]
+        rows = {tuple(sgn * v[list(perm)]) for perm in ((0, 1, 2), (1, 2, 0), (2, 0, 1))
+                for sgn in (1.0, -1.0)}  # fmt: skip
+        B = np.array(sorted(rows))
+        return B, np.ones(len(B))
+    if kind == "orthogonal":
+        Q = draw(rotations.filter(lambda Q: _clear_of_thresholds(Q.T)))
+        k = draw(st.integers(2, 3))
+        scale = draw(arrays(k, 0.2, 2.0))
+        return Q[:, :k].T * scale[:, None], draw(arrays(k, 0.2, 2.0))
+    n = draw(st.integers(1, max_pairs))
+    B = draw(clear_unit_rows(n)) * draw(arrays((n, 1), 0.2, 2.0))
+    d = draw(arrays(n, 0.2, 2.0))
+    return np.vstack([B, -B]), np.concatenate([d, d])
+
+
+def perturbed(x, noise, relative=1e-12):
+    """``x`` plus noise of ``relative`` times its largest magnitude (zeros move too)."""
+    x = np.asarray(x, dtype=float)
+    return x + relative * float(np.abs(x).max()) * np.asarray(noise, dtype=float)
+
+
 branch_counts = st.sampled_from([2, 3, 6])
 branch_kinds = st.sampled_from(["revolute", "twist"])
 
@@ -179,6 +241,10 @@ def toc_documents():
     return docs
 
 
+#: The matplotlib backend in the environment of the session's book build (not the inline one).
+BOOK_BUILD_MPLBACKEND = "Agg"
+
+
 @pytest.fixture(scope="session")
 def book_build(tmp_path_factory):
     """Build the book once per test session with the README's command; return the output root.
@@ -197,7 +263,12 @@ def book_build(tmp_path_factory):
     jupyter_book = Path(sys.executable).with_name("jupyter-book")
     cmd = [str(jupyter_book), "build", str(ROOT), "--path-output", str(out)]
     cmd += ["-W", "-n", "--keep-going"]
-    result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=900)
+    # with a non-inline backend in the environment, as many CI images and dotfiles set it: the
+    # book must not depend on it (its extension removes it before the kernels start)
+    env = {**os.environ, "MPLBACKEND": BOOK_BUILD_MPLBACKEND}
+    result = subprocess.run(
+        cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900, check=False
+    )
     if result.returncode != 0:
         log = (result.stdout + result.stderr)[-6000:]
         pytest.fail(f"the book build failed (exit {result.returncode}):\n{log}")
@@ -219,21 +290,29 @@ def find_chromium():
     return None
 
 
-@pytest.fixture(scope="session")
-def chromium():
-    """Headless Chromium for the browser tests (the built book, its PDF, JupyterLab).
+#: Why the browser tests skip when no Chromium is found (shown by ``pytest -ra``).
+CHROMIUM_MISSING = (
+    "Chromium not found: the browser tests (built book, PDF, JupyterLab) need it "
+    "(Debian: apt-get install chromium; `make test` installs it when run as root with apt-get)"
+)
 
-    Missing Chromium skips those tests with a message, except in CI, where it is a failure.
+
+def chromium_or_skip():
+    """The Chromium executable, or a skip of the calling test with :data:`CHROMIUM_MISSING`.
+
+    The browser tests run whenever Chromium is found, whatever the environment (``CI`` set or
+    not); they skip only when it is absent, and say so.
     """
     path = find_chromium()
     if path is None:
-        if os.environ.get("CI") == "true":
-            pytest.fail("CI=true but Chromium is not installed (make browser-deps installs it)")
-        pytest.skip(
-            "Chromium not found: the browser tests (built book, PDF, JupyterLab) need it "
-            "(Debian: apt-get install chromium; `make test` installs it in CI)"
-        )
+        pytest.skip(CHROMIUM_MISSING)
     return path
+
+
+@pytest.fixture(scope="session")
+def chromium():
+    """Headless Chromium for the browser tests (the built book, its PDF, JupyterLab)."""
+    return chromium_or_skip()
 
 
 @pytest.fixture

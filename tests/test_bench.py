@@ -111,7 +111,7 @@ def test_comparison_rows():
     assert {(r["c_t"], r["method"]) for r in rows} == {
         (c, m)
         for c in (1, 3)
-        for m in ("paper", "weighted", "best_single", "global_max", "max_min", "lagrange")
+        for m in ("paper", "robust", "weighted", "best_single", "global_max", "max_min", "lagrange")
     }
     for r in rows:
         if r["method"] == "lagrange":

@@ -4,7 +4,7 @@ The build runs once per test session (a session-scoped fixture of conftest.py) w
 command (``jupyter-book build . -W -n --keep-going``) into a temporary directory. The browser
 test opens every built page in headless Chromium from the file system, with name resolution
 disabled so that nothing can come from the network, and asserts that MathJax typeset the math
-and that every image and other resource loaded. It skips when Chromium is missing, except in CI.
+and that every image and other resource loaded. It skips, saying why, when Chromium is missing.
 """
 
 from __future__ import annotations
@@ -181,6 +181,32 @@ def test_no_page_loads_anything_from_the_network(built_book):
     assert (built_book / "mathjax" / "tex-mml-chtml.js").is_file()
 
 
+def test_build_under_a_non_inline_backend_has_every_numbered_figure(built_book):
+    """The session's build runs with ``MPLBACKEND=Agg`` in its environment (conftest.py): every
+    figure of a chapter executed by the build is still there, an image in a numbered figure."""
+    from conftest import BOOK_BUILD_MPLBACKEND
+
+    assert BOOK_BUILD_MPLBACKEND == "Agg"
+    for path, text in _chapter_text():
+        names = re.findall(r"^\s+name: (fig-[\w-]+)$", text, re.M)
+        if not names or "file_format: mystnb" not in text:
+            continue
+        page = (built_book / path.relative_to(ROOT)).with_suffix(".html").read_text()
+        for name in names:
+            figure = re.search(rf'<figure[^>]*id="{name}"[^>]*>(.*?)</figure>', page, re.S)
+            assert figure, f"{path.name}: figure {name} is missing"
+            assert "<img" in figure.group(1), f"{path.name}: figure {name} has no image"
+            assert 'class="caption-number"' in figure.group(1), f"{name} is not numbered"
+
+
+def test_no_page_shows_a_path_of_the_build_machine(built_book):
+    """A documented value must not print where the package was built (a module's repr, say)."""
+    for page in _pages(built_book):
+        text = html.unescape(page.read_text())
+        assert str(ROOT) not in text, f"{page.name} shows the build machine's path {ROOT}"
+        assert "<module '" not in text, f"{page.name} shows a module's repr"
+
+
 def test_text_notebook_chapters_were_executed(built_book):
     """The MyST-NB chapters store no outputs: outputs in their pages prove the build ran them."""
     chapters = [(p, t) for p, t in _chapter_text() if "file_format: mystnb" in t]
@@ -306,6 +332,22 @@ def _fake_chromium(tmp_path, script):
     path.write_text("#!/bin/sh\n" + script)
     path.chmod(0o755)
     return str(path)
+
+
+@pytest.mark.parametrize("ci", [None, "true", "1", "yes"])
+def test_browser_tests_skip_only_when_chromium_is_absent_whatever_ci(monkeypatch, ci):
+    from conftest import CHROMIUM_MISSING, chromium_or_skip
+
+    if ci is None:
+        monkeypatch.delenv("CI", raising=False)
+    else:
+        monkeypatch.setenv("CI", ci)
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    with pytest.raises(pytest.skip.Exception, match="Chromium not found") as skipped:
+        chromium_or_skip()
+    assert str(skipped.value.msg) == CHROMIUM_MISSING
+    monkeypatch.setattr(shutil, "which", lambda name: f"/opt/bin/{name}")
+    assert chromium_or_skip() == "/opt/bin/chromium"
 
 
 def test_check_page_retries_only_a_missing_report_and_says_why(tmp_path):

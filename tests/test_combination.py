@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
-from conftest import failure_cases, random_unit
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import ftjam
-from ftjam.checks import TOL
+from conftest import arrays, failure_cases, perturbed, random_unit, tie_prone_cases
+from ftjam.checks import TOL, canonical_sign
 
 
 def seeded_cases(seed, K=None):
@@ -116,9 +116,11 @@ def test_realigned_axes_face_u1(case):
     assume(not r.degenerate)
     assert np.all(r.u1 @ r.S_aligned > 0)
     assert np.isclose(np.linalg.norm(r.s_opt), 1.0)
-    # eq. (18): s_opt is along the plain sum of the realigned unit vectors
+    # eq. (18): s_opt is along the plain sum of the realigned unit vectors, in the sense rule's
+    # sense (first non-negligible component positive)
     total = r.S_aligned.sum(axis=1)
-    np.testing.assert_allclose(r.s_opt, total / np.linalg.norm(total))
+    np.testing.assert_allclose(r.s_opt, canonical_sign(total / np.linalg.norm(total)))
+    assert r.s_opt[np.flatnonzero(np.abs(r.s_opt) > 1e-9)[0]] > 0
     # eq. (19)-(20)
     np.testing.assert_allclose(r.f_opt, np.abs(B @ r.s_opt) / d)
     assert r.log_w_opt == pytest.approx(np.sum(np.log(r.f_opt)))
@@ -131,7 +133,7 @@ def test_weighted_variant_sums_the_weighted_vectors(case):
     assume(not r.degenerate)
     w = np.exp(r.log_w - r.log_w.max())
     total = r.S_aligned @ w
-    np.testing.assert_allclose(r.s_opt, total / np.linalg.norm(total), atol=1e-12)
+    np.testing.assert_allclose(r.s_opt, canonical_sign(total / np.linalg.norm(total)), atol=1e-12)
     assert r.weighted
 
 
@@ -149,10 +151,23 @@ def test_single_case():
 
 
 def test_tie_in_u1_is_flagged():
-    # three mutually orthogonal axes with equal weights: sigma_1 = sigma_2 = sigma_3
+    # three axes 120 degrees apart in the xy plane: every weight is (1/2)^2, nonzero, and
+    # S_w S_w^T = w^2 (3/2) (I - z z^T): sigma_1 = sigma_2, so u1 is not unique
+    t = np.radians([0.0, 120.0, 240.0])
+    B = np.column_stack([np.cos(t), np.sin(t), np.zeros(3)])
+    r = ftjam.combine(B, [1.0, 1.0, 1.0])
+    assert np.all(np.isfinite(r.log_w)) and np.allclose(r.log_w, 2 * np.log(0.5))
+    assert r.degenerate and not r.u1.any()
+    assert r.reasons[0] == "the two largest singular values of S_w are equal, so u1 is not unique"
+    assert r.fragile and r.restores_all
+
+
+def test_all_zero_weights_are_flagged_with_their_reason():
+    # three mutually orthogonal axes: each single-case axis is useless for the others
     B = np.array([[1.0, 1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
     r = ftjam.combine(B, [1.0, 1.0, 1.0])
-    assert r.degenerate
+    assert r.degenerate and np.all(r.log_w == -np.inf)
+    assert r.reasons[0] == "all weights are zero (S_w = 0), so u1 is undefined"
 
 
 def test_axis_orthogonal_to_u1_is_flagged():
@@ -163,6 +178,15 @@ def test_axis_orthogonal_to_u1_is_flagged():
     S_al, tied = ftjam.realign_axes(S, u1)
     assert tied.tolist() == [False, False, True]
     np.testing.assert_array_equal(S_al[:, 2], S[:, 2])
+    # in combine: a set symmetric about the planes y = 0 and z = 0 has u1 = x, and its two
+    # axes in the plane x = 0 are orthogonal to u1 while every weight is nonzero
+    B = np.array([(1, 0.3, 0.2), (1, -0.3, 0.2), (1, 0.3, -0.2), (1, -0.3, -0.2),
+                  (0, 0.6, 0.8), (0, 0.6, -0.8)])  # fmt: skip
+    r = ftjam.combine(B, np.ones(6))
+    assert np.all(np.isfinite(r.log_w)) and abs(r.u1[0]) == pytest.approx(1.0)
+    assert r.tied.tolist() == [False] * 4 + [True] * 2
+    assert r.reasons[0] == "2 axis(es) orthogonal to u1 within tolerance"
+    assert r.fragile and r.restores_all
 
 
 def test_principal_direction_sign_is_canonical():
@@ -226,3 +250,31 @@ def test_combine_rejects_bad_options():
         ftjam.combine([[1.0, 0.0, 0.0]], [1.0], tol=-1.0)
     with pytest.raises(ValueError, match="weighted"):
         ftjam.combine([[1.0, 0.0, 0.0]], [1.0], weighted="yes")
+
+
+# -- floating-point noise decides nothing ---------------------------------------------------
+
+
+def _shown(x, decimals=6):
+    """What a printed result shows: rounded, with -0.0 as 0.0."""
+    return (np.round(np.asarray(x, dtype=float), decimals) + 0.0).tolist()
+
+
+@given(tie_prone_cases(), st.data())
+def test_noise_of_1e_12_changes_no_rounded_result_sense_or_flag(case, data):
+    """On sets with exact ties (mirror images, equal scores, orthogonal and antiparallel
+    candidates), perturbing B and d by 1e-12 of their size, as another processor's rounding
+    would, changes no printed digit of s_opt or f_opt, no sense of the realigned axes, no tie
+    flag or reason and not the best single axis."""
+    B, d = case
+    noise_B = data.draw(arrays(B.shape))
+    noise_d = data.draw(arrays(d.shape))
+    r = ftjam.combine(B, d)
+    q = ftjam.combine(perturbed(B, noise_B), d * (1.0 + 1e-12 * noise_d))
+    assert _shown(q.s_opt) == _shown(r.s_opt)
+    assert _shown(q.f_opt) == _shown(r.f_opt)
+    assert _shown(q.S_aligned) == _shown(r.S_aligned)
+    assert (q.degenerate, q.reasons) == (r.degenerate, r.reasons)
+    assert q.tied.tolist() == r.tied.tolist()
+    assert q.best_single == r.best_single
+    assert np.isfinite(q.log_w).tolist() == np.isfinite(r.log_w).tolist()

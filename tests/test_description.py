@@ -171,11 +171,18 @@ def test_catalogue():
 def test_the_paper_file_is_the_description_built_from_the_geometry():
     file_model, code = builtin_manipulator("paper-3rrrs"), example_description(Geometry())
     built = description_from_dict(code)
+    # The file was written on one processor, the description is built here: numpy's sin and
+    # cos may take another SIMD code path and differ in the last digit, so floats are compared
+    # with a tolerance far below the file's precision and far above a few rounding errors.
     for a, b in zip(file_model.description.branches, built.branches, strict=True):
-        np.testing.assert_allclose(a.axes, b.axes, atol=1e-15)
-        np.testing.assert_allclose(a.points, b.points, atol=1e-15)
-        np.testing.assert_allclose(a.home_joint_values, b.home_joint_values, atol=1e-15)
-        assert a.backups == b.backups and a.active == b.active == (0, 2)
+        np.testing.assert_allclose(a.axes, b.axes, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(a.points, b.points, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(a.home_joint_values, b.home_joint_values, rtol=0, atol=1e-14)
+        assert a.active == b.active == (0, 2)
+        assert [(s.name, s.link) for s in a.backups] == [(s.name, s.link) for s in b.backups]
+        np.testing.assert_allclose(
+            [s.point for s in a.backups], [s.point for s in b.backups], rtol=0, atol=1e-14
+        )
     assert file_model.description.home_pose == EXAMPLE_POSE
     # and example_manipulator() reads that file, with the example's own link frames
     m = example_manipulator()

@@ -1,5 +1,9 @@
 import numpy as np
 import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+import ftjam
 from conftest import (
     MAX_COND,
     arrays,
@@ -12,10 +16,6 @@ from conftest import (
     unit_rows,
     unit_vectors,
 )
-from hypothesis import assume, given
-from hypothesis import strategies as st
-
-import ftjam
 from ftjam.checks import TOL
 
 
@@ -344,3 +344,18 @@ def test_gough_stewart_ratio_equals_the_closed_form_at_every_location():
 def test_ratio_unit_rejects_unknown_types():
     with pytest.raises(ValueError, match="joint types 'R' or 'P'"):
         ftjam.ratio_unit("S")
+
+
+def test_literal_ratio_of_a_large_backup_column_is_large_not_zero():
+    """A well-formed backup column of large norm makes the restored branch badly scaled, not
+    singular: the literal determinants give its ratio (here 1e10), as the identity does. Only a
+    column in the span of the healthy ones gives 0."""
+    Js = [np.eye(6), np.eye(6)]
+    active = [[0, 1, 2], [3, 4, 5]]
+    big = np.array([1e10, 0.0, 0.0, 0.0, 0.0, 0.0])
+    f = ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, big)
+    assert f == pytest.approx(1e10, rel=1e-9)
+    assert f == pytest.approx(ftjam.fault_tolerance_ratio(Js[0], 0, big), rel=1e-9)
+    assert ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [0, 1.0, 0, 0, 0, 0]) == 0.0
+    with pytest.raises(ValueError, match="column must be finite"):
+        ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [np.nan, 0, 0, 0, 0, 0])

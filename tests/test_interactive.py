@@ -40,7 +40,9 @@ def test_state_agrees_with_the_literal_determinants(pose, joint):
     assert s.f == pytest.approx(np.linalg.norm(s.B) / s.d, rel=1e-12)
     N = ftjam.constraint_wrench(Js[0], joint)
     assert np.allclose(s.N, N)
-    assert s.a_r[2] >= 0.0 and np.isclose(np.linalg.norm(s.a_r), 1.0)
+    # the sense rule: the first non-negligible component is positive
+    assert s.a_r[np.flatnonzero(np.abs(s.a_r) > 1e-9)[0]] > 0
+    assert np.isclose(np.linalg.norm(s.a_r), 1.0)
 
 
 @pytest.mark.parametrize("pose", POSES)
@@ -107,9 +109,11 @@ def test_widgets_build_and_update_without_a_browser():
     assert "joint 1 of branch 1" in _shown_text(box)
     assert [o["output_type"] for o in box.children[-1].outputs] == ["display_data", "stream"]
     assert box.children[-1].outputs[0]["data"]["image/png"]
-    sliders[5].value = SLIDER_RANGES["p_z"][1]  # the highest platform: still reachable?
+    sliders[5].value = SLIDER_RANGES["p_z"][1]  # the highest platform: reachable, so f shows
     out = _shown_text(box)
-    assert "f     =" in out or "not available" in out
+    assert "f     =" in out and "not available" not in out
+    assert "p_z" not in out or "0.480" in out  # the view follows the slider
+    assert interactive_state(p_z=SLIDER_RANGES["p_z"][1], model=MODEL).f > 0
     jam = box.children[2].children[0]
     jam.value = 2
     assert "joint 3 of branch 1" in _shown_text(box)

@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
-from conftest import MAX_COND, arrays, branch_jacobians
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import ftjam
+from conftest import MAX_COND, arrays, branch_jacobians
 
 
 def test_branch_jacobian_columns_are_eq_5_columns(rng):

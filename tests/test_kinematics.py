@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import ftjam
+from conftest import fewer_examples
 from ftjam.kinematics import ParallelManipulator, platform_rotation, pose_from_platform
 
 CATALOGUE = {name: ftjam.builtin_manipulator(name) for name in ftjam.builtin_manipulators()}
@@ -211,7 +212,7 @@ offsets = st.lists(
 )
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@fewer_examples(5)
 @given(hexapods, offsets)
 def test_random_descriptions(data, offs):
     try:
@@ -226,3 +227,33 @@ def test_random_descriptions(data, offs):
     except ValueError:
         assume(False)  # an actuation singularity of the random design
     _check_model(model, poses)
+
+
+def test_rotation_error_of_a_half_turn_is_pi_not_zero():
+    """Newton's method must see a platform turned by 180 degrees as far from its target: the
+    skew part of ``R_target R^T`` vanishes at a half turn, the rotation vector does not."""
+    from ftjam.kinematics import _rotation_error
+
+    for axis in ("x", "y", "z"):
+        R = Rotation.from_euler(axis, 180, degrees=True).as_matrix()
+        assert np.linalg.norm(_rotation_error(R, np.eye(3))) == pytest.approx(np.pi)
+    R = Rotation.from_rotvec([0.3, -0.2, 0.1]).as_matrix()
+    np.testing.assert_allclose(_rotation_error(R, np.eye(3)), [0.3, -0.2, 0.1], atol=1e-12)
+    np.testing.assert_allclose(_rotation_error(R, R), 0.0, atol=1e-15)
+
+
+def test_sampling_an_unreachable_box_fails_fast():
+    """A box that misses the workspace is refused after 1,000 draws, not ten thousand."""
+    model = ftjam.example_manipulator()
+    calls = []
+    real = model.reachable
+
+    def counting(poses, per_branch=False):
+        calls.append(len(poses))
+        return real(poses, per_branch)
+
+    model.reachable = counting
+    low = model.home_pose + [0, 0, 0, 0, 0, 1.6]
+    with pytest.raises(ValueError, match="only 0 of 1000 sampled poses"):
+        ftjam.kinematics.sample_reachable(model, low, low + 1.0, 5, seed=0)
+    assert sum(calls) == 1000

@@ -9,7 +9,7 @@ server started, talking to it over the kernel's websocket, and save a chapter ba
 test opens the lab page in headless Chromium through the DevTools protocol, checks that the
 application shell loads with no console error, opens a chapter as a double click does, and runs
 a tiny ipywidgets notebook: the slider renders, follows the kernel, and a value typed into it
-reaches the kernel. It skips when Chromium is missing, except in CI. The lab runs with an empty
+reaches the kernel. It skips, saying why, when Chromium is missing. The lab runs with an empty
 home directory, which must stay empty.
 """
 

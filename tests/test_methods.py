@@ -1,9 +1,18 @@
 import numpy as np
 import pytest
-from conftest import arrays, failure_cases, unit_rows, unit_vectors
-from hypothesis import assume, given, settings
+from hypothesis import assume, given
+from hypothesis import strategies as st
 
 import ftjam
+from conftest import (
+    arrays,
+    failure_cases,
+    fewer_examples,
+    perturbed,
+    tie_prone_cases,
+    unit_rows,
+    unit_vectors,
+)
 from ftjam.methods import (
     METHODS,
     best_single_method,
@@ -179,7 +188,7 @@ def test_the_paper_variants_follow_eqs_13_to_18(case):
     assert best.log_w == pytest.approx(log_w.max(), rel=1e-9)
 
 
-@settings(max_examples=25)
+@fewer_examples(3)
 @given(methods_cases)
 def test_global_max_and_max_min_dominate_within_their_certified_gaps(case):
     B, d = case
@@ -259,3 +268,46 @@ def test_objectives_and_errors():
         log_weight_bounds(B, [1, 1], [[0, 0, 1.0]], [2.0])
     with pytest.raises(ValueError, match="B\\[0\\] is zero"):
         global_max_method([[0, 0, 0], [1.0, 0, 0]], [1, 1])
+
+
+# -- floating-point noise decides nothing ---------------------------------------------------
+
+
+def _shown(x, decimals=6):
+    return (np.round(np.asarray(x, dtype=float), decimals) + 0.0).tolist()
+
+
+@fewer_examples(6)
+@given(tie_prone_cases(max_pairs=3), st.data())
+def test_noise_of_1e_12_changes_no_chosen_axis_or_tie(case, data):
+    """Mirror twins and other exact ties: every method returns the same axis (to the printed
+    digits) and the same alternatives after a perturbation of 1e-12 of the cases' size."""
+    B, d = case
+    nB, nd = data.draw(arrays(B.shape)), data.draw(arrays(d.shape))
+    B2, d2 = perturbed(B, nB), d * (1.0 + 1e-12 * nd)
+    for method in (best_single_method, paper_method, weighted_method):
+        a, b = method(B, d), method(B2, d2)
+        assert _shown(b.axis) == _shown(a.axis), method.__name__
+        assert _shown(b.alternatives) == _shown(a.alternatives), method.__name__
+    for method in (max_min_method, global_max_method):
+        a, b = method(B, d, **SEARCH), method(B2, d2, **SEARCH)
+        assert _shown(b.axis, 5) == _shown(a.axis, 5), method.__name__
+        assert len(b.alternatives) == len(a.alternatives), method.__name__
+
+
+def test_the_examples_mirror_twins_are_both_found_and_one_is_chosen_by_the_rule():
+    """The max-min axis and the global maximum of the paper's example come as mirror twins
+    (y -> -y); the result lists both and returns the lexicographically largest in the
+    canonical sense, whatever the order the search found them in."""
+    cases = study_cases(example_manipulator(), [EXAMPLE_POSE], 0)
+    mirror = np.diag([1.0, -1.0, 1.0])
+    for method in (max_min_method, global_max_method):
+        r = method(cases.B, cases.d)
+        assert r.tie and len(r.alternatives) == 2
+        first, twin = r.alternatives
+        np.testing.assert_allclose(twin, ftjam.checks.canonical_sign(mirror @ first), atol=1e-9)
+        assert first[1] > 0 > twin[1]  # equal x, then the larger y wins
+        np.testing.assert_array_equal(r.axis, first)
+        # seeded with the twin first, the search still returns the same axis
+        s = method(cases.B, cases.d, seeds=[twin])
+        np.testing.assert_allclose(s.axis, r.axis, atol=1e-9)

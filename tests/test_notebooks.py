@@ -39,6 +39,10 @@ def test_stored_outputs_are_reproducible(path):
     assert nb["metadata"]["kernelspec"]["name"] == "python3"
     for k, cell in enumerate(nb["cells"]):
         assert "execution" not in cell.get("metadata", {}), f"cell {k} stores execution times"
+        kinds = [(o.get("output_type"), o.get("name")) for o in cell.get("outputs", [])]
+        assert not any(
+            a == b and a[0] == "stream" for a, b in zip(kinds[:-1], kinds[1:], strict=True)
+        ), f"cell {k} stores its printing in pieces (timing decides how many): coalesce them"
         if cell["cell_type"] == "code":
             assert cell.get("execution_count") is not None or not cell.get("outputs"), (
                 f"cell {k} has outputs but was not executed"
@@ -52,20 +56,19 @@ def test_stored_outputs_are_reproducible(path):
     ), "a stored output is an error"
 
 
-def test_nbval_passes_with_a_non_inline_matplotlib_backend_in_the_environment():
-    """CI images often set MPLBACKEND=Agg; the notebooks' kernels must still draw inline.
-
-    One notebook with figures runs under nbval in a fresh pytest with ``MPLBACKEND=Agg``. The
-    ``tests`` directory is among its arguments, so that it loads ``tests/conftest.py`` as the
-    full test command does; without the removal of the variable there, the figure cells give no
-    ``text/plain`` output and nbval fails.
-    """
+def test_nbval_of_a_notebook_alone_passes_with_a_non_inline_backend_in_the_environment():
+    """CI images and dotfiles often set MPLBACKEND=Agg; the notebooks' kernels must still draw
+    inline, also when nbval runs on the notebooks alone (``pytest notebooks/x.ipynb``, which
+    does not load ``tests/conftest.py``): the root ``conftest.py`` removes the variable before
+    any kernel starts. Without it the figure cells give no ``text/plain`` output and nbval
+    fails. (``make test-portable`` runs every notebook this way, under other numeric
+    environments.)"""
     root = Path(__file__).parents[1]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     done = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:randomly", "notebooks/example.ipynb",
-         "tests/test_notebooks.py::test_there_are_notebooks"],
+        [sys.executable, "-m", "pytest", "-q", "notebooks/interactive.ipynb"],
         cwd=root, env=env, capture_output=True, text=True, timeout=600, check=False,
     )  # fmt: skip
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-2000:]
+    assert "passed" in done.stdout and "failed" not in done.stdout
     assert "MPLBACKEND" not in os.environ  # removed from this process too, before any kernel

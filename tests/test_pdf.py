@@ -1,8 +1,8 @@
 """`make pdf`: one PDF of the whole book, offline, with the math typeset.
 
 Reuses the session's book build (conftest.py): the single-page build with the same
-``--path-output`` only writes the page, then headless Chromium prints it. Skips when Chromium is
-missing, except in CI.
+``--path-output`` only writes the page, then headless Chromium prints it. Skips, saying why,
+when Chromium is missing.
 """
 
 from __future__ import annotations

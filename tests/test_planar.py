@@ -7,12 +7,12 @@ from fractions import Fraction
 import matplotlib
 import numpy as np
 import pytest
-from conftest import MAX_COND
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import ftjam
+from conftest import MAX_COND
 from ftjam import planar as pl
 from ftjam.plotting import plot_planar_ratio_map, plot_planar_robot
 

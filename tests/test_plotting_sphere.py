@@ -5,10 +5,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from conftest import arrays, unit_vectors  # noqa: E402
 from hypothesis import given  # noqa: E402
 
 import ftjam  # noqa: E402
+from conftest import arrays, unit_vectors  # noqa: E402
 from ftjam.plotting import (  # noqa: E402
     direction_angles,
     plot_axes_on_sphere,

@@ -49,12 +49,13 @@ def test_every_published_number_is_reproduced_within_tolerance(quantities):
 def test_the_computed_senses_follow_the_sign_rules(quantities):
     rows = {(r["key"], r["quantity"]): r for r in rep.reproduction_table(quantities)}
     flipped = {key for (key, _), r in rows.items() if r["flipped"]}
-    # N's sign rule (first non-negligible component positive) gives the printed senses; the
-    # axes follow B = N^T C; s_opt comes out as the paper's up to overall sign
-    assert flipped == {"s_opt"}
-    for key in ("N1", "N3"):
-        N = quantities[key]
-        assert N[np.argmax(np.abs(N) > 1e-9)] > 0
+    # N's sign rule (first non-negligible component positive) gives the printed senses of the
+    # null vectors; every returned axis follows the same rule, so a1 = +-[0, -1, 0] comes out
+    # as [0, 1, 0]; s_opt comes out as the paper's up to overall sign
+    assert flipped == {"a1", "s_opt"}
+    for key in ("N1", "N3", "a1", "a3", "s_opt"):
+        v = quantities[key]
+        assert v[np.argmax(np.abs(v) > 1e-9)] > 0
 
 
 def test_ratios_by_identity_equal_the_determinants(quantities):

@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
-from conftest import arrays, rotations, unit_vectors
 from hypothesis import given
 from hypothesis import strategies as st
 
 import ftjam
+from conftest import arrays, rotations, unit_vectors
 from ftjam.screws import skew
 
 

@@ -3,12 +3,12 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from conftest import arrays, branch_jacobians, rotations
-from hypothesis import assume, given, settings
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import ftjam
 import ftjam.cli.study as study_cli
+from conftest import arrays, branch_jacobians, fewer_examples, perturbed, rotations
 from ftjam.cli import main as cli_main
 from ftjam.model import EXAMPLE_POSE, LOCATION_A, default_backup_locations, example_manipulator
 from ftjam.study import (
@@ -128,7 +128,7 @@ def test_study_equals_combine_on_its_cases(poses):
     assert r.pose_ratios.shape == (len(poses), 2)
 
 
-@settings(max_examples=20)
+@fewer_examples(3)
 @given(arrays((8, 6), 0.0, 1.0), st.permutations(range(8)))
 def test_the_answer_does_not_depend_on_the_order_of_the_poses(unit_box, perm):
     box = DEFAULT_WORKSPACE
@@ -531,3 +531,44 @@ def test_the_study_runs_on_any_catalogue_manipulator(name):
         B, d = ftjam.failure_case(J[c, 4], j, p, R)
         np.testing.assert_allclose(cases.B[g], B, atol=1e-12)
         np.testing.assert_allclose(cases.d[g], d, atol=1e-12)
+
+
+# -- floating-point noise decides nothing ---------------------------------------------------
+
+
+def _mirror_pose(pose):
+    """The mirror image y -> -y of a pose (the example's symmetry: branch 1 maps to itself)."""
+    tx, ty, tz, px, py, pz = pose
+    return np.array([-tx, ty, -tz, px, -py, pz])
+
+
+def _summary(study, branch=0):
+    """What a reader sees of a study: the ranking, its ties, rounded axes and scores."""
+    rows = []
+    for name in study.ranking(branch):
+        r = study.results[branch, name]
+        axis = None if r.s_opt is None else (np.round(r.s_opt, 6) + 0.0).tolist()
+        score = r.log_w_opt if not np.isfinite(r.log_w_opt) else round(float(r.log_w_opt), 6)
+        rows.append((name, axis, score, r.n_unrestorable))
+    return rows, study.ties(branch)
+
+
+@fewer_examples(6)
+@given(arrays(6, -1.0, 1.0), arrays((2, 6)), arrays(len(ftjam.Geometry.LENGTHS)))
+def test_noise_of_1e_12_in_poses_and_geometry_changes_no_ranking_or_rounded_axis(
+    offset, pose_noise, length_noise
+):
+    """A mirror-symmetric pair of poses of the example (exact ties between mirror images),
+    studied at every location; perturbing the poses and every length of the geometry by 1e-12
+    of their size changes no ranking, tie, rounded axis, rounded score or count."""
+    pose = np.asarray(EXAMPLE_POSE) + offset * [8, 8, 8, 0.03, 0.03, 0.03]
+    poses = np.array([pose, _mirror_pose(pose)])
+    assume(MODEL.reachable(poses).all())
+    g = ftjam.Geometry()
+    g2 = g.replace(
+        **{n: getattr(g, n) * (1 + 1e-12 * e) for n, e in zip(g.LENGTHS, length_noise, strict=True)}
+    )
+    other = example_manipulator(g2)
+    a = run_study(poses, MODEL, branches=[0], keep_near_singular=True)
+    b = run_study(perturbed(poses, pose_noise), other, branches=[0], keep_near_singular=True)
+    assert _summary(b) == _summary(a)

@@ -197,3 +197,21 @@ def test_the_lagrange_numeric_check_catches_a_wrong_maximizer(monkeypatch):
     monkeypatch.setattr(V, "optimal_backup_axis", lambda N, p: -library(N, p))
     r = V.check_lagrange_single_numeric(n=5, grid=2000)
     assert not r.passed and r.max_abs_error > 0.1
+
+
+def test_pose_sampling_of_the_checks_gives_up_on_an_unreachable_geometry():
+    """The checks' pose sampler has a cap: a model that reaches no pose near the example pose
+    raises a ValueError instead of drawing for ever."""
+    calls = []
+
+    class Unreachable:
+        name = "unreachable"
+
+        def reachable(self, poses):
+            calls.append(len(poses))
+            assert len(calls) < 1000, "the sampler has no cap"
+            return np.zeros(len(poses), dtype=bool)
+
+    with pytest.raises(ValueError, match="reachable by unreachable"):
+        V._sample_poses(Unreachable(), 3, np.random.default_rng(0))
+    assert sum(calls) <= V.MAX_DRAWS_PER_POSE * 3

@@ -120,7 +120,16 @@ class RemoveSolutions(SphinxTransform):
             node.parent.remove(node)
 
 
+#: Environment variables removed before the build starts any kernel. With ``MPLBACKEND`` set
+#: (``MPLBACKEND=Agg`` in many CI images and dotfiles) the chapters' kernels would not draw with
+#: the inline backend, their figures would produce no output and every ``fig-...`` label would be
+#: undefined: the book must not depend on the caller's environment.
+KERNEL_ENV_REMOVED = ("MPLBACKEND",)
+
+
 def setup(app):
+    for name in KERNEL_ENV_REMOVED:
+        os.environ.pop(name, None)  # the kernels the build starts inherit this environment
     app.add_config_value("ftjam_hide_solutions", False, "env")
     app.connect("config-inited", _hide_solutions_from_env)
     app.add_transform(RemoveSolutions)

@@ -20,8 +20,16 @@ from . import bench, models, reproduce, study, verify
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
+
+class _Modules(tuple):
+    """A tuple of modules shown by their names (no file paths in a printed or documented value)."""
+
+    def __repr__(self):
+        return "(" + ", ".join(m.__name__ for m in self) + ")"
+
+
 #: The command modules, in the order ``--help`` lists them.
-COMMANDS = (reproduce, verify, study, bench, models)
+COMMANDS = _Modules((reproduce, verify, study, bench, models))
 
 
 def build_parser():

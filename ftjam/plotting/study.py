@@ -40,6 +40,7 @@ __all__ = [
 #: Colour and marker of each method in the comparison plots.
 METHOD_STYLES = {
     "paper": ("tab:blue", "o"),
+    "robust": ("tab:cyan", "P"),
     "weighted": ("tab:orange", "s"),
     "best_single": ("tab:green", "^"),
     "global_max": ("tab:red", "D"),
