@@ -87,6 +87,18 @@ from .planar import (
     planar_failure_case,
     planar_ratio,
 )
+from .recovery import (
+    JamSimulation,
+    PlanarJamSimulation,
+    ReconfiguredBranch,
+    RecoveryStatus,
+    circle_path,
+    line_path,
+    path_twists,
+    planar_circle_path,
+    simulate_jam,
+    simulate_planar_jam,
+)
 from .screws import (
     moment_matrix,
     planar_prismatic_column,
@@ -183,4 +195,14 @@ __all__ = [
     "planar_backup_affine",
     "planar_failure_case",
     "planar_ratio",
+    "JamSimulation",
+    "PlanarJamSimulation",
+    "ReconfiguredBranch",
+    "RecoveryStatus",
+    "circle_path",
+    "line_path",
+    "path_twists",
+    "planar_circle_path",
+    "simulate_jam",
+    "simulate_planar_jam",
 ]

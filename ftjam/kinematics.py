@@ -69,6 +69,8 @@ __all__ = [
     "STEP_LENGTH",
     "platform_rotation",
     "pose_from_platform",
+    "products_of_exponentials",
+    "twist_columns",
     "BranchChain",
     "ParallelManipulator",
 ]
@@ -279,6 +281,105 @@ def _twists(axes, points, P, prismatic):
     top = np.where(prismatic[..., None], 0.0, axes)
     bottom = np.where(prismatic[..., None], axes, moment)
     return np.swapaxes(np.concatenate([top, bottom], axis=-1), -1, -2)
+
+
+def products_of_exponentials(theta, axes, points, prismatic, M_R, M_p, base_points=None):
+    r"""Forward kinematics of serial chains of six one-DOF joints by products of exponentials.
+
+    The machinery of :class:`ParallelManipulator` (module notes) for chains given by their
+    screws at a reference configuration (where every ``theta`` is 0), not necessarily the home
+    pose: joint ``k`` turns about the line through ``points[k]`` along ``axes[k]`` (revolute)
+    or translates along ``axes[k]`` (prismatic), and
+
+    .. math::
+
+        T(\theta) = e^{[\mathcal{S}_1]\theta_1}\cdots e^{[\mathcal{S}_6]\theta_6}\,M,
+        \qquad M = (M_R, M_p).
+
+    Parameters
+    ----------
+    theta : array_like, shape (N, 6)
+        Joint values from the reference configuration (radians, metres), one chain per row.
+    axes : array_like, shape (N, 6, 3)
+        Unit joint axes at the reference configuration, world frame.
+    points : array_like, shape (N, 6, 3)
+        A point on each revolute joint's axis at the reference configuration.
+    prismatic : array_like of bool, shape (N, 6)
+        Which joints are prismatic.
+    M_R : array_like, shape (3, 3)
+        The platform's rotation at the reference configuration.
+    M_p : array_like, shape (3,)
+        The platform point at the reference configuration.
+    base_points : array_like, shape (N, 3), optional
+        Where a prismatic first joint is drawn (its point is its base point); the origin if
+        omitted.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``"axes"``, ``"points"`` (N, 6, 3): each joint's axis and point moved by the joints
+        before it (a prismatic joint repeats the point of the joint before it);
+        ``"R"`` (N, 3, 3) and ``"P"`` (N, 3): the platform; ``"link_R"`` (N, 7, 3, 3) and
+        ``"link_t"`` (N, 7, 3): the rigid motion ``X -> link_R X + link_t`` of the link after
+        each joint (entry 0: the first link, which does not move).
+
+    Examples
+    --------
+    >>> from ftjam.model import example_manipulator
+    >>> m = example_manipulator()
+    >>> ch = m.chains(m.home_pose)
+    >>> fk = products_of_exponentials(np.zeros((1, 6)), ch.axes[:1], ch.points[:1],
+    ...                               np.zeros((1, 6), bool), ch.R[0], ch.P[0])
+    >>> np.round(fk["P"], 9) + 0.0
+    array([[0.   , 0.   , 0.416]])
+    """
+    theta = check_array(theta, "theta", shape=(None, 6))
+    n = theta.shape[0]
+    axes = check_array(axes, "axes", shape=(n, 6, 3))
+    points = check_array(points, "points", shape=(n, 6, 3))
+    prismatic = np.asarray(prismatic, dtype=bool)
+    if prismatic.shape != (n, 6):
+        raise ValueError(f"prismatic must have shape ({n}, 6), got {prismatic.shape}")
+    M_R = check_array(M_R, "M_R", shape=(3, 3))
+    M_p = check_array(M_p, "M_p", shape=(3,))
+    if base_points is None:
+        base = np.zeros((n, 3))
+    else:
+        base = check_array(base_points, "base_points", shape=(n, 3))
+    return _poe(theta, axes, points, prismatic, base, M_R, M_p, links=True)
+
+
+def twist_columns(axes, points, P, prismatic):
+    r"""Twist columns of eq. (1) at the platform point ``P``: the branch Jacobians of chains.
+
+    .. math::
+
+        \mathbf{c}_k = \begin{bmatrix}\mathbf{a}_k \\ \mathbf{a}_k\times(P - A_k)
+        \end{bmatrix}\;\text{(R)},\qquad
+        \mathbf{c}_k = \begin{bmatrix}\mathbf{0} \\ \mathbf{a}_k\end{bmatrix}\;\text{(P)}
+
+    Parameters
+    ----------
+    axes, points : array_like, shape (..., n, 3)
+        The joints' world axes and points (as :func:`products_of_exponentials` returns them).
+    P : array_like, shape (..., 3)
+        The platform point.
+    prismatic : array_like of bool, shape (..., n)
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 6, n)
+
+    Examples
+    --------
+    >>> twist_columns([[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]], [0.0, 0.0, 0.0], [False])[:, 0]
+    array([ 0.,  0.,  1.,  0., -1.,  0.])
+    """
+    axes = check_array(axes, "axes")
+    points = check_array(points, "points")
+    P = check_array(P, "P")
+    prismatic = np.asarray(prismatic, dtype=bool)
+    return _twists(axes, points, P, prismatic)
 
 
 # ------------------------------------------------------------------------------------------
