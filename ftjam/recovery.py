@@ -764,7 +764,8 @@ class JamSimulation:
         """Points to draw every branch at every instant: base, joints, platform attachment.
 
         The jammed branch has its backup's point inserted where the backup sits in the chain
-        (after joint ``link``), before and after the jam.
+        (after joint ``link``), before and after the jam; its joints are NaN at an instant
+        that is not followed (there is no configuration to draw).
 
         Returns
         -------
@@ -797,6 +798,8 @@ class JamSimulation:
             line = np.concatenate(
                 [np.broadcast_to(base[i], (self.T, 1, 3)), pts, corners[:, i, None]], axis=1
             )
+            if i == self.branch:  # no configuration where the branch does not follow
+                line[~self.followed, 1:-1] = np.nan
             out.append(line)
         return out
 

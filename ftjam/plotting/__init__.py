@@ -4,6 +4,16 @@ Each helper creates its figure and axes when none is given, imports matplotlib l
 calls ``plt.show()``.
 """
 
+from .animation import (
+    animate_jam,
+    animation_html,
+    frame_indices,
+    jam_animation_html,
+    plot_jam_frame,
+    plot_jam_pose,
+    plot_jam_series,
+    plot_jam_strip,
+)
 from .baseline import plot_baseline_times
 from .drawing import plot_branch_side_view, plot_jam_cartoon, plot_labelled_manipulator
 from .flowchart import METHOD_STEPS, plot_flowchart
@@ -51,6 +61,14 @@ from .study import (
 from .style import BOOK_STYLE, use_book_style
 
 __all__ = [
+    "animate_jam",
+    "animation_html",
+    "frame_indices",
+    "jam_animation_html",
+    "plot_jam_frame",
+    "plot_jam_pose",
+    "plot_jam_series",
+    "plot_jam_strip",
     "binned_ratio_map",
     "plot_binned_ratio_map",
     "BOOK_STYLE",

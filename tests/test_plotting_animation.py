@@ -1,0 +1,301 @@
+"""Pictures that move: the frames drawn, the offline HTML, and its controls in a browser."""
+
+from __future__ import annotations
+
+import html as html_module
+import re
+
+import matplotlib
+import numpy as np
+import pytest
+from test_book import check_page
+
+import ftjam
+from ftjam.plotting.animation import (
+    MAX_FRAMES,
+    MAX_HTML_BYTES,
+    animate_jam,
+    animation_html,
+    frame_indices,
+    jam_animation_html,
+    plot_jam_frame,
+    plot_jam_pose,
+    plot_jam_series,
+    plot_jam_strip,
+)
+from ftjam.recovery import circle_path, planar_circle_path, simulate_jam, simulate_planar_jam
+
+matplotlib.use("Agg")
+
+MODEL = ftjam.example_manipulator()
+_POSES, _TIMES = circle_path(MODEL, n=61)
+SIM = simulate_jam(MODEL, _POSES, _TIMES, branch=0, joint=0, at=_TIMES[30], location="link1_mid")
+ROBOT = ftjam.Planar3RRR()
+_PP, _PT = planar_circle_path(ROBOT, n=41)
+PLANAR = simulate_planar_jam(ROBOT, _PP, _PT, at=_PT[20], point=[0.25, -0.05])
+
+#: Any URL that a page would load: a src or href to http(s) or a protocol-relative address.
+EXTERNAL = re.compile(r"(?:src|href)\s*=\s*[\"']?\s*(?:https?:)?//", re.I)
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+
+
+def _gids(ax):
+    return {a.get_gid() for a in [*ax.lines, *ax.collections] if a.get_gid()}
+
+
+def test_frame_indices_hold_the_jam_and_the_ends():
+    for sim in (SIM, PLANAR):
+        for n in (3, 7, 40):
+            idx = frame_indices(sim, n)
+            assert idx[0] == 0 and idx[-1] == sim.T - 1 and sim.jam_index in idx
+            assert len(idx) == n and np.all(np.diff(idx) > 0)
+    assert frame_indices(SIM, 80).tolist() == list(range(61))  # a short path: every instant
+    with pytest.raises(ValueError, match=f"frames must be at most MAX_FRAMES = {MAX_FRAMES}"):
+        frame_indices(SIM, MAX_FRAMES + 1)
+    with pytest.raises(ValueError, match="frames must be a positive integer"):
+        frame_indices(SIM, 0)
+
+
+def test_the_pose_marks_the_jam_and_the_released_backup_only_after_the_jam():
+    before = plot_jam_pose(SIM, 10)
+    assert "jammed joint" not in _gids(before) and "backup link" not in _gids(before)
+    after = plot_jam_pose(SIM, 45)
+    assert {"jammed joint", "backup link", "backup", "backup axis", "trace"} <= _gids(after)
+    # the backup is drawn where the simulation puts it, and the jammed joint at its point
+    backup = next(c for c in after.collections if c.get_gid() == "backup")
+    np.testing.assert_allclose(np.ravel(backup._offsets3d), SIM.backup_points[45], atol=1e-12)
+    jammed = next(c for c in after.collections if c.get_gid() == "jammed joint")
+    frozen = SIM.chain.kinematics(
+        SIM.chain.theta(SIM.backup_angle[45:46], SIM.joint_values[45:46, 0])
+    )["frozen"][0]
+    np.testing.assert_allclose(np.ravel(jammed._offsets3d), frozen, atol=1e-12)
+    # the trace is the platform point's path up to the instant
+    trace = next(ln for ln in after.lines if ln.get_gid() == "trace")
+    np.testing.assert_allclose(np.array(trace.get_data_3d()).T, _POSES[:46, 3:])
+    assert "backup at" in after.get_title() and "t = " in after.get_title()
+
+
+def test_the_planar_pose_turns_the_backup_body_about_its_point():
+    ax = plot_jam_pose(PLANAR, 35)
+    body = next(ln for ln in ax.lines if ln.get_gid() == "backup link")
+    A, Q, E = np.array(body.get_xydata())
+    np.testing.assert_allclose(Q, PLANAR.backup_point)
+    np.testing.assert_allclose(A, PLANAR.joint_points[35, 0, 0])
+    assert "jammed joint" in _gids(ax)
+    with pytest.raises(ValueError, match="ax must be a 2-D Axes"):
+        plot_jam_pose(PLANAR, 3, ax=plot_jam_pose(SIM, 3))
+
+
+def test_series_have_a_cursor_at_the_instant_and_the_jam():
+    ax = plot_jam_series(SIM, "det_ratio", k=40)
+    cursor = next(ln for ln in ax.lines if ln.get_gid() == "cursor")
+    assert cursor.get_xdata()[0] == SIM.times[40]
+    jam = next(ln for ln in ax.lines if ln.get_gid() == "jam")
+    assert jam.get_xdata()[0] == SIM.jam_time
+    curve = next(ln for ln in ax.lines if ln.get_gid() == "det_ratio")
+    np.testing.assert_array_equal(curve.get_ydata(), SIM.det_ratio)
+    rates = plot_jam_series(SIM, "rates")
+    backup = next(ln for ln in rates.lines if ln.get_gid() == "backup rate")
+    y = backup.get_ydata()
+    assert np.isnan(y[: SIM.jam_index]).all()
+    np.testing.assert_array_equal(y[SIM.jam_index :], SIM.backup_rate[SIM.jam_index :])
+    with pytest.raises(ValueError, match="quantity must be 'det_ratio' or 'rates'"):
+        plot_jam_series(SIM, "torques")
+
+
+def test_frame_and_strip_layouts():
+    top, mid, low = plot_jam_frame(SIM, 40)
+    assert top.name == "3d" and mid.name == low.name == "rectilinear"
+    axes = plot_jam_strip(SIM, 4)
+    assert len(axes) == 5
+    cursors = [ln.get_xdata()[0] for ln in axes[-1].lines if ln.get_gid() == "cursor"]
+    np.testing.assert_array_equal(cursors, SIM.times[frame_indices(SIM, 4)])
+    with pytest.raises(ValueError, match="frames must be at least 2"):
+        plot_jam_strip(SIM, 1)
+    with pytest.raises(ValueError, match="sim must be a JamSimulation or a PlanarJamSimulation"):
+        plot_jam_pose("sim", 0)
+
+
+# --------------------------------------------------------------------------------------
+# The HTML
+# --------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def html():
+    return jam_animation_html(SIM, frames=12, dpi=40)
+
+
+def test_the_html_holds_every_frame_and_nothing_from_the_network(html):
+    frames = re.findall(r'frames\[(\d+)\] = "data:image/png;base64,', html)
+    assert [int(k) for k in frames] == list(range(12))
+    assert EXTERNAL.search(html) is None and "http://" not in html and "https://" not in html
+    assert "font-awesome" not in html and 'class="fa' not in html
+    assert html.count("<svg") == 9  # one inline icon per button
+    assert len(html.encode()) < MAX_HTML_BYTES
+    assert "@media print" in html and html.startswith('<div class="ftjam-animation">')
+
+
+def test_the_html_is_the_same_for_the_same_animation(html):
+    again = jam_animation_html(SIM, frames=12, dpi=40)
+    assert again == html
+    ident = re.search(r'id="_anim_img([0-9a-f]+)"', html).group(1)
+    assert len(ident) == 32 and html.count(ident) >= 5
+
+
+def test_the_html_of_a_planar_animation_and_of_matplotlibs_template():
+    anim = animate_jam(PLANAR, frames=5, dpi=30)
+    assert anim.ftjam_frames.tolist() == frame_indices(PLANAR, 5).tolist()
+    out = animation_html(anim, fps=4, default_mode="once")
+    assert out.count("data:image/png;base64,") == 5 and EXTERNAL.search(out) is None
+    # the raw template does load its icons from a CDN: the test above can fail
+    import matplotlib.pyplot as plt
+
+    raw = animate_jam(PLANAR, frames=2, dpi=20)
+    assert EXTERNAL.search(raw.to_jshtml()) is not None
+    plt.close(raw._fig)
+    with pytest.raises(ValueError, match="default_mode must be 'loop', 'once' or 'reflect'"):
+        animation_html(anim, default_mode="bounce")
+
+
+def test_an_animation_larger_than_the_limit_is_refused(monkeypatch):
+    import ftjam.plotting.animation as animation
+
+    monkeypatch.setattr(animation, "MAX_HTML_BYTES", 20_000)
+    with pytest.raises(ValueError, match="more than MAX_HTML_BYTES = 20000: use fewer frames"):
+        jam_animation_html(PLANAR, frames=4, dpi=30)
+
+
+#: Injected into the page: steps the animation with its buttons, plays it, records console
+#: errors and failed loads, and prints the report for ``check_page``.
+_STEP_SCRIPT = r"""<script>
+(function () {
+  var errors = [];
+  var original = console.error;
+  console.error = function () {
+    errors.push(Array.prototype.join.call(arguments, " "));
+    original.apply(console, arguments);
+  };
+  window.addEventListener("error", function (e) {
+    var t = e.target;
+    errors.push(t && t !== window ? "failed to load " + (t.src || t.href) : "error " + e.message);
+  }, true);
+  function report(out) {
+    var pre = document.createElement("pre");
+    pre.id = "ftjam-browser-check";
+    pre.textContent = JSON.stringify(out);
+    document.body.appendChild(pre);
+  }
+  window.addEventListener("load", function () {
+    setTimeout(function () {
+      var out = {errors: errors, animations: []};
+      var pending = 0;
+      document.querySelectorAll(".animation").forEach(function (div) {
+        var img = div.querySelector("img"), slider = div.querySelector("input[type=range]");
+        var anim = window["anim" + img.id.replace("_anim_img", "")];
+        var buttons = {}, steps = [], icons = [];
+        div.querySelectorAll(".anim-buttons button").forEach(function (b) {
+          buttons[b.title] = b;
+          var svg = b.querySelector("svg"), box = svg ? svg.getBoundingClientRect() : null;
+          icons.push({title: b.title, width: box ? box.width : 0, height: box ? box.height : 0});
+        });
+        function state(label) {
+          steps.push({label: label, frame: anim.current_frame, slider: parseInt(slider.value),
+                      shown: img.src === anim.frames[anim.current_frame].src});
+        }
+        state("start");
+        ["Next frame", "Next frame", "Previous frame", "Last frame", "First frame"]
+          .forEach(function (t) { buttons[t].click(); state(t); });
+        slider.value = 2;
+        slider.dispatchEvent(new Event("input"));
+        state("slider");
+        var result = {frames: anim.frames.length, steps: steps, icons: icons,
+                      width: img.naturalWidth};
+        out.animations.push(result);
+        pending += 1;
+        buttons["First frame"].click();
+        buttons["Play"].click();
+        setTimeout(function () {
+          result.played = anim.current_frame;
+          buttons["Pause"].click();
+          pending -= 1;
+          if (pending === 0) { report(out); }
+        }, 1500);
+      });
+      if (pending === 0) { report(out); }
+    }, 300);
+  });
+})();
+</script>"""
+
+
+def _check_in_chromium(chromium, page, tmp_path):
+    text = page.read_text()
+    page.write_text(text.replace("<head>", "<head>\n" + _STEP_SCRIPT, 1))
+    report, _ = check_page(chromium, page, tmp_path / "profile")
+    assert "error" not in report, report
+    return report
+
+
+def _assert_steps(anim, frames):
+    assert anim["frames"] == frames and anim["width"] > 0
+    labels = [(s["label"], s["frame"], s["slider"]) for s in anim["steps"]]
+    assert labels == [
+        ("start", 0, 0),
+        ("Next frame", 1, 1),
+        ("Next frame", 2, 2),
+        ("Previous frame", 1, 1),
+        ("Last frame", frames - 1, frames - 1),
+        ("First frame", 0, 0),
+        ("slider", 2, 2),
+    ]
+    assert all(s["shown"] for s in anim["steps"])  # the image shows the frame
+    assert len(anim["icons"]) == 9
+    assert all(i["width"] > 0 and i["height"] > 0 for i in anim["icons"]), anim["icons"]
+    assert anim["played"] > 0  # Play advanced the frames
+
+
+@pytest.mark.browser
+def test_the_controls_step_the_frames_offline_in_chromium(chromium, tmp_path, html):
+    page = tmp_path / "animation.html"
+    head = "<!DOCTYPE html>\n<html><head><meta charset='utf-8'></head><body>\n"
+    page.write_text(head + html + "</body></html>\n")
+    report = _check_in_chromium(chromium, page, tmp_path)
+    assert report["errors"] == []
+    assert len(report["animations"]) == 1
+    _assert_steps(report["animations"][0], 12)
+
+
+CHAPTER = "book/after_the_jam"
+
+
+def test_the_chapter_page_holds_the_animations_offline(built_book):
+    page = (built_book / f"{CHAPTER}.html").read_text()
+    blocks = page.split('<div class="ftjam-animation">')[1:]
+    assert len(blocks) >= 2, "the chapter shows no animation"
+    for block in blocks:
+        assert block.count("data:image/png;base64,") >= 10
+        assert len(block.encode()) < MAX_HTML_BYTES
+    for url in re.findall(r"(?:src|href)=\"([^\"]+)\"", page):
+        assert not re.match(r"(https?:)?//", html_module.unescape(url)), url
+    assert "font-awesome" not in page
+
+
+@pytest.mark.browser
+def test_the_chapters_animations_play_offline_in_chromium(built_book, chromium, tmp_path):
+    import shutil
+
+    site = tmp_path / "html"
+    shutil.copytree(built_book, site)
+    report = _check_in_chromium(chromium, site / f"{CHAPTER}.html", tmp_path)
+    assert report["errors"] == [], report["errors"]
+    assert len(report["animations"]) >= 2
+    for anim in report["animations"]:
+        _assert_steps(anim, anim["frames"])
