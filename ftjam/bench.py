@@ -58,6 +58,7 @@ __all__ = [
     "identity_log_weights",
     "run_bench",
     "ik_timing",
+    "simulate_timing",
     "run_study_process",
     "default_location",
     "model_study_figures",
@@ -75,6 +76,8 @@ TARGETS = {
     "max_disagreement": 1e-9,
     "ik_seconds": 5.0,
     "cost_per_case_vs_example": 2.0,
+    "simulate_seconds": 5.0,
+    "animation_seconds": 30.0,
 }
 
 #: The c_t of the method comparison.
@@ -538,6 +541,72 @@ def ik_timing(name="gough-stewart", n_poses=10_000, seed=0):
     }
 
 
+def simulate_timing(name="gough-stewart", n_instants=1000, frames=40, animation=True):
+    """Time a jam simulated along a path (:func:`ftjam.recovery.simulate_jam`) and its animation.
+
+    The path is :func:`ftjam.recovery.circle_path` of the catalogue manipulator with
+    ``n_instants`` instants; branch 0's first active joint jams at mid-path and the backup at
+    :func:`default_location` takes over with the default axis (``s_opt`` over the path). The
+    model is freshly loaded (no cached inverse kinematics), so the time includes the healthy
+    manipulator's inverse kinematics, the combination that chooses the axis and the
+    continuation after the jam. The animation (:func:`ftjam.plotting.animation.jam_animation_html`)
+    is timed separately.
+
+    Parameters
+    ----------
+    name : str, optional
+        A name of :func:`ftjam.builtin_manipulators`.
+    n_instants : int, optional
+        Instants of the path (at least 2).
+    frames : int, optional
+        Frames of the animation.
+    animation : bool, optional
+        Also time the animation.
+
+    Returns
+    -------
+    dict
+        ``simulate_model``, ``simulate_location``, ``simulate_instants``, ``simulate_seconds``
+        (wall time), ``simulate_cpu_seconds``, ``simulate_followed`` (instants followed); with
+        ``animation``: ``animation_seconds``, ``animation_frames`` and ``animation_bytes``.
+
+    Examples
+    --------
+    >>> fig = simulate_timing("6-rus", n_instants=20, animation=False)
+    >>> fig["simulate_instants"], fig["simulate_followed"]
+    (20, 20)
+    """
+    from .description import builtin_manipulator
+    from .recovery import circle_path, simulate_jam
+
+    if isinstance(n_instants, bool) or not isinstance(n_instants, int) or n_instants < 2:
+        raise ValueError(f"n_instants must be an integer of at least 2, got {n_instants!r}")
+    location = default_location(builtin_manipulator(name))
+    model = builtin_manipulator(name)
+    poses, times = circle_path(model, n=n_instants)
+    at = float(times[n_instants // 2])
+    t0, c0 = time.perf_counter(), time.process_time()
+    joint = model.active[0][0]
+    sim = simulate_jam(model, poses, times, branch=0, joint=joint, at=at, location=location)
+    fig = {
+        "simulate_model": name,
+        "simulate_location": location,
+        "simulate_instants": n_instants,
+        "simulate_seconds": time.perf_counter() - t0,
+        "simulate_cpu_seconds": time.process_time() - c0,
+        "simulate_followed": int(sim.followed.sum()),
+    }
+    if animation:
+        from .plotting.animation import jam_animation_html
+
+        t0 = time.perf_counter()
+        html = jam_animation_html(sim, frames=frames)
+        fig["animation_seconds"] = time.perf_counter() - t0
+        fig["animation_frames"] = html.count("data:image/png;base64,")
+        fig["animation_bytes"] = len(html.encode())
+    return fig
+
+
 def run_comparison(
     c_t_values=COMPARISON_CT, seed=0, branch=0, location=LOCATION_A, lagrange_timeout=30.0
 ):
@@ -614,6 +683,11 @@ def targets_met(fig):
             if "ik_seconds" in fig
             else {}
         ),
+        **{
+            key: fig[key] <= TARGETS[key]
+            for key in ("simulate_seconds", "animation_seconds")
+            if key in fig
+        },
         **(
             {
                 "cost_per_case_vs_example": fig["cost_per_case_vs_example"]

@@ -1,4 +1,5 @@
 import json
+import re
 
 import numpy as np
 import pytest
@@ -15,6 +16,7 @@ from ftjam.bench import (
     run_bench,
     run_comparison,
     run_study_process,
+    simulate_timing,
     targets_met,
 )
 from ftjam.cli.bench import main
@@ -66,13 +68,14 @@ def test_run_bench_figures():
 
 def test_cli_json_keys(capsys, tmp_path):
     out_file = tmp_path / "bench.json"
-    assert main(["--poses", "20", "--no-study", "--json", "--output", str(out_file)]) == 0
+    argv = ["--poses", "20", "--no-study", "--no-simulate"]
+    assert main([*argv, "--json", "--output", str(out_file)]) == 0
     fig = json.loads(capsys.readouterr().out)
     keys = {"speedup_vs_literal", "ratio_to_floor", "max_disagreement", "identity_seconds"}
     keys |= {"floor_seconds", "literal_seconds_extrapolated", "K", "c_t"}
     assert keys <= set(fig)
     assert json.loads(out_file.read_text()) == fig
-    assert main(["--poses", "20", "--no-study"]) == 0
+    assert main(["--poses", "20", "--no-study", "--no-simulate"]) == 0
     assert "speed-up over literal" in capsys.readouterr().out
 
 
@@ -97,6 +100,36 @@ def test_cli_refuses_bad_arguments_before_any_work(capsys, monkeypatch, argv, me
         main(argv)
     assert exc.value.code == 2
     assert message in capsys.readouterr().err
+
+
+def test_the_jam_simulation_benchmark_line(capsys):
+    fig = simulate_timing("gough-stewart", n_instants=30, frames=5)
+    assert fig["simulate_location"] == "base_out" and fig["simulate_followed"] == 30
+    assert fig["animation_frames"] == 5 and 0 < fig["animation_bytes"] < 5_000_000
+    assert fig["simulate_seconds"] > 0 and fig["animation_seconds"] > 0
+    met = targets_met(
+        {
+            **fig,
+            "study_seconds": 1.0,
+            "study_peak_memory_mb": 1.0,
+            "ratio_to_floor": 1.0,
+            "speedup_vs_literal": 1e4,
+            "max_disagreement": 0,
+        }
+    )
+    assert set(met) >= {"simulate_seconds", "animation_seconds"}
+    argv = ["--poses", "20", "--no-study", "--no-ik", "--instants", "12"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert re.search(
+        r"jam simulation, gough-stewart \(backup at base_out\): 12 path instants in "
+        r"[0-9.]+ s .*12 followed; animation of 12 frames in [0-9.]+ s",
+        out,
+    )
+    with pytest.raises(SystemExit) as exc:
+        main(["--poses", "20", "--no-study", "--no-ik", "--instants", "1"])
+    assert exc.value.code == 2
+    assert "argument --instants: a path needs at least 2 instants, got 1" in capsys.readouterr().err
 
 
 def test_the_study_process_reports_time_and_memory():
@@ -125,7 +158,8 @@ def test_comparison_rows():
 
 
 def test_bench_on_another_model(capsys):
-    assert main(["--model", "6-rus", "--poses", "20", "--no-study", "--no-ik", "--json"]) == 0
+    argv = ["--model", "6-rus", "--poses", "20", "--no-study", "--no-ik", "--no-simulate"]
+    assert main([*argv, "--json"]) == 0
     fig = json.loads(capsys.readouterr().out)
     assert fig["model"] == "6-rus" and fig["location"] == "A" and fig["K"] == 20
     assert fig["max_disagreement"] < 1e-9

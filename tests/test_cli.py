@@ -41,7 +41,14 @@ def test_the_check_finds_argparse_where_it_is():
 def test_every_command_is_registered_in_its_own_module():
     parser = ftjam.cli.build_parser()
     sub = next(a for a in parser._actions if a.dest == "command")
-    assert list(sub.choices) == ["reproduce", "verify-derivations", "study", "bench", "models"]
+    assert list(sub.choices) == [
+        "reproduce",
+        "verify-derivations",
+        "study",
+        "simulate",
+        "bench",
+        "models",
+    ]
     for module in ftjam.cli.COMMANDS:
         assert module.__name__.startswith("ftjam.cli.")
 

@@ -4,9 +4,10 @@ One module per command, each with ``register(subparsers)``, which adds the comma
 sub-parser and sets ``func`` to the callable that runs it and returns the exit code (called
 with the parsed arguments and the sub-parser, which reports bad arguments):
 :mod:`ftjam.cli.reproduce` (``reproduce``), :mod:`ftjam.cli.verify`
-(``verify-derivations``), :mod:`ftjam.cli.study` (``study``), :mod:`ftjam.cli.bench`
-(``bench``) and :mod:`ftjam.cli.models` (``models``). The library modules
-(:mod:`ftjam.reproduction`, :mod:`ftjam.verify`, :mod:`ftjam.study`, :mod:`ftjam.bench`)
+(``verify-derivations``), :mod:`ftjam.cli.study` (``study``), :mod:`ftjam.cli.simulate`
+(``simulate``), :mod:`ftjam.cli.bench` (``bench``) and :mod:`ftjam.cli.models` (``models``).
+The library modules (:mod:`ftjam.reproduction`, :mod:`ftjam.verify`, :mod:`ftjam.study`,
+:mod:`ftjam.recovery`, :mod:`ftjam.bench`)
 compute and format; only these modules parse arguments and print. Bad arguments are refused
 before any work, with a message naming the argument and exit status 2.
 """
@@ -16,12 +17,12 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import bench, models, reproduce, study, verify
+from . import bench, models, reproduce, simulate, study, verify
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 #: The command modules, in the order ``--help`` lists them.
-COMMANDS = (reproduce, verify, study, bench, models)
+COMMANDS = (reproduce, verify, study, simulate, bench, models)
 
 
 def build_parser():
@@ -33,7 +34,9 @@ def build_parser():
     """
     parser = argparse.ArgumentParser(
         prog="python -m ftjam",
-        description="Fault tolerance to joint jam: reproduce, verify, study and benchmark.",
+        description=(
+            "Fault tolerance to joint jam: reproduce, verify, study, simulate and benchmark."
+        ),
     )
     sub = parser.add_subparsers(dest="command", required=True)
     for module in COMMANDS:

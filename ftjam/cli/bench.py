@@ -17,6 +17,7 @@ from ..bench import (
     run_bench,
     run_comparison,
     run_study_process,
+    simulate_timing,
     targets_met,
 )
 from ._args import DEFAULT_MODEL, manipulator, output_file, positive_int, seed
@@ -80,6 +81,18 @@ def add_arguments(p):
     p.add_argument(
         "--no-ik", action="store_true", help="skip the inverse-kinematics timing (gough-stewart)"
     )
+    p.add_argument(
+        "--instants",
+        type=positive_int,
+        default=1000,
+        metavar="N",
+        help="path instants of the jam simulation (default 1000; at least 2)",
+    )
+    p.add_argument(
+        "--no-simulate",
+        action="store_true",
+        help="skip the jam simulation (gough-stewart, 1000 path instants) and its animation",
+    )
     p.add_argument("--compare", action="store_true", help="also run the method comparison over c_t")
     p.add_argument(
         "--output",
@@ -122,6 +135,12 @@ def run_command(args, parser=None):
     fig = run_bench(args.poses, args.seed, location=locations[name], model=model)
     if not args.no_ik:
         fig.update(ik_timing(n_poses=args.poses, seed=args.seed))
+    if not args.no_simulate:
+        if args.instants < 2:
+            parser.error(
+                f"argument --instants: a path needs at least 2 instants, got {args.instants}"
+            )
+        fig.update(simulate_timing(n_instants=args.instants, frames=min(40, args.instants)))
     if not args.no_study:
         if example:
             fig.update(run_study_process(args.poses, args.seed, (name,)))
@@ -167,6 +186,14 @@ def run_command(args, parser=None):
             f"({fig['ik_branch_solves']} branch solves) in {fig['ik_seconds']:.2f} s "
             f"(processor time {fig['ik_cpu_seconds']:.2f} s), "
             f"{fig['ik_reachable']} reachable, largest residual {fig['ik_max_residual']:.1e}"
+        )
+    if "simulate_seconds" in fig:
+        print(
+            f"jam simulation, {fig['simulate_model']} (backup at {fig['simulate_location']}): "
+            f"{fig['simulate_instants']} path instants in {fig['simulate_seconds']:.2f} s "
+            f"(processor time {fig['simulate_cpu_seconds']:.2f} s), "
+            f"{fig['simulate_followed']} followed; animation of {fig['animation_frames']} frames "
+            f"in {fig['animation_seconds']:.1f} s, {fig['animation_bytes'] / 1e6:.1f} MB"
         )
     if "study_seconds" in fig:
         print(

@@ -1,0 +1,212 @@
+"""``python -m ftjam simulate``: every catalogue model, the outputs, and every bad argument."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import ftjam
+import ftjam.cli.simulate as simulate_cli
+from ftjam.cli import main as cli_main
+from ftjam.recovery import circle_path
+
+#: The jam of branch 0 of each model: its active joint and a restorable location.
+JAMS = {
+    "paper-3rrrs": ("0", "A"),
+    "gough-stewart": ("2", "base_out"),
+    "6-rus": ("0", "A"),
+}
+
+
+def _run(capsys, *argv):
+    code = cli_main(["simulate", "--no-progress", *argv])
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.mark.parametrize("name", list(JAMS))
+@pytest.mark.parametrize("path", ["line", "circle"])
+def test_simulate_runs_on_every_catalogue_model(capsys, name, path):
+    joint, location = JAMS[name]
+    argv = ["--model", name, "--path", path, "--instants", "60", "--jam", "0", joint, "--at", "5"]
+    code, out, _ = _run(capsys, *argv, "--location", location, "--json")
+    assert code == 0
+    res = json.loads(out)
+    assert res["model"] == name and res["instants"] == 60 and res["jam_index"] == 30
+    assert res["followed_after_jam"] == 30 and res["not_followed"] == []
+    assert res["axis_source"] == "s_opt" and len(res["det_ratio"]) == 60
+    assert res["status"][29] == "healthy" and res["status"][30] == "followed"
+    # the JSON is the library's result: the same numbers from the library directly
+    model = (
+        ftjam.example_manipulator() if name == "paper-3rrrs" else ftjam.builtin_manipulator(name)
+    )
+    poses, times = simulate_cli.PATHS[path](model, n=60)
+    sim = ftjam.simulate_jam(
+        model, poses, times, branch=0, joint=int(joint), at=5.0, location=location
+    )
+    assert res["jam_ratio"] == round(sim.jam_ratio, 6)
+    code, out, _ = _run(capsys, *argv, "--location", location)
+    assert code == 0 and f"ratio at the jam (eq. 12): f = {sim.jam_ratio:+.4f}" in out
+    assert "followed after the jam: 30 of 30 instants" in out
+
+
+def test_simulate_reads_a_poses_file_and_writes_an_animation(tmp_path, capsys):
+    model = ftjam.example_manipulator()
+    poses, _ = circle_path(model, n=21)
+    f = tmp_path / "path.csv"
+    f.write_text(
+        "theta_x,theta_y,theta_z,p_x,p_y,p_z\n"
+        + "\n".join(",".join(f"{x:.9f}" for x in p) for p in poses)
+        + "\n"
+    )
+    html = tmp_path / "jam.html"
+    argv = ["--path", str(f), "--duration", "4", "--jam", "1", "2", "--at", "2.0"]
+    argv += ["--location", "base_mid", "--axis", "0", "1", "0", "--animation", str(html)]
+    code, out, _ = _run(capsys, *argv, "--frames", "6")
+    assert code == 0, out
+    assert "axis [+0.000, +1.000, +0.000] (given)" in out
+    assert f"animation: {html} (6 frames)" in out
+    page = html.read_text()
+    assert page.count("data:image/png;base64,") == 6
+    assert not re.search(r"(?:src|href)=\"(?:https?:)?//", page) and "https://" not in page
+    code, out, _ = _run(capsys, *argv, "--frames", "6", "--json")
+    res = json.loads(out)
+    assert res["animation"] == str(html) and res["path"] == str(f) and res["times"][-1] == 4.0
+
+
+def test_simulate_reports_the_instants_it_cannot_follow(capsys):
+    argv = ["--path", "circle", "--instants", "81", "--jam", "0", "0", "--at", "5", "--location"]
+    argv += ["A", "--axis", "-0.791", "0.549", "0.271"]
+    code, out, _ = _run(capsys, *argv)
+    assert code == 0
+    assert re.search(r"not followed: \d+ instants \(\d+ unreachable\); first at instant \d+", out)
+    assert "unreachable: Newton's method finds no configuration" in out
+
+
+def test_simulate_reports_a_location_without_a_restorable_case(capsys):
+    argv = ["--model", "gough-stewart", "--path", "line", "--instants", "11", "--jam", "0", "2"]
+    code, _, err = _run(capsys, *argv, "--at", "5", "--location", "A")
+    assert code == 2
+    assert "simulate: error: location 'A': no failure case of branch 0" in err
+
+
+def test_simulate_shows_a_progress_bar_on_a_terminal():
+    # tqdm writes to standard error; without a terminal (here) it stays silent
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ftjam",
+            "simulate",
+            "--path",
+            "line",
+            "--instants",
+            "30",
+            "--jam",
+            "0",
+            "0",
+            "--at",
+            "5",
+            "--location",
+            "A",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "simulate:" not in done.stderr and "followed after the jam" in done.stdout
+
+
+def _refused(capsys, monkeypatch, *argv):
+    """Run ``simulate`` with bad arguments: exit status 2 before any simulation starts."""
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the simulation started despite a bad argument")
+
+    monkeypatch.setattr(simulate_cli, "simulate_jam", no_work)
+    with pytest.raises(SystemExit) as exc:
+        cli_main(["simulate", *argv])
+    assert exc.value.code == 2
+    return capsys.readouterr().err
+
+
+_GOOD = {"--path": ["circle"], "--jam": ["0", "0"], "--at": ["5"], "--location": ["A"]}
+
+
+def _argv(**changes):
+    opts = dict(_GOOD)
+    for key, value in changes.items():
+        opts[f"--{key.replace('_', '-')}"] = value
+    return [x for k, v in opts.items() if v is not None for x in (k, *v)]
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"jam": ["7", "0"]}, "argument --jam: 7 is not a branch of paper-3rrrs (0 to 2)"),
+        (
+            {"jam": ["0", "1"]},
+            "argument --jam: joint 1 of branch 0 of paper-3rrrs is not active "
+            "(active joints: 0, 2)",
+        ),
+        ({"jam": ["0", "-1"]}, "argument --jam: must be a non-negative integer (0-based), got -1"),
+        ({"jam": ["0", "x"]}, "argument --jam: must be an integer, got 'x'"),
+        ({"jam": ["0"]}, "argument --jam: expected 2 arguments"),
+        ({"at": ["12"]}, "argument --at: 12 is outside the path's times (0 to 10 s)"),
+        ({"at": ["-0.5"]}, "argument --at: -0.5 is outside the path's times"),
+        ({"at": ["nan"]}, "argument --at: must be a finite number, got nan"),
+        ({"at": ["soon"]}, "argument --at: must be a number, got 'soon'"),
+        ({"location": ["Z"]}, "argument --location: unknown backup location 'Z' of paper-3rrrs"),
+        ({"axis": ["0", "0", "0"]}, "argument --axis: must be a nonzero direction"),
+        ({"axis": ["1", "0"]}, "argument --axis: expected 3 arguments"),
+        ({"path": ["missing.csv"]}, "argument --path: poses file 'missing.csv' does not exist"),
+        ({"instants": ["1"]}, "argument --instants: a path needs at least 2 instants, got 1"),
+        ({"instants": ["0"]}, "argument --instants: must be a positive integer, got 0"),
+        ({"duration": ["0"]}, "argument --duration: must be a positive number, got 0"),
+        ({"frames": ["500"]}, "argument --frames: must be at most 80, got 500"),
+        ({"model": ["robot-x"]}, "argument --model: 'robot-x' is neither a manipulator of"),
+        ({"animation": ["no/such/dir/a.html"]}, "argument --animation: cannot write"),
+        ({"path": None}, "the following arguments are required: --path"),
+        ({"jam": None}, "the following arguments are required: --jam"),
+        ({"at": None}, "the following arguments are required: --at"),
+        ({"location": None}, "the following arguments are required: --location"),
+    ],
+    ids=lambda x: x if isinstance(x, str) else ",".join(f"{k}={v}" for k, v in x.items()),
+)
+def test_simulate_refuses_bad_arguments_naming_them(capsys, monkeypatch, changes, message):
+    assert message in _refused(capsys, monkeypatch, *_argv(**changes))
+
+
+def test_simulate_refuses_bad_poses_files(tmp_path, capsys, monkeypatch):
+    assert "is a directory" in _refused(capsys, monkeypatch, *_argv(path=[str(tmp_path)]))
+    one = tmp_path / "one.csv"
+    one.write_text("0,0,0,0,0,0.416\n")
+    err = _refused(capsys, monkeypatch, *_argv(path=[str(one)]))
+    assert "argument --path: " in err and "holds 1 pose; a path needs at least 2" in err
+    far = tmp_path / "far.csv"
+    far.write_text("0,0,0,0,0,0.416\n0,0,0,0,0,2.0\n")
+    err = _refused(capsys, monkeypatch, *_argv(path=[str(far)]))
+    assert "argument --path: pose 1 ([0.0, 0.0, 0.0, 0.0, 0.0, 2.0]) cannot be followed" in err
+    bad = tmp_path / "bad.csv"
+    bad.write_text("0,0,0,0,0\n")
+    assert "bad.csv, line 1: a pose needs 6 fields" in _refused(
+        capsys, monkeypatch, *_argv(path=[str(bad)])
+    )
+    err = _refused(capsys, monkeypatch, *_argv(path=[str(one)], instants=["5"]))
+    assert "argument --instants: only for a generated path" in err
+
+
+def test_the_generated_paths_fit_in_the_documented_workspaces():
+    for name in JAMS:
+        model = ftjam.builtin_manipulator(name)
+        low, high = model.workspace
+        for make in simulate_cli.PATHS.values():
+            poses, times = make(model, n=50)
+            assert np.all(poses >= low - 1e-12) and np.all(poses <= high + 1e-12)
+            assert times[0] == 0.0 and times[-1] == simulate_cli.DEFAULT_DURATION
