@@ -46,7 +46,9 @@ with its reason (:class:`RecoveryStatus`): *unreachable* (Newton's method does n
 criterion), *another working mode* (its determinant changed sign since the jam: the chain
 crossed a singularity), *actuation singular* (the stacked rows of ``J_a^{-1}`` of the
 manipulator in service are singular, the criterion of
-:meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`). A backup whose column is
+:meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`, or their determinant has
+the other sign than at the jam: the path crossed an actuation singularity, where the platform
+can move with every actuator locked, between the jam and that instant). A backup whose column is
 dependent on the other columns at the jam (ratio ``f = 0`` of eq. 12) is a *singular
 reconfiguration*: it is reported at every instant from the jam on, and nothing is solved.
 
@@ -140,7 +142,8 @@ class RecoveryStatus(enum.IntEnum):
     SINGULAR = 3
     #: The new chain's Jacobian changed the sign of its determinant since the jam.
     WORKING_MODE = 4
-    #: The stacked active rows of the manipulator in service are singular.
+    #: The stacked active rows of the manipulator in service are singular, or their determinant
+    #: changed sign since the jam (the path crossed an actuation singularity).
     ACTUATION_SINGULAR = 5
     #: The backup's column depends on the other columns at the jam: f = 0 of eq. (12).
     SINGULAR_RECONFIGURATION = 6
@@ -157,7 +160,9 @@ REASONS = {
     RecoveryStatus.WORKING_MODE: "another working mode: the reconfigured branch's Jacobian "
     "changed the sign of its determinant since the jam (it crossed a singularity)",
     RecoveryStatus.ACTUATION_SINGULAR: "actuation singular: the stacked active rows J_a^-1 of "
-    "the manipulator in service are singular",
+    "the manipulator in service are singular, or their determinant has the other sign than at "
+    "the jam (the path crossed an actuation singularity, where the platform can move with every "
+    "actuator locked)",
     RecoveryStatus.SINGULAR_RECONFIGURATION: "singular reconfiguration: at the jam the backup's "
     "column depends on the other columns of the branch (f = 0 of eq. 12); nothing is solved",
 }
@@ -351,6 +356,21 @@ def _stacked_rows(inv, active):
 def _actuation_singular(rows):
     s = np.linalg.svd(rows, compute_uv=False)
     return s[..., -1] <= TOL * np.maximum(s[..., 0], 1.0)
+
+
+def _service_rows(inv_h, inv_n, active, branch, joint, order):
+    """``J_a^{-1}`` in service: the healthy rows, with the jammed branch's from its new chain.
+
+    ``inv_h`` (n, nb, 6, 6) are the healthy branch inverses, ``inv_n`` (n, 6, 6) the new
+    chain's (rows in chain ``order``); the branch's other active joints keep their slots and
+    the backup (``-1`` in ``order``) takes the jammed joint's.
+    """
+    rows = _stacked_rows(inv_h, active)
+    first = sum(len(a) for a in active[:branch])
+    for a_idx, j in enumerate(active[branch]):
+        src = order.index(-1) if j == joint else order.index(j)
+        rows[:, first + a_idx] = inv_n[:, src]
+    return rows
 
 
 def _branch_singular(J):
@@ -1086,14 +1106,13 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         backup_rate[done] = r_n[:, pos_r]
         backup_axes[done] = fk["axes"][:, pos_r]
         backup_points[done] = fk["points"][:, pos_r]
-        inv_all = inv_h[done].copy()
-        rows_n = _stacked_rows(inv_all, model.active)
-        # the branch's active rows: its other active joints, and the backup in the jammed slot
-        start_slot = slot - model.active[branch].index(joint)
-        for a_idx, j in enumerate(model.active[branch]):
-            src = pos_r if j == joint else order.index(j)
-            rows_n[:, start_slot + a_idx] = inv_n[:, src]
-        singular = _actuation_singular(rows_n)
+        rows_n = _service_rows(inv_h[done], inv_n, model.active, branch, joint, order)
+        # the sign of det J_a^-1 in service at the jam itself (theta = 0, the pose at `at`)
+        inv_jam = np.linalg.inv(model.branch_jacobians(jam_pose))[None]
+        inv_r = np.linalg.inv(J0)[None]
+        rows_jam = _service_rows(inv_jam, inv_r, model.active, branch, joint, order)
+        crossed = np.sign(np.linalg.det(rows_n)) != np.sign(np.linalg.det(rows_jam[0]))
+        singular = _actuation_singular(rows_n) | crossed
         status[done[singular]] = RecoveryStatus.ACTUATION_SINGULAR
         keep = ~singular
         d_ok = done[keep]
@@ -1375,11 +1394,16 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
     condition = np.linalg.cond(rows_h)
     J0 = branch_jacobian([1, 1, 1], [Q, E0, C0], jam_pose[:2])
     angle0 = math.atan2(*(E0 - Q)[::-1])
+    pts_jam = robot.joint_points(jam_pose)
+    J_all = [branch_jacobian([1, 1, 1], pts_jam[i], jam_pose[:2]) for i in range(3)]
+    rows_jam = _planar_rows(J_all, robot.active)
     l2 = float(robot.l2)
     if _branch_singular(J0):
         status[jam_index:] = RecoveryStatus.SINGULAR_RECONFIGURATION
     else:
         sign0 = np.sign(np.linalg.det(J0))
+        rows_jam[branch] = np.linalg.inv(J0)[0]
+        sign_a = np.sign(np.linalg.det(rows_jam))
         last = 0.0
         for k in range(jam_index, T):
             C = pts[k, branch, 2]
@@ -1400,7 +1424,7 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
             rows = rows_h[k].copy()
             inv_n = np.linalg.inv(Jn)
             rows[branch] = inv_n[0]
-            if _actuation_singular(rows):
+            if _actuation_singular(rows) or np.sign(np.linalg.det(rows)) != sign_a:
                 status[k] = RecoveryStatus.ACTUATION_SINGULAR
                 continue
             status[k] = RecoveryStatus.FOLLOWED

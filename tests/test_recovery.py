@@ -335,6 +335,47 @@ def test_an_instant_the_new_chain_cannot_reach_is_reported_with_its_reason():
     assert sim.chain.follow(th, poses[last], poses[first]) is None
 
 
+def _rows_in_service(model, sim, pose, J_new):
+    """``J_a^{-1}`` of the manipulator in service, stacked here from the branch inverses."""
+    inv = [np.linalg.inv(J) for J in model.branch_jacobians(pose)]
+    inv[sim.branch] = None
+    inv_new = np.linalg.inv(J_new)
+    rows = []
+    for i, act in enumerate(model.active):
+        for j in act:
+            if i != sim.branch:
+                rows.append(inv[i][j])
+            else:
+                rows.append(inv_new[sim.chain.order.index(-1 if j == sim.joint else j)])
+    return np.array(rows)
+
+
+def test_crossing_an_actuation_singularity_is_reported():
+    """The paper's s_opt over a path at A, and a jam of joint 3: J_a in service flips sign."""
+    model = MODELS["paper-3rrrs"]
+    poses, times = circle_path(model, n=200, fraction=0.3)
+    sim = simulate_jam(model, poses, times, branch=0, joint=2, at=5.0, location="A")
+    crossed = [k for k, _, s, _ in sim.failures() if s == RecoveryStatus.ACTUATION_SINGULAR]
+    assert crossed and crossed[0] > sim.jam_index
+    first = crossed[0]
+    assert "crossed an actuation singularity" in sim.reason(first)
+    assert sim.followed[:first].all()
+    # an independent computation at the first such instant: continue the new chain there and
+    # stack J_a^-1 from the branch inverses; its determinant has the other sign than at the jam
+    last = first - 1
+    th = sim.chain.theta(sim.backup_angle[last], sim.joint_values[last, 0])
+    th_new, J_new = sim.chain.follow(th, poses[last], poses[first])
+    J_jam = sim.chain.kinematics(np.zeros((1, 6)))["J"][0]
+    sign_jam = np.sign(np.linalg.det(_rows_in_service(model, sim, sim.jam_pose, J_jam)))
+    J_new = sim.chain.kinematics(th_new[None])["J"][0]
+    assert np.sign(np.linalg.det(_rows_in_service(model, sim, poses[first], J_new))) != sign_jam
+    J_last = sim.chain.jacobian(sim.backup_angle[last], sim.joint_values[last, 0])
+    assert np.sign(np.linalg.det(_rows_in_service(model, sim, poses[last], J_last))) == sign_jam
+    # det_ratio by itself grows before the crossing: a large ratio, not a good one
+    assert sim.det_ratio[last] > 10 * sim.det_ratio[sim.jam_index]
+    assert sim.condition[last] > 100 * sim.condition[sim.jam_index]
+
+
 def _flipped(k, make):
     """A stand-in for ``ReconfiguredBranch.follow`` that returns ``make(J)`` from call ``k`` on."""
     follow, calls = ReconfiguredBranch.follow, []
