@@ -32,6 +32,7 @@ parts:
     chapters:
       - file: notebooks/study
       - file: notebooks/own_manipulator
+      - file: book/after_the_jam
   - caption: For the classroom
     numbered: true
     chapters:
@@ -57,6 +58,7 @@ parts:
           - file: book/api/reproduction
           - file: book/api/symbolic
           - file: book/api/study
+          - file: book/api/recovery
           - file: book/api/interactive
           - file: book/api/plotting
           - file: book/api/cli

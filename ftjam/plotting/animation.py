@@ -204,7 +204,7 @@ def _draw_spatial(ax, geo, k, labels):
             drive = geo.lines[sim.branch][k, sim.chain.link + 1 : sim.chain.link + 3]
             ax.plot(*drive.T, color=_JAM, lw=4.0, alpha=0.8, gid="backup link")
         if labels:
-            ax.text(*(A + [0.0, 0.0, 0.04 * m.size]), "backup", color=color, fontsize=9)
+            ax.text(*(A + [0.0, 0.0, -0.1 * m.size]), "backup", color=color, fontsize=9)
     # the jammed joint, from the jam on
     if after:
         line = geo.lines[sim.branch][k]
@@ -215,9 +215,9 @@ def _draw_spatial(ax, geo, k, labels):
         if np.all(np.isfinite(X)):
             ax.scatter(*X, color=_JAM, marker="X", s=90, depthshade=False, gid="jammed joint")
             if labels:
-                ax.text(*(X + [0.0, 0.0, -0.06 * m.size]), "jammed", color=_JAM, fontsize=9)
+                ax.text(*(X + [0.0, 0.0, 0.05 * m.size]), "jammed", color=_JAM, fontsize=9)
     equal_aspect_3d(ax, geo.bounds, margin=0.02)
-    ax.set_box_aspect((1, 1, 1), zoom=1.2)
+    ax.set_box_aspect((1, 1, 1), zoom=1.3)
     ax.set_title(_title(sim, k), fontsize=10)
 
 
@@ -381,7 +381,16 @@ def _frame_figure(planar, dpi=None, fig=None):
         import matplotlib.pyplot as plt
 
         fig = plt.figure(figsize=(7.5, 7.5), dpi=dpi)
-    grid = fig.add_gridspec(3, 1, height_ratios=(3.4, 1.0, 1.0), hspace=0.45)
+    grid = fig.add_gridspec(
+        3,
+        1,
+        height_ratios=(3.6, 1.0, 1.0),
+        hspace=0.5,
+        left=0.11,
+        right=0.97,
+        top=0.97,
+        bottom=0.07,
+    )
     top = fig.add_subplot(grid[0], projection=None if planar else "3d")
     return fig, (top, fig.add_subplot(grid[1]), fig.add_subplot(grid[2]))
 
