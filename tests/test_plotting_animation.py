@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import html as html_module
 import re
+from pathlib import Path
 
 import matplotlib
 import numpy as np
@@ -239,7 +240,7 @@ _STEP_SCRIPT = r"""<script>
 def _check_in_chromium(chromium, page, tmp_path):
     text = page.read_text()
     page.write_text(text.replace("<head>", "<head>\n" + _STEP_SCRIPT, 1))
-    report, _ = check_page(chromium, page, tmp_path / "profile")
+    report, _ = check_page(chromium, page, Path(tmp_path) / "profile")
     assert "error" not in report, report
     return report
 
@@ -290,12 +291,17 @@ def test_the_chapter_page_holds_the_animations_offline(built_book):
 
 @pytest.mark.browser
 def test_the_chapters_animations_play_offline_in_chromium(built_book, chromium, tmp_path):
+    """The controls step the frames in the built chapter, which adds no console error to those
+    that every page of the book's theme prints (measured on a chapter without animations)."""
     import shutil
 
     site = tmp_path / "html"
     shutil.copytree(built_book, site)
-    report = _check_in_chromium(chromium, site / f"{CHAPTER}.html", tmp_path)
-    assert report["errors"] == [], report["errors"]
+    report = _check_in_chromium(chromium, site / f"{CHAPTER}.html", tmp_path / "chapter")
+    baseline = _check_in_chromium(chromium, site / "book" / "jam.html", tmp_path / "baseline")
+    assert baseline["animations"] == []
+    added = [e for e in report["errors"] if e not in baseline["errors"]]
+    assert added == [], added
     assert len(report["animations"]) >= 2
     for anim in report["animations"]:
         _assert_steps(anim, anim["frames"])
