@@ -246,10 +246,11 @@ def test_batched_failure_cases_equal_the_single_case_functions(data, M, moving_l
         assert ftjam.axis_ratio(B[m], d[m], a) == pytest.approx(f, rel=1e-9, abs=1e-12)
         # the literal determinant ratio of a one-branch manipulator with every joint active
         # but the backup's: the branch identity holds whatever the joint kinds
-        literal = ftjam.fault_tolerance_ratio_det(
-            [J[m]], [list(range(6))], 0, j, ftjam.revolute_column(axis, p[m])
-        )
-        assert literal == pytest.approx(f, rel=1e-8, abs=1e-12)
+        column = ftjam.revolute_column(axis, p[m])
+        literal = ftjam.fault_tolerance_ratio_det([J[m]], [list(range(6))], 0, j, column)
+        # the literal path's zero rule (|N . c_r| <= TOL |c_r| is exactly 0) reaches this far
+        zero_rule = TOL * np.linalg.norm(column) / d[m]
+        assert literal == pytest.approx(f, rel=1e-8, abs=max(1e-12, zero_rule))
 
 
 def test_batched_core_names_the_singular_member():
