@@ -53,6 +53,16 @@ def test_every_command_is_registered_in_its_own_module():
         assert module.__name__.startswith("ftjam.cli.")
 
 
+def test_the_documented_commands_show_no_file_path():
+    """The API page documents COMMANDS by Sphinx's description of it: names, no paths."""
+    from sphinx.util.inspect import object_description
+
+    root = str(Path(ftjam.__file__).resolve().parents[1])
+    for text in (repr(ftjam.cli.COMMANDS), object_description(ftjam.cli.COMMANDS)):
+        assert root not in text and "<module" not in text
+        assert "ftjam.cli.reproduce" in text and "ftjam.cli.models" in text
+
+
 def test_the_console_script_runs_a_command():
     script = Path(sys.executable).with_name("ftjam")
     assert script.is_file(), "the ftjam console script is not installed"

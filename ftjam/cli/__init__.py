@@ -16,17 +16,31 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 
 from . import bench, models, reproduce, simulate, study, verify
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
 
-class _Modules(tuple):
-    """A tuple of modules shown by their names (no file paths in a printed or documented value)."""
+class _Modules(Sequence):
+    """A sequence of modules shown by their names (no file paths in a printed or documented value).
+
+    Not a tuple: Sphinx documents a tuple by the reprs of its items, a module's repr holds its
+    file's path.
+    """
+
+    def __init__(self, modules):
+        self._modules = tuple(modules)
+
+    def __getitem__(self, index):
+        return self._modules[index]
+
+    def __len__(self):
+        return len(self._modules)
 
     def __repr__(self):
-        return "(" + ", ".join(m.__name__ for m in self) + ")"
+        return "(" + ", ".join(m.__name__ for m in self._modules) + ")"
 
 
 #: The command modules, in the order ``--help`` lists them.
