@@ -30,6 +30,7 @@ from .description import (
     manipulator_from_dict,
     read_description,
 )
+from .design import LocationSearch, search_location, search_region
 from .equations import EQUATIONS
 from .failure import (
     axis_ratio,
@@ -60,6 +61,7 @@ from .jacobians import (
     split_active_passive,
 )
 from .kinematics import ParallelManipulator, pose_from_platform
+from .link_cases import LinkCases, link_cases, single_force_optimum
 from .model import (
     ACTIVE,
     EXAMPLE_POSE,
@@ -86,6 +88,15 @@ from .planar import (
     planar_backup_affine,
     planar_failure_case,
     planar_ratio,
+)
+from .regions import (
+    Region,
+    box_region_3d,
+    characteristic_length,
+    default_region,
+    polygon_region,
+    segment_region,
+    unit_free_log_w,
 )
 from .screws import (
     moment_matrix,
@@ -183,4 +194,17 @@ __all__ = [
     "planar_backup_affine",
     "planar_failure_case",
     "planar_ratio",
+    "LocationSearch",
+    "search_location",
+    "search_region",
+    "LinkCases",
+    "link_cases",
+    "single_force_optimum",
+    "Region",
+    "box_region_3d",
+    "characteristic_length",
+    "default_region",
+    "polygon_region",
+    "segment_region",
+    "unit_free_log_w",
 ]

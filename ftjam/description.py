@@ -27,11 +27,14 @@ every joint value is zero (the product-of-exponentials convention of *Modern Rob
     name = "A"
     link = 0                           # 0: the base; k: the link after the k-th one-DOF joint
     point = [0.55, 0.0, 0.0]           # world frame, at the home pose
+    type = "R"                         # optional: "R" revolute (default) or "P" prismatic
 
 Joint types: ``R`` (``axis``, ``point``), ``P`` (``axis``), ``U`` (two revolute joints through
 ``point`` along ``axes``), ``S`` (three revolute joints through ``point``, along ``axes`` or the
-world ``x, y, z``). Each branch expands to six one-DOF joints, indexed 0-5 in that order;
-``active = true`` marks an actuated R or P joint, six in all. Axes are normalized.
+world ``x, y, z``). A backup is revolute (``type = "R"``, the paper's, the default) or
+prismatic (``type = "P"``: a slider, whose ratio depends on the link it rides on, not on its
+point; the point only places it). Each branch expands to six one-DOF joints, indexed 0-5 in
+that order; ``active = true`` marks an actuated R or P joint, six in all. Axes are normalized.
 
 Every problem gets a :class:`ValueError` that names the branch, the joint and the field: an
 unknown joint type, a wrong number of joints, a zero or non-finite axis, ``active`` on a U or S,
@@ -80,7 +83,7 @@ _JOINT_KEYS = {
 _TOP_KEYS = ({"name", "home_pose", "workspace", "branches"}, {"description", "source"})
 _WORKSPACE_KEYS = ({"low", "high"}, {"description"})
 _BRANCH_KEYS = ({"joints"}, {"backups", "home_joint_values", "base_point", "platform_point"})
-_BACKUP_KEYS = ({"name", "link", "point"}, set())
+_BACKUP_KEYS = ({"name", "link", "point"}, {"type"})
 
 
 @dataclass(frozen=True)
@@ -94,11 +97,14 @@ class BackupSpec:
         0: the base; ``k``: the link after the ``k``-th one-DOF joint of the branch.
     point : tuple of float
         The backup's point, world frame, at the home pose.
+    type : str
+        ``"R"`` (revolute, the default) or ``"P"`` (prismatic).
     """
 
     name: str
     link: int
     point: tuple
+    type: str = "R"
 
 
 @dataclass(frozen=True, eq=False)
@@ -296,7 +302,10 @@ def _branch(data, i, home_P):
         if isinstance(link, bool) or not isinstance(link, int) or not 0 <= link <= 6:
             _fail(bwhere, "link", f"must be an integer 0..6 (0: the base), got {link!r}")
         point = tuple(float(x) for x in _vector(b["point"], bwhere, "point"))
-        backups.append(BackupSpec(name, link, point))
+        btype = b.get("type", "R")
+        if btype not in ("R", "P"):
+            _fail(bwhere, "type", f"must be 'R' (revolute) or 'P' (prismatic), got {btype!r}")
+        backups.append(BackupSpec(name, link, point, btype))
     for arr in (axes, points, home_q, base_point, platform_point):
         arr.setflags(write=False)
     return BranchDescription(

@@ -83,10 +83,24 @@ def _projections(J, j, N, single=False):
     return d
 
 
-def _rows(N, p, R=None):
-    """``B = (N_omega + p x N_f) R`` on validated ``N`` (M, 6), ``p`` (M, 3), ``R`` (M, 3, 3)."""
-    row = N[:, :3] + np.cross(p, N[:, 3:])
+def _rows(N, p, R=None, backup="R"):
+    """``B = (N_omega + p x N_f) R`` on validated ``N`` (M, 6), ``p`` (M, 3), ``R`` (M, 3, 3).
+
+    For a prismatic backup (column ``[0; u]``) the row is ``N_f R``: the force, without ``p``.
+    """
+    row = N[:, 3:].copy() if backup == "P" else N[:, :3] + np.cross(p, N[:, 3:])
     return row if R is None else np.einsum("mi,mij->mj", row, R)
+
+
+#: The backup joint types: ``"R"`` (revolute, column ``[a; a x p]``, the paper's) and ``"P"``
+#: (prismatic, column ``[0; u]``).
+BACKUP_TYPES = ("R", "P")
+
+
+def _check_backup_type(backup):
+    if backup not in BACKUP_TYPES:
+        raise ValueError(f"backup must be a joint type 'R' or 'P', got {backup!r}")
+    return backup
 
 
 def _check_batch(J, name="J"):
@@ -173,7 +187,7 @@ def batched_jammed_projections(J, j, N):
     return _projections(J, j, N)
 
 
-def batched_backup_rows(N, p, R=None):
+def batched_backup_rows(N, p, R=None, backup="R"):
     r"""The rows ``B = N^T C(p_r) R_r`` of eqs. (9)-(10) for a batch of poses.
 
     .. math::
@@ -184,13 +198,20 @@ def batched_backup_rows(N, p, R=None):
     with ``N = [N_omega; N_f]``. A backup on the fixed base has ``R_r = I``; one on a moving
     link has the rotation of that link from the design pose, eq. (9).
 
+    A **prismatic** backup (``backup="P"``) has the column ``c_r = [0; u]`` (eq. 5 with the
+    rotation part zero), so ``N^T c_r = N_f . (R_r u)`` and its row is ``B = N_f^T R_r``: the
+    constraint force, independent of ``p``. Its best direction (eq. 11) lies along the force,
+    wherever the slider is.
+
     Parameters
     ----------
     N : array_like, shape (M, 6)
     p : array_like, shape (M, 3)
-        ``p_r = P - A_r`` at each pose.
+        ``p_r = P - A_r`` at each pose (unused by a prismatic backup).
     R : array_like, shape (M, 3, 3), optional
         ``(R_r)_{c_0,c}`` at each pose; identity (a backup on the base) if omitted.
+    backup : {"R", "P"}, optional
+        The backup joint's type: revolute (the paper's) or prismatic.
 
     Returns
     -------
@@ -200,15 +221,17 @@ def batched_backup_rows(N, p, R=None):
     --------
     >>> batched_backup_rows([[0, 0, 0, 0, 1, 0]], [[0.3, 0, 0.4]])
     array([[-0.4,  0. ,  0.3]])
+    >>> batched_backup_rows([[0, 0, 0, 0, 1, 0]], [[0.3, 0, 0.4]], backup="P")
+    array([[0., 1., 0.]])
     """
     N = check_array(N, "N", shape=(None, 6))
     p = check_array(p, "p", shape=(N.shape[0], 3))
     if R is not None:
         R = check_array(R, "R", shape=(N.shape[0], 3, 3))
-    return _rows(N, p, R)
+    return _rows(N, p, R, _check_backup_type(backup))
 
 
-def batched_failure_cases(J, j, p, R=None):
+def batched_failure_cases(J, j, p, R=None, backup="R"):
     r"""The pairs ``(B, d)`` of eqs. (7)-(10) for a batch of poses of one branch and joint.
 
     .. math::
@@ -226,6 +249,8 @@ def batched_failure_cases(J, j, p, R=None):
         ``p_r = P - A_r`` of the backup location at each pose.
     R : array_like, shape (M, 3, 3), optional
         ``(R_r)_{c_0,c}`` of eq. (9) (a backup on a moving link); identity if omitted.
+    backup : {"R", "P"}, optional
+        The backup joint's type (:func:`batched_backup_rows`): for ``"P"``, ``B = N_f^T R_r``.
 
     Returns
     -------
@@ -242,7 +267,7 @@ def batched_failure_cases(J, j, p, R=None):
     if J.shape[1] != 6:
         raise ValueError(f"J must have shape (M, 6, 6) for a backup row, got {J.shape}")
     N, d = batched_constraint_wrenches(J, j)
-    return batched_backup_rows(N, p, R), d
+    return batched_backup_rows(N, p, R, backup), d
 
 
 __all__ = [
@@ -250,6 +275,7 @@ __all__ = [
     "batched_jammed_projections",
     "batched_backup_rows",
     "batched_failure_cases",
+    "BACKUP_TYPES",
     "constraint_wrench",
     "relative_rotation",
     "backup_row",
@@ -446,8 +472,11 @@ def jammed_projection(J, j, N=None):
     return float(_projections(J[None], j, N[None], single=True)[0])
 
 
-def failure_case(J, j, p, R=None):
+def failure_case(J, j, p, R=None, backup="R"):
     """The pair ``(B, d)`` of one failure case, eqs. (7)-(10).
+
+    For a prismatic backup (``backup="P"``, column ``[0; u]``) the row is the constraint force
+    ``B = N_f^T R_r`` and ``|B u| / d`` is its ratio of eq. (12) for a unit direction ``u``.
 
     Parameters
     ----------
@@ -459,6 +488,8 @@ def failure_case(J, j, p, R=None):
         ``p_r = P - A_r`` for the backup location at the pose.
     R : array_like, shape (3, 3), optional
         ``(R_r)_{c_0,c}`` of eq. (9).
+    backup : {"R", "P"}, optional
+        The backup joint's type (revolute by default, as in the paper).
 
     Returns
     -------
@@ -470,6 +501,8 @@ def failure_case(J, j, p, R=None):
     >>> B, d = failure_case(np.eye(6), 4, [0.3, 0, 0.4])
     >>> B, d
     (array([-0.4,  0. ,  0.3]), 1.0)
+    >>> failure_case(np.eye(6), 4, [0.3, 0, 0.4], backup="P")[0]
+    array([0., 1., 0.])
     """
     J = _check_square_branch(J, "J")
     j = check_index(j, 6, "j")
@@ -477,7 +510,7 @@ def failure_case(J, j, p, R=None):
     R = None if R is None else check_rotation(R, "R")[None]
     N = _null_wrenches(J[None], j, single=True)
     d = _projections(J[None], j, N, single=True)
-    return _rows(N, p[None], R)[0], float(d[0])
+    return _rows(N, p[None], R, _check_backup_type(backup))[0], float(d[0])
 
 
 def axis_ratio(B, d, a):

@@ -512,8 +512,15 @@ class ParallelManipulator:
                     raise ValueError(
                         f"backup location {name!r} is on different links in different branches"
                     )
+                types = {s.type for s in specs if s is not None}
+                if len(types) != 1:
+                    raise ValueError(
+                        f"backup location {name!r} has different types in different branches"
+                    )
                 points = tuple(None if s is None else s.point for s in specs)
-                locs.append(BackupLocation(name, links.pop(), branch_points=points))
+                locs.append(
+                    BackupLocation(name, links.pop(), branch_points=points, type=types.pop())
+                )
             self._backups = tuple(locs)
         return self._backups
 

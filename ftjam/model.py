@@ -504,6 +504,10 @@ class BackupLocation:
     branch_points : sequence of (array_like, shape (3,) or None), optional
         A point per branch instead of ``point`` (a description's backups: the world points at
         the home pose); ``None`` where a branch has no such location.
+    type : {"R", "P"}, optional
+        The backup joint's type: ``"R"``, revolute (the paper's, column ``[a; a x p_r]``), or
+        ``"P"``, prismatic (column ``[0; u]``: its ratio ``|F . u| / d`` does not depend on the
+        point, only on the link's rotation ``R_r``; see :func:`ftjam.failure.batched_backup_rows`).
 
     Examples
     --------
@@ -519,10 +523,13 @@ class BackupLocation:
     point: tuple = (0.0, 0.0, 0.0)
     axis_frame: tuple = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
     branch_points: tuple = None
+    type: str = "R"
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
             raise ValueError(f"name must be a non-empty string, got {self.name!r}")
+        if self.type not in ("R", "P"):
+            raise ValueError(f"type must be a backup joint type 'R' or 'P', got {self.type!r}")
         link = self.link
         if isinstance(link, str):
             if not link:

@@ -394,10 +394,12 @@ class FailureCases:
     def unit(self):
         """Unit of each case's ratio of eq. (12) (revolute backup), shape (K,) of str.
 
-        ``"1"`` (a pure number) for a jammed revolute joint, ``"m"`` (a lever arm) for a jammed
-        prismatic one; see :func:`ftjam.failure.ratio_unit`.
+        With a revolute backup, ``"1"`` (a pure number) for a jammed revolute joint and ``"m"``
+        (a lever arm) for a jammed prismatic one; with a prismatic backup (``location.type ==
+        "P"``), ``"1/m"`` and ``"1"``; see :func:`ftjam.failure.ratio_unit`.
         """
-        return np.array([ratio_unit(t) for t in self.jammed_type], dtype=object)
+        backup = getattr(self.location, "type", "R")
+        return np.array([ratio_unit(t, backup) for t in self.jammed_type], dtype=object)
 
 
 def failure_cases(model, poses, branch, location=LOCATION_A, design_pose=None, J=None):
@@ -461,7 +463,7 @@ def failure_cases(model, poses, branch, location=LOCATION_A, design_pose=None, J
     B = np.empty((poses.shape[0], len(active), 3))
     d = np.empty((poses.shape[0], len(active)))
     for a, j in enumerate(active):
-        B[:, a], d[:, a] = batched_failure_cases(J[:, branch], j, p, R)
+        B[:, a], d[:, a] = batched_failure_cases(J[:, branch], j, p, R, location.type)
     c_t = poses.shape[0]
     types = np.array([model.joint_types[branch][j] for j in active])
     return FailureCases(

@@ -10,6 +10,8 @@ import time
 
 import numpy as np
 
+from ..design import search_location
+from ..regions import LENGTH_KINDS, characteristic_length, unit_free_log_w
 from ..study import COND_MAX, read_poses, run_study, sample_poses, study_memory
 from ._args import DEFAULT_MODEL, distinct, manipulator, positive_int, seed
 
@@ -97,8 +99,55 @@ def add_arguments(p):
         action="store_true",
         help=f"also study the poses whose condition number exceeds {COND_MAX:g} (counted anyway)",
     )
+    p.add_argument(
+        "--search-location",
+        default=None,
+        metavar="LINK",
+        help="also search the best backup point over the description's region of this link "
+        "(an index, 0 the base, or a link name) with its axis, per studied branch",
+    )
+    p.add_argument(
+        "--objective",
+        choices=("product", "paper"),
+        default="product",
+        help="objective of --search-location: sum log f at the best axis (product, default) "
+        "or the paper's log w_opt at s_opt",
+    )
+    p.add_argument(
+        "--length",
+        type=_length,
+        default="platform",
+        metavar="L",
+        help="characteristic length of the unit-free scores: platform (default), workspace, "
+        "size or a positive number of metres",
+    )
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+
+
+def _length(text):
+    """``--length``: a kind of :func:`ftjam.regions.characteristic_length` or metres."""
+    if text in LENGTH_KINDS:
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(
+            f"must be one of {', '.join(LENGTH_KINDS)} or a positive number, got {text!r}"
+        )
+    return value
+
+
+def _search_link(parser, text, model):
+    """``--search-location``: a link index or a link name of the model."""
+    link = int(text) if text.isdigit() else text
+    try:
+        model.link_index(link)
+    except ValueError as exc:
+        parser.error(f"argument --search-location: {exc}")
+    return link
 
 
 def _available_memory():
@@ -228,12 +277,31 @@ def run_command(args, parser):
     int
         0, or 2 if the library refuses the input.
     """
+    link = None
+    if getattr(args, "search_location", None) is not None:
+        link = _search_link(parser, args.search_location, args.model)
     try:
         result = study_from_args(args, parser)
+        length = characteristic_length(args.model, getattr(args, "length", "platform"))
+        searches = []
+        if link is not None:
+            for b in result.branches:
+                searches.append(
+                    search_location(
+                        args.model, result.poses, b, link, objective=args.objective, length=length
+                    )  # fmt: skip
+                )
     except ValueError as exc:  # e.g. a workspace box that is almost nowhere reachable
         print(f"study: error: {exc}", file=sys.stderr)
         return 2
     summary = result.to_dict()
+    summary["length"] = length
+    for row in summary["results"]:
+        r = result.results[row["branch"], row["location"]]
+        free = unit_free_log_w(r.log_w_opt, r.cases.unit, length)
+        row["log_w_opt_unit_free"] = free if np.isfinite(free) else None
+    if link is not None:
+        summary["location_search"] = [s.to_dict() for s in searches]
     summary["seed"] = None if args.poses_file else args.seed
     summary["poses_file"] = args.poses_file
     if args.json:
@@ -260,8 +328,44 @@ def run_command(args, parser):
             note = f"  ({r.n_unrestorable} cases unrestorable)" if r.n_unrestorable else ""
             print(f"  {name:16s} [{s}]  {r.log_w_opt:12.3f}  {r.min_f_opt:8.4f}{note}")
         print(f"  best location by eq. (20): {result.best_location(b)}")
+        free = {n: unit_free_log_w(result.results[b, n].log_w_opt, result.results[b, n].cases.unit,
+                                   length) for n in result.ranking(b)}  # fmt: skip
+        if unit != "1":
+            print(f"  unit-free log w_opt (L = {length:.4g} m): "
+                  + ", ".join(f"{n} {v:.3f}" for n, v in free.items()))  # fmt: skip
+    for s in searches:
+        _print_search(s)
     print(f"\nwall time: {result.timing['total']:.2f} s")
     return 0
+
+
+def _print_search(s):
+    """The text report of one location search."""
+    what = "sum log f at its best axis" if s.objective == "product" else "log w_opt at s_opt"
+    print(
+        f"\nlocation search, branch {s.cases.branch}, link {s.cases.link!r} ({s.region.kind} "
+        f"region, {s.cases.K} cases, objective: {what})"
+    )
+    if s.axis is None:
+        print("  no point of the region restores every case (every score is -inf)")
+    else:
+        point = ", ".join(f"{x + 0.0:+.4f}" for x in np.round(s.point, 4))
+        axis = ", ".join(f"{x + 0.0:+.3f}" for x in np.round(s.axis, 3))
+        print(f"  best point (link frame) [{point}] m, axis [{axis}]")
+        print(
+            f"  score {s.score:.3f} (per case {s.score / s.cases.K:+.4f}; unit {s.unit}; "
+            f"unit-free {s.unit_free_score:.3f}); paper's log w_opt there {s.paper_score:.3f}"
+        )
+        gap = "" if s.axis_gap is None else f"; axis certified within {s.axis_gap:.1e}"
+        print(
+            f"  best of the dense sample {s.sample_best:.3f}; {s.n_at_best} of {s.n_starts} "
+            f"local starts reached the best{gap}"
+            + ("; tied optima: " + str(len(s.alternatives)) if s.tie else "")  # fmt: skip
+        )
+    for c in s.candidates:
+        score = "-inf" if not np.isfinite(c["score"]) else f"{c['score']:.3f}"
+        free = "-inf" if not np.isfinite(c["unit_free"]) else f"{c['unit_free']:.3f}"
+        print(f"    {c['name']:18s} {c['type']}  {score:>10s} ({c['unit']})  unit-free {free:>10s}")
 
 
 def main(argv=None):

@@ -1,0 +1,489 @@
+r"""Where and what kind: the backup's location over a region of a link, and its type.
+
+The paper optimizes the backup's axis at a given location (eqs. 10-11) and compares locations
+by "repeating the analysis at a number of potential locations". Here the location is a design
+variable too: a point ``x`` of a :class:`~ftjam.regions.Region` of one link of one branch, in
+the link's frame, searched together with the axis. The row of eq. (10) is affine in the point,
+``B_g(x) = b0_g + M_g x`` (:mod:`ftjam.link_cases`), and the ratio of eq. (12) is
+``f_g(x, s) = |B_g(x) s| / d_g``.
+
+Objectives (``objective=``)
+---------------------------
+``"product"`` (the default)
+    ``Phi(x, s) = sum_g log f_g(x, s)``, the log of the product of the ratios (eq. 16's
+    weight at the axis ``s``, eq. 20), maximized over the point *and* the axis jointly, with
+    the closed-form gradient of :func:`ftjam.link_cases.log_ratio_sum_gradient`.
+``"paper"``
+    ``log w_opt(x)`` of eq. (20) at the paper's ``s_opt(x)`` of eq. (18), through
+    :func:`ftjam.combination.combine` (the library's ``s_opt``): the measure the study ranks
+    locations by. ``s_opt(x)`` is only piecewise smooth in ``x`` (the realignment switches),
+    so this objective is differentiated numerically.
+
+The search: a dense sample of the region, then multi-start local optimization
+(``scipy.optimize.minimize``, SLSQP, with the region's linear constraints) from the best
+sample points and a few seeded random ones. How good the answer is: the best sample value (a
+lower bound the optimum must reach), how many starts reached the best value, and for the
+product objective a certified gap on the axis at the best point
+(:func:`ftjam.methods.global_max_method`). There is no certificate over the point. For one
+case with a pure constraint force the optimum is known in closed form
+(:func:`ftjam.link_cases.single_force_optimum`), which the tests compare with the search.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize
+
+from .checks import (
+    TOL,
+    canonical_axis,
+    check_array,
+    check_count,
+    check_seed,
+    lexicographic_first,
+    tied_with_best,
+)
+from .link_cases import (
+    LinkCases,
+    _gradient,
+    _log_terms,
+    best_axis_at,
+    link_cases,
+    log_ratio_sum,
+    paper_score_at,
+)
+from .methods import global_max_method
+from .model import BackupLocation
+from .regions import Region, characteristic_length, default_region, unit_free_log_w
+from .study import study_location
+
+__all__ = [
+    "OBJECTIVES",
+    "VALUE_TOL",
+    "DEFAULT_SAMPLES",
+    "POINT_TOL",
+    "LocationSearch",
+    "search_region",
+    "search_location",
+]
+
+#: The objectives of the search (module notes).
+OBJECTIVES = ("product", "paper")
+
+#: Values of the local optimizer are compared to within ``sqrt(TOL)`` (relative): it converges
+#: the value to about ``TOL``, and two runs to one optimum agree to about its square root.
+VALUE_TOL = float(np.sqrt(TOL))
+#: Points are compared to within ``TOL ** 0.25`` times the region's size: near a smooth maximum
+#: the value's error is quadratic in the point's, so a value known to ``VALUE_TOL`` places the
+#: point to about its square root.
+POINT_TOL = float(TOL**0.25)
+
+#: Default sample densities (:meth:`ftjam.regions.Region.sample`) by objective and region kind:
+#: the paper's objective costs one combination per point.
+DEFAULT_SAMPLES = {
+    "product": {"segment": 201, "polygon": 41, "box": 15},
+    "paper": {"segment": 21, "polygon": 9, "box": 5},
+}
+_FIXED_AXES = 256
+
+
+def _fixed_axes(n=_FIXED_AXES):
+    """``n`` directions of the upper hemisphere, a Fibonacci spiral (deterministic)."""
+    k = np.arange(n) + 0.5
+    z = 1.0 - k / n
+    phi = np.pi * (3.0 - np.sqrt(5.0)) * k
+    r = np.sqrt(1.0 - z**2)
+    return np.column_stack([r * np.cos(phi), r * np.sin(phi), z])
+
+
+def _sample_product(cases, points, chunk=8):
+    """Best value over K single-case axes and fixed axes at each point: (S,), (S, 3)."""
+    fixed = _fixed_axes()
+    values = np.empty(points.shape[0])
+    axes = np.empty((points.shape[0], 3))
+    logd = np.log(cases.d).sum()
+    for i in range(0, points.shape[0], chunk):
+        B = cases.rows(points[i : i + chunk])  # (c, K, 3)
+        norms = np.linalg.norm(B, axis=-1, keepdims=True)
+        S = np.concatenate(
+            [B / np.maximum(norms, 1e-300), np.broadcast_to(fixed, (B.shape[0],) + fixed.shape)],
+            axis=1,
+        )
+        R = np.abs(np.einsum("cgi,cai->cag", B, S))  # (c, axes, K)
+        scale = np.maximum(1.0, norms.max(axis=1, keepdims=True))  # (c, 1, 1)
+        zero = (R <= TOL * norms[:, None, :, 0]) | (norms[:, None, :, 0] <= TOL * scale)
+        with np.errstate(divide="ignore"):
+            V = np.where(zero.any(axis=-1), -np.inf, np.log(np.maximum(R, 1e-300)).sum(-1) - logd)
+        best = np.argmax(V, axis=1)
+        values[i : i + chunk] = V[np.arange(V.shape[0]), best]
+        axes[i : i + chunk] = S[np.arange(V.shape[0]), best]
+    return values, axes
+
+
+def _sample_paper(cases, points):
+    out = [paper_score_at(cases, x) for x in points]
+    axes = np.array([np.full(3, np.nan) if s is None else s for _, s in out])
+    return np.array([v for v, _ in out]), axes
+
+
+def _constraints(region):
+    A, b, n = region.A, region.b, region.dim
+    return [
+        {
+            "type": "ineq",
+            "fun": lambda z: b - A @ z[:n],
+            "jac": lambda z: np.hstack([-A, np.zeros((A.shape[0], z.size - n))]),
+        }
+    ]
+
+
+def _local_product(cases, region, t0, s0, maxiter):
+    n, K, E = region.dim, cases.K, region.E
+
+    def fun(z):
+        x, s = region.point(z[:n]), z[n:]
+        terms, _, _ = _log_terms(cases.rows(x), s, cases.d)
+        gx, gs = _gradient(cases, x, s)
+        value = terms.sum() - K * np.log(np.linalg.norm(s))
+        return -value / K, -np.r_[E.T @ gx, gs] / K
+
+    z0 = np.r_[t0, s0 / np.linalg.norm(s0)]
+    res = minimize(fun, z0, jac=True, method="SLSQP", constraints=_constraints(region),
+                   options={"maxiter": maxiter, "ftol": TOL})  # fmt: skip
+    t = _into(region, res.x[:n])
+    s = canonical_axis(res.x[n:], "s")
+    return t, s, log_ratio_sum(cases, region.point(t), s), int(res.nit)
+
+
+def _local_paper(cases, region, t0, maxiter):
+    K = cases.K
+    penalty = -1e3 * K  # a point where a case is lost: far below every restorable point
+
+    def fun(t):
+        v, _ = paper_score_at(cases, region.point(t))
+        return -(v if np.isfinite(v) else penalty) / K
+
+    res = minimize(fun, t0, method="SLSQP", constraints=_constraints(region),
+                   options={"maxiter": maxiter, "ftol": TOL, "eps": POINT_TOL * 1e-2})  # fmt: skip
+    t = _into(region, res.x)
+    v, s = paper_score_at(cases, region.point(t))
+    return t, (None if s is None else canonical_axis(s, "s")), v, int(res.nit)
+
+
+def _into(region, t):
+    """Clip parameters into the domain (the unit box; a polygon's result is kept as is)."""
+    return np.clip(t, 0.0, 1.0) if region.kind != "polygon" else np.asarray(t, dtype=float)
+
+
+@dataclass(frozen=True, eq=False)
+class LocationSearch:
+    """The best backup point and axis over a region of a link, and how good the answer is.
+
+    Attributes
+    ----------
+    objective : {"product", "paper"}
+    point : numpy.ndarray, shape (3,)
+        The best point, link frame (metres).
+    axis : numpy.ndarray, shape (3,) or None
+        Its axis, design frame, canonical sense (``None`` if no point restores every case).
+    score : float
+        The objective at the optimum (``-inf`` if no point restores every case).
+    paper_score : float
+        ``log w_opt`` of eq. (20) at the best point (the paper's measure, whatever the
+        objective).
+    sample_best : float
+        The best value of the dense sample (the optimum must reach it).
+    n_starts, n_at_best : int
+        Local starts, and how many reached ``score`` within :data:`VALUE_TOL`.
+    axis_gap : float or None
+        Product objective: certified bound on how much a better axis at ``point`` could add.
+    alternatives : tuple of numpy.ndarray
+        Tied optima (points), the chosen one first.
+    cases : LinkCases
+    region : Region
+    samples : dict
+        ``"params"``, ``"points"``, ``"values"`` of the dense sample.
+    candidates : list of dict
+        The description's candidate locations (and the slider on the link) scored the same
+        way: ``name``, ``link``, ``type``, ``score``, ``unit``, ``unit_free``.
+    length : float or None
+        The characteristic length of the unit-free scores.
+    seconds : float
+    """
+
+    objective: str
+    point: np.ndarray
+    axis: np.ndarray | None
+    score: float
+    paper_score: float
+    sample_best: float
+    n_starts: int
+    n_at_best: int
+    axis_gap: float | None
+    alternatives: tuple
+    cases: LinkCases
+    region: Region
+    samples: dict
+    candidates: list = field(default_factory=list)
+    length: float | None = None
+    seconds: float = 0.0
+
+    @property
+    def unit(self):
+        """The unit of the ratios (:attr:`LinkCases.unit`)."""
+        return self.cases.unit
+
+    @property
+    def unit_free_score(self):
+        """``score`` with every ratio made a pure number by :attr:`length` (or ``None``)."""
+        if self.length is None:
+            return None
+        return unit_free_log_w(self.score, self.cases.units, self.length)
+
+    @property
+    def tie(self):
+        """Whether tied optima were found (the first by the tie rule is returned)."""
+        return len(self.alternatives) > 1
+
+    def score_at(self, points):
+        """The objective at points (..., 3) of the link frame, as the dense sample computes it.
+
+        For the product objective: the best of the single-case axes and a fixed set of 256
+        directions (a lower bound of the best axis). Returns shape (...,).
+        """
+        P = np.asarray(points, dtype=float)
+        flat = P.reshape(-1, 3)
+        sampler = _sample_product if self.objective == "product" else _sample_paper
+        return sampler(self.cases, flat)[0].reshape(P.shape[:-1])
+
+    def to_dict(self):
+        """A JSON-ready summary (``-inf`` becomes ``None``)."""
+
+        def num(x):
+            return None if x is None or not np.isfinite(x) else float(x)
+
+        return {
+            "objective": self.objective,
+            "branch": self.cases.branch,
+            "link": self.cases.link,
+            "region": self.region.kind,
+            "K": self.cases.K,
+            "unit": self.unit,
+            "point": [float(x) for x in self.point],
+            "axis": None if self.axis is None else [float(x) for x in self.axis],
+            "score": num(self.score),
+            "paper_score": num(self.paper_score),
+            "unit_free_score": num(self.unit_free_score),
+            "length": self.length,
+            "sample_best": num(self.sample_best),
+            "n_starts": self.n_starts,
+            "n_at_best": self.n_at_best,
+            "axis_gap": num(self.axis_gap),
+            "tie": self.tie,
+            "alternatives": [[float(x) for x in a] for a in self.alternatives],
+            "candidates": [
+                {**c, "score": num(c["score"]), "unit_free": num(c["unit_free"])}
+                for c in self.candidates
+            ],
+            "seconds": self.seconds,
+        }
+
+
+def search_region(cases, region, objective="product", samples=None, starts=4, seed=0,
+                  random_starts=2, maxiter=200):  # fmt: skip
+    """Search the best point of a region (and its axis) for a set of link cases.
+
+    A dense sample of the region (:meth:`ftjam.regions.Region.sample`), then local optimization
+    (SLSQP) from the ``starts`` best sample points and ``random_starts`` seeded random points
+    of the region; tied optima (values within :data:`VALUE_TOL`, points apart by more than
+    :data:`POINT_TOL` of the region's size) are listed and the lexicographically first point is
+    returned.
+
+    Parameters
+    ----------
+    cases : LinkCases
+    region : Region
+    objective : {"product", "paper"}, optional
+    samples : int, optional
+        Sample density (:meth:`ftjam.regions.Region.sample`); :data:`DEFAULT_SAMPLES` if
+        omitted.
+    starts, random_starts : int, optional
+    seed : int, optional
+        Seed of ``numpy.random.default_rng`` for the random starts.
+    maxiter : int, optional
+        Iterations of each local optimization.
+
+    Returns
+    -------
+    LocationSearch
+        Without candidates and length (:func:`search_location` adds them).
+    """
+    t0 = time.perf_counter()
+    if not isinstance(cases, LinkCases):
+        raise ValueError(f"cases must be LinkCases, got {type(cases).__name__}")
+    if not isinstance(region, Region):
+        raise ValueError(f"region must be a Region, got {type(region).__name__}")
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+    starts = check_count(starts, "starts")
+    if isinstance(random_starts, bool) or not isinstance(random_starts, int) or random_starts < 0:
+        raise ValueError(f"random_starts must be a non-negative integer, got {random_starts!r}")
+    rng = np.random.default_rng(check_seed(seed))
+    samples = DEFAULT_SAMPLES[objective][region.kind] if samples is None else samples
+    T = region.sample(samples)
+    X = region.point(T)
+    sampler = _sample_product if objective == "product" else _sample_paper
+    values, axes = sampler(cases, X)
+    sample_best = float(values.max())
+    # starts: the best sample points, at least two sample spacings apart, and random points
+    order = np.argsort(-values, kind="stable")
+    spacing = 2.0 * region.size / (samples - 1)
+    chosen = []
+    for k in order:
+        if not np.isfinite(values[k]) or len(chosen) == starts:
+            break
+        if all(np.linalg.norm(X[k] - X[c]) > spacing for c in chosen):
+            chosen.append(k)
+    lo, hi = region.parameter_box()
+    extra = []
+    while len(extra) < random_starts and np.isfinite(sample_best):
+        t = lo + (hi - lo) * rng.random(region.dim)
+        if region.contains(t):
+            extra.append(t)
+    if extra:
+        ev, ea = sampler(cases, region.point(np.array(extra)))
+        pairs = [(T[k], axes[k]) for k in chosen]
+        pairs += [(t, a) for t, a, v in zip(extra, ea, ev, strict=True) if np.isfinite(v)]
+    else:
+        pairs = [(T[k], axes[k]) for k in chosen]
+    results = []
+    for t_start, s_start in pairs:
+        if objective == "product":
+            results.append(_local_product(cases, region, t_start, s_start, maxiter))
+        else:
+            results.append(_local_paper(cases, region, t_start, maxiter))
+    if not results:  # every sample point loses a case
+        k = int(order[0])
+        return LocationSearch(objective, X[k], None, -np.inf, -np.inf, sample_best, 0, 0, None,
+                              (X[k],), cases, region, {"params": T, "points": X, "values": values},
+                              seconds=time.perf_counter() - t0)  # fmt: skip
+    vals = np.array([r[2] for r in results])
+    tied = np.flatnonzero(tied_with_best(vals, VALUE_TOL))
+    best_val = float(vals.max())
+    pts = []
+    for k in tied:  # distinct tied optima
+        p = region.point(results[k][0])
+        if all(np.linalg.norm(p - q) > POINT_TOL * region.size for q, _ in pts):
+            pts.append((p, k))
+    first = lexicographic_first(np.array([p for p, _ in pts]), POINT_TOL)
+    point, k_best = pts[first]
+    alternatives = (point,) + tuple(p for i, (p, _) in enumerate(pts) if i != first)
+    axis, score = results[k_best][1], float(results[k_best][2])
+    gap = None
+    if objective == "product":
+        cert = best_axis_at(cases, point)
+        if cert is not None:
+            if cert.log_w > score + VALUE_TOL * max(1.0, abs(score)):
+                axis, score = cert.axis, float(cert.log_w)
+            gap = float(cert.upper_bound - score)
+        paper = paper_score_at(cases, point)[0]
+    else:
+        paper = score
+    return LocationSearch(
+        objective=objective,
+        point=point,
+        axis=axis,
+        score=score,
+        paper_score=float(paper),
+        sample_best=sample_best,
+        n_starts=len(results),
+        n_at_best=int(np.sum(vals >= best_val - VALUE_TOL * max(1.0, abs(best_val)))),
+        axis_gap=gap,
+        alternatives=alternatives,
+        cases=cases,
+        region=region,
+        samples={"params": T, "points": X, "values": values},
+        seconds=time.perf_counter() - t0,
+    )
+
+
+def _candidate_score(model, poses, branch, loc, objective, design_pose):
+    r = study_location(model, poses, branch, loc, design_pose=design_pose)
+    units = list(r.cases.unit)
+    if objective == "paper":
+        return float(r.log_w_opt), units
+    if not r.restorable.all():
+        return -np.inf, units
+    return float(global_max_method(r.cases.B, r.cases.d).log_w), units
+
+
+def search_location(model, poses, branch, link, region=None, objective="product", length="platform",
+                    samples=None, starts=4, seed=0, design_pose=None, keep_near_singular=False,
+                    candidates=True):  # fmt: skip
+    """Search the backup's point on a link of a branch and its axis, over the study's cases.
+
+    The cases are every active joint's jam at every pose (:func:`link_cases`); the region is
+    the description's (:func:`ftjam.regions.default_region`) unless given. The result compares
+    the optimum with the description's candidate locations of the branch and with a prismatic
+    backup on the same link, each scored by the same objective, raw and unit-free.
+
+    Parameters
+    ----------
+    model : ParallelManipulator
+    poses : array_like, shape (c_t, 6)
+    branch : int
+    link : int or str
+    region : Region, optional
+        In the link's frame.
+    objective : {"product", "paper"}, optional
+        Module notes.
+    length : str or float or None, optional
+        The characteristic length (:func:`ftjam.regions.characteristic_length`) of the unit-free
+        scores; ``None`` for raw scores only.
+    samples, starts, seed : optional
+        As for :func:`search_region`.
+    design_pose : array_like, shape (6,), optional
+    keep_near_singular : bool, optional
+    candidates : bool, optional
+        Score the candidate locations (and the slider) too.
+
+    Returns
+    -------
+    LocationSearch
+
+    Examples
+    --------
+    >>> from ftjam.model import EXAMPLE_POSE, example_manipulator
+    >>> m = example_manipulator()
+    >>> r = search_location(m, [EXAMPLE_POSE], 0, "base", candidates=False)
+    >>> r.region.kind, bool(r.score >= r.sample_best)
+    ('polygon', True)
+    """
+    region = default_region(model, link, branch) if region is None else region
+    cases = link_cases(model, poses, branch, link, design_pose=design_pose,
+                       keep_near_singular=keep_near_singular)  # fmt: skip
+    res = search_region(cases, region, objective, samples, starts, seed)
+    L = None if length is None else characteristic_length(model, length)
+    rows = []
+    if candidates:
+        kept = np.unique(cases.pose_index)
+        P = check_array(poses, "poses", shape=(None, 6))[kept]
+        locs = [loc for loc in model.backup_locations if _has_branch(loc, branch)]
+        locs.append(BackupLocation(f"slider on {link}", link, type="P"))
+        for loc in locs:
+            score, units = _candidate_score(model, P, branch, loc, objective, design_pose)
+            rows.append({
+                "name": loc.name, "link": loc.link, "type": loc.type, "score": score,
+                "unit": units[0] if len(set(units)) == 1 else "mixed",
+                "unit_free": None if L is None else unit_free_log_w(score, units, L),
+            })  # fmt: skip
+    return LocationSearch(**{**res.__dict__, "candidates": rows, "length": L})
+
+
+def _has_branch(loc, branch):
+    return loc.branch_points is None or (
+        branch < len(loc.branch_points) and loc.branch_points[branch] is not None
+    )
