@@ -267,8 +267,8 @@ def default_region(model, link, branch=0):
       polygon they span, in the plane they lie in).
     * The platform (link 6): the polygon of the branches' platform points.
     * A moving link ``k`` between them: the segment between the points of the revolute joints
-      next to it at the home pose (the last one up to joint ``k``, the first one after it with
-      another point); a prismatic joint has no point and is skipped.
+      next to it at the home pose (the last one up to joint ``k`` and the first one after it);
+      a prismatic joint has no point and is skipped.
 
     Parameters
     ----------
@@ -306,8 +306,8 @@ def default_region(model, link, branch=0):
         if not before:
             raise ValueError(f"link {link!r} of branch {branch} has no revolute joint before it")
         a = d.points[before[-1]]
-        after = [m for m in revolute if m >= k and np.linalg.norm(d.points[m] - a) > TOL]
-        if not after:
+        after = [m for m in revolute if m >= k][:1]  # the next joint with a point
+        if not after or np.linalg.norm(d.points[after[0]] - a) <= TOL:
             raise ValueError(
                 f"link {link!r} of branch {branch} has no extent in the description (its joints "
                 "meet at one point): give a region in code"

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import ast
+import json
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+import ftjam
 import ftjam.cli
 
 PACKAGE = Path(ftjam.cli.__file__).resolve().parents[1]
@@ -54,3 +56,26 @@ def test_the_console_script_runs_a_command():
     )
     assert done.returncode == 2
     assert "argument --poses: must be a positive integer, got 0" in done.stderr
+
+
+@pytest.mark.parametrize("name", ftjam.builtin_manipulators())
+def test_study_searches_a_location_on_every_catalogue_model(name, capsys):
+    from ftjam.cli import main
+
+    code = main(["study", "--model", name, "--poses", "4", "--branches", "0", "--json",
+                 "--search-location", "0", "--no-progress"])  # fmt: skip
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    (search,) = out["location_search"]
+    assert search["branch"] == 0 and search["link"] == 0 and search["score"] is not None
+    assert search["score"] >= search["sample_best"] - 1e-6 * abs(search["sample_best"])
+    assert out["length"] > 0 and "log_w_opt_unit_free" in out["results"][0]
+
+
+def test_study_refuses_an_unknown_search_link(capsys):
+    from ftjam.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["study", "--poses", "2", "--search-location", "elbow"])
+    assert exc.value.code == 2
+    assert "--search-location" in capsys.readouterr().err

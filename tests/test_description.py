@@ -108,6 +108,7 @@ BAD = [
     # bad backups, home values, workspace
     (_set(("branches", 0, "backups", 1, "link"), 7), r"backup 1, field 'link': must be an int"),
     (_set(("branches", 0, "backups", 1, "name"), "A"), r"backup 1, field 'name': must be a non"),
+    (_set(("branches", 0, "backups", 1, "type"), "S"), r"backup 1, field 'type': must be 'R'"),
     (_set(("branches", 0, "home_joint_values"), [0] * 5), r"field 'home_joint_values': must be"),
     (_set(("workspace", "low"), [1] * 6), r"workspace, field 'low': must not exceed high"),
     (_set(("branches",), []), r"field 'branches': must be a non-empty list"),
@@ -204,3 +205,34 @@ def test_models_command(capsys):
 def test_unknown_builtin_name():
     with pytest.raises(ValueError, match="name must be one of"):
         builtin_manipulator("stewart")
+
+
+def _with_sliders(types_by_branch):
+    """The Gough-Stewart with a backup 'slide' of the given type on every branch's base."""
+    d = copy.deepcopy(GOUGH)
+    for b, t in zip(d["branches"], types_by_branch, strict=True):
+        b["backups"].append({"name": "slide", "link": 0, "point": [0.5, 0.0, 0.0], "type": t})
+    return d
+
+
+def test_prismatic_backups_go_through_the_pipeline():
+    model = manipulator_from_dict(_with_sliders(["P"] * 6))
+    loc = model.backup_locations[-1]
+    assert loc.name == "slide" and loc.type == "P"
+    assert [x.type for x in model.backup_locations[:-1]] == ["R"] * 4  # the default
+    poses = model.sample_poses(4, seed=1)
+    study = ftjam.run_study(poses, model, [0], [loc])
+    r = study.results[0, "slide"]
+    # a slider for a jammed slider: a pure number, and the best direction is along the leg
+    assert r.unit == "1" and r.n_unrestorable == 0
+    # its ratio at any direction u is |F . u| / d (F the leg force, d = |F . u_leg|): the
+    # literal determinants of eq. (12) with the column [0; u] agree
+    J = model.branch_jacobians(poses[0])
+    u = r.s_opt
+    det = ftjam.fault_tolerance_ratio_det(list(J), model.active, 0, 2, np.r_[np.zeros(3), u])
+    np.testing.assert_allclose(r.f_opt[0], det, rtol=1e-9)
+
+
+def test_a_backup_of_two_types_is_refused():
+    with pytest.raises(ValueError, match="different types"):
+        _ = manipulator_from_dict(_with_sliders(["P"] + ["R"] * 5)).backup_locations

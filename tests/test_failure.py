@@ -359,3 +359,34 @@ def test_literal_ratio_of_a_large_backup_column_is_large_not_zero():
     assert ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [0, 1.0, 0, 0, 0, 0]) == 0.0
     with pytest.raises(ValueError, match="column must be finite"):
         ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [np.nan, 0, 0, 0, 0, 0])
+
+
+@given(cases(), unit_vectors())
+def test_prismatic_backup_ratio_equals_the_literal_determinants(case, u):
+    # a backup slider's column is [0; u]: N^T c_r = F . u, whatever the point
+    Js, active, i, j, p = case
+    B, d = ftjam.failure_case(Js[i], j, p, backup="P")
+    N = ftjam.constraint_wrench(Js[i], j)
+    np.testing.assert_allclose(B, N[3:], atol=1e-15)
+    column = ftjam.prismatic_column(u)
+    literal = ftjam.fault_tolerance_ratio_det(Js, active, i, j, column)
+    assert np.isclose(abs(B @ u) / d, literal, rtol=1e-7, atol=1e-9)
+    # the location does not matter: another point gives the same row
+    np.testing.assert_array_equal(ftjam.failure_case(Js[i], j, p + 1.0, backup="P")[0], B)
+
+
+@given(cases(), rotations)
+def test_prismatic_backup_on_a_moving_link_uses_R_r(case, R):
+    Js, active, i, j, p = case
+    B, d = ftjam.failure_case(Js[i], j, p, R, backup="P")
+    u = np.array([0.6, 0.0, 0.8])
+    literal = ftjam.fault_tolerance_ratio_det(Js, active, i, j, ftjam.prismatic_column(R @ u))
+    assert np.isclose(abs(B @ u) / d, literal, rtol=1e-7, atol=1e-9)
+
+
+def test_prismatic_backup_units_and_bad_types():
+    assert ftjam.ratio_unit("R", "P") == "1/m" and ftjam.ratio_unit("P", "P") == "1"
+    with pytest.raises(ValueError, match="backup must be a joint type"):
+        ftjam.failure_case(np.eye(6), 0, [0, 0, 0], backup="S")
+    with pytest.raises(ValueError, match="backup must be a joint type"):
+        ftjam.batched_backup_rows([[0, 0, 0, 0, 1, 0]], [[0, 0, 0]], backup="U")

@@ -5,6 +5,7 @@ calls ``plt.show()``.
 """
 
 from .baseline import plot_baseline_times
+from .design import plot_location_search
 from .drawing import plot_branch_side_view, plot_jam_cartoon, plot_labelled_manipulator
 from .flowchart import METHOD_STEPS, plot_flowchart
 from .geometry import force_line_arms, plot_moment_arm
@@ -77,6 +78,7 @@ __all__ = [
     "plot_hemisphere_ratio",
     "plot_interactive_state",
     "plot_location_ranking",
+    "plot_location_search",
     "plot_method_comparison",
     "plot_scaling",
     "plot_workspace_ratio_map",

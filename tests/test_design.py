@@ -1,0 +1,101 @@
+import numpy as np
+import pytest
+
+import ftjam
+from ftjam.design import VALUE_TOL, search_location, search_region
+from ftjam.link_cases import best_axis_at, link_cases, log_ratio_sum, paper_score_at
+from ftjam.regions import box_region_3d, default_region, unit_free_log_w
+
+MODEL = ftjam.example_manipulator()
+POSES = MODEL.sample_poses(12, seed=5)
+
+
+@pytest.fixture(scope="module")
+def base_search():
+    return search_location(MODEL, POSES, 0, "base")
+
+
+def test_the_optimum_beats_the_dense_sample_and_an_independent_check(base_search):
+    r = base_search
+    assert r.objective == "product" and r.region.kind == "polygon"
+    assert r.score >= r.sample_best - VALUE_TOL * abs(r.sample_best)
+    assert r.n_at_best >= 1 and r.axis_gap is not None and r.axis_gap <= 1e-5
+    assert r.region.contains(np.linalg.lstsq(r.region.E, r.point - r.region.origin, rcond=None)[0])
+    # the score is the objective at the reported point and axis, and no axis does better there
+    np.testing.assert_allclose(log_ratio_sum(r.cases, r.point, r.axis), r.score, rtol=1e-12)
+    cert = best_axis_at(r.cases, r.point)
+    assert cert.log_w <= r.score + 1e-6 * abs(r.score)
+    # a denser grid than the search's own finds nothing better
+    T = r.region.sample(81)
+    dense = r.score_at(r.region.point(T))
+    assert dense.max() <= r.score + VALUE_TOL * abs(r.score)
+    # the paper's measure at the point is at most the product objective at its best axis
+    assert r.paper_score <= r.score + VALUE_TOL * abs(r.score)
+
+
+def test_the_search_beats_every_candidate_on_its_link(base_search):
+    on_base = [c for c in base_search.candidates if c["name"] in ("A", "base_mid")]
+    assert len(on_base) == 2
+    for c in on_base:
+        assert c["score"] <= base_search.score + VALUE_TOL * abs(base_search.score)
+    slider = base_search.candidates[-1]
+    assert slider["type"] == "P" and slider["unit"] == "1/m"
+    L = base_search.length
+    np.testing.assert_allclose(
+        slider["unit_free"], slider["score"] + base_search.cases.K * np.log(L)
+    )
+
+
+def test_the_search_is_deterministic_and_seeded():
+    cases = link_cases(MODEL, POSES[:4], 1, "forearm")
+    region = box_region_3d([-0.05, -0.05, 0.0], [0.05, 0.05, 0.25])
+    a = search_region(cases, region, samples=7, seed=1)
+    b = search_region(cases, region, samples=7, seed=1)
+    assert a.score == b.score and np.array_equal(a.point, b.point)
+    np.testing.assert_array_equal(a.axis, b.axis)
+    assert a.axis[np.flatnonzero(np.abs(a.axis) > 1e-9)[0]] > 0  # the canonical sense
+
+
+def test_a_link_on_the_force_line_restores_nothing():
+    # the forearm segment: a jam of joint 1 leaves a force along the forearm
+    r = search_location(MODEL, POSES[:3], 0, "forearm", candidates=False)
+    assert r.score == -np.inf and r.axis is None and r.n_starts == 0
+
+
+def test_the_paper_objective_is_the_study_measure():
+    r = search_location(MODEL, POSES[:4], 0, "base", objective="paper", candidates=False)
+    assert r.score >= r.sample_best - VALUE_TOL * abs(r.sample_best)
+    loc = ftjam.BackupLocation("found", "base", r.point)
+    study = ftjam.run_study(POSES[:4], MODEL, [0], [loc])
+    np.testing.assert_allclose(study.results[0, "found"].log_w_opt, r.score, rtol=1e-9)
+    np.testing.assert_allclose(paper_score_at(r.cases, r.point)[0], r.score)
+
+
+@pytest.mark.parametrize("name", ftjam.builtin_manipulators())
+def test_the_search_runs_on_every_catalogue_model(name):
+    model = (
+        ftjam.example_manipulator() if name == "paper-3rrrs" else ftjam.builtin_manipulator(name)
+    )
+    poses = model.sample_poses(5, seed=0)
+    r = search_location(model, poses, 0, 0, samples=15)
+    assert np.isfinite(r.score)
+    d = r.to_dict()
+    assert d["unit"] == r.cases.unit and d["candidates"]
+    if r.cases.unit == "m":  # the Gough-Stewart: lever arms; unit-free divides by L per case
+        np.testing.assert_allclose(
+            d["unit_free_score"], unit_free_log_w(r.score, r.cases.units, r.length)
+        )
+        assert d["unit_free_score"] != r.score
+
+
+def test_bad_arguments_are_refused():
+    cases = link_cases(MODEL, POSES[:2], 0, "base")
+    region = default_region(MODEL, "base", 0)
+    with pytest.raises(ValueError, match="objective"):
+        search_region(cases, region, objective="max")
+    with pytest.raises(ValueError, match="region"):
+        search_region(cases, "base")
+    with pytest.raises(ValueError, match="starts"):
+        search_region(cases, region, starts=0)
+    with pytest.raises(ValueError, match="seed"):
+        search_region(cases, region, seed=-1)
