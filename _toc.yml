@@ -31,6 +31,7 @@ parts:
     numbered: true
     chapters:
       - file: notebooks/study
+      - file: book/where_and_what_kind
       - file: notebooks/own_manipulator
   - caption: For the classroom
     numbered: true
@@ -57,6 +58,7 @@ parts:
           - file: book/api/reproduction
           - file: book/api/symbolic
           - file: book/api/study
+          - file: book/api/design
           - file: book/api/interactive
           - file: book/api/plotting
           - file: book/api/cli
