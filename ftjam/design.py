@@ -249,10 +249,19 @@ class LocationSearch:
         return len(self.alternatives) > 1
 
     def score_at(self, points):
-        """The objective at points (..., 3) of the link frame, as the dense sample computes it.
+        """The objective at points of the link, as the dense sample computes it.
 
         For the product objective: the best of the single-case axes and a fixed set of 256
-        directions (a lower bound of the best axis). Returns shape (...,).
+        directions (a lower bound of the best axis); for the paper's, ``log w_opt``.
+
+        Parameters
+        ----------
+        points : array_like, shape (..., 3)
+            Link frame.
+
+        Returns
+        -------
+        numpy.ndarray, shape (...,)
         """
         P = np.asarray(points, dtype=float)
         flat = P.reshape(-1, 3)

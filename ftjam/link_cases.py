@@ -117,7 +117,17 @@ class LinkCases:
         return self.d.shape[0]
 
     def rows(self, x):
-        """The rows ``B_g(x)`` at points ``x`` (..., 3) of the link frame: shape (..., K, 3)."""
+        """The rows ``B_g(x) = b0_g + M_g x`` of every case at points of the link.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Points, link frame.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., K, 3)
+        """
         x = np.asarray(x, dtype=float)
         return self.b0 + np.einsum("gij,...j->...gi", self.M, x)
 

@@ -95,11 +95,31 @@ class Region:
         return float(np.max(np.linalg.norm(V[:, None] - V[None], axis=-1)))
 
     def point(self, t):
-        """Points ``origin + E t`` of parameters ``t`` (..., n): shape (..., 3)."""
+        """Points ``origin + E t`` of the region's parameters, link frame.
+
+        Parameters
+        ----------
+        t : array_like, shape (..., n)
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+        """
         return self.origin + np.asarray(t, dtype=float) @ self.E.T
 
     def contains(self, t, tol=TOL):
-        """Whether parameters ``t`` (..., n) lie in the domain (within ``tol`` times its size)."""
+        """Whether parameters lie in the domain ``A t <= b`` (within ``tol`` of its scale).
+
+        Parameters
+        ----------
+        t : array_like, shape (..., n)
+        tol : float, optional
+            Relative tolerance (:data:`~ftjam.checks.TOL`).
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (...,)
+        """
         t = np.asarray(t, dtype=float)
         scale = max(1.0, float(np.abs(self.b).max()))
         return np.all(t @ self.A.T <= self.b + tol * scale, axis=-1)
@@ -116,11 +136,20 @@ class Region:
         return np.linalg.lstsq(self.E, rel.T, rcond=None)[0].T
 
     def sample(self, n):
-        """A grid of parameters inside the region, with every corner, shape (S, n).
+        """A grid of parameters inside the region, with every corner.
 
-        ``n`` points per unit of the longest side's parameter (at least 2): ``n`` points on a
-        segment, up to ``n`` per side on a box (a side of zero length gets one), and a square
-        grid of spacing ``size / (n - 1)`` clipped to a polygon.
+        ``n`` points on a segment, up to ``n`` per side on a box (in proportion to the sides; a
+        side of zero length gets one), and a square grid of ``n`` points across the longer
+        side of a polygon's bounding rectangle, clipped to the polygon, with its vertices.
+
+        Parameters
+        ----------
+        n : int
+            The density, at least 2.
+
+        Returns
+        -------
+        numpy.ndarray, shape (S, dim)
         """
         if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 2:
             raise ValueError(f"samples must be an integer of at least 2, got {n!r}")

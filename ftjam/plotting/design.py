@@ -38,7 +38,7 @@ def plot_location_search(search, *, resolution=81, ax=None):
     >>> r = search_location(example_manipulator(), [EXAMPLE_POSE], 0, "base", candidates=False)
     >>> ax = plot_location_search(r, resolution=11)
     >>> [ln.get_gid() for ln in ax.lines]
-    ['optimum']
+    ['region', 'optimum']
     """
     from ..design import LocationSearch
 
@@ -91,7 +91,7 @@ def plot_location_search(search, *, resolution=81, ax=None):
     shown = np.where(np.isfinite(values), values, np.nan)
     mesh = ax.pcolormesh(U, V, shown, shading="auto", cmap="viridis")
     ax.figure.colorbar(mesh, ax=ax, label=label)
-    ax.plot(outline[:, 0], outline[:, 1], color="k", lw=1)
+    ax.plot(outline[:, 0], outline[:, 1], color="k", lw=1, gid="region")
     ax.plot([best[0]], [best[1]], "*", color="C3", ms=18, mec="w", gid="optimum")
     ax.set_xlabel(names[0])
     ax.set_ylabel(names[1])
