@@ -434,8 +434,9 @@ def search_location(model, poses, branch, link, region=None, objective="product"
                     candidates=True):  # fmt: skip
     """Search the backup's point on a link of a branch and its axis, over the study's cases.
 
-    The cases are every active joint's jam at every pose (:func:`link_cases`); the region is
-    the description's (:func:`ftjam.regions.default_region`) unless given. The result compares
+    The cases are every active joint's jam at every pose
+    (:func:`ftjam.link_cases.link_cases`); the region is the description's
+    (:func:`ftjam.regions.default_region`) unless given. The result compares
     the optimum with the description's candidate locations of the branch and with a prismatic
     backup on the same link, each scored by the same objective, raw and unit-free.
 

@@ -366,7 +366,7 @@ def characteristic_length(model, kind="platform"):
     * ``"workspace"``: half the diagonal of the translational part of the description's
       workspace box (how far the platform point travels).
     * ``"size"``: the extent of the description's joint points (the largest side of their
-      bounding box, :attr:`ftjam.kinematics.ParallelManipulator.size`).
+      bounding box, the model's ``size``).
 
     Parameters
     ----------
