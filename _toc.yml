@@ -31,6 +31,7 @@ parts:
     numbered: true
     chapters:
       - file: notebooks/study
+      - file: book/where_and_what_kind
       - file: notebooks/own_manipulator
       - file: book/after_the_jam
   - caption: For the classroom
@@ -59,6 +60,7 @@ parts:
           - file: book/api/symbolic
           - file: book/api/study
           - file: book/api/recovery
+          - file: book/api/design
           - file: book/api/interactive
           - file: book/api/plotting
           - file: book/api/cli

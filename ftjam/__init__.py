@@ -30,6 +30,7 @@ from .description import (
     manipulator_from_dict,
     read_description,
 )
+from .design import LocationSearch, search_location, search_region
 from .equations import EQUATIONS
 from .failure import (
     axis_ratio,
@@ -60,6 +61,7 @@ from .jacobians import (
     split_active_passive,
 )
 from .kinematics import ParallelManipulator, pose_from_platform
+from .link_cases import LinkCases, link_cases, single_force_optimum
 from .model import (
     ACTIVE,
     EXAMPLE_POSE,
@@ -98,6 +100,15 @@ from .recovery import (
     planar_circle_path,
     simulate_jam,
     simulate_planar_jam,
+)
+from .regions import (
+    Region,
+    box_region_3d,
+    characteristic_length,
+    default_region,
+    polygon_region,
+    segment_region,
+    unit_free_log_w,
 )
 from .screws import (
     moment_matrix,
@@ -205,4 +216,17 @@ __all__ = [
     "planar_circle_path",
     "simulate_jam",
     "simulate_planar_jam",
+    "LocationSearch",
+    "search_location",
+    "search_region",
+    "LinkCases",
+    "link_cases",
+    "single_force_optimum",
+    "Region",
+    "box_region_3d",
+    "characteristic_length",
+    "default_region",
+    "polygon_region",
+    "segment_region",
+    "unit_free_log_w",
 ]
