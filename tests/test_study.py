@@ -533,6 +533,30 @@ def test_the_study_runs_on_any_catalogue_manipulator(name):
         np.testing.assert_allclose(cases.d[g], d, atol=1e-12)
 
 
+@pytest.mark.parametrize(
+    "name, branch, on_line",
+    [("gough-stewart", 0, ("cylinder_mid", "piston_mid")), ("6-rus", 0, ("rod_mid",))],
+)
+def test_catalogue_backups_on_a_force_line_are_exactly_unrestorable(name, branch, on_line):
+    """A backup point on the line of the force a jam leaves restores nothing, exactly.
+
+    The catalogue writes such points in full precision (scripts/make_catalogue.py): rounded to
+    micrometres they would give ratios of a micrometre, scores like -15 and a ranking between
+    them decided by rounding.
+    """
+    model = ftjam.builtin_manipulator(name)
+    poses = model.sample_poses(8, seed=3)
+    locations = [loc for loc in model.backup_locations if loc.name in on_line]
+    study = run_study(poses, model=model, branches=[branch], locations=locations)
+    for location in on_line:  # one active joint per branch: every case jams it
+        r = study.results[branch, location]
+        assert r.n_unrestorable == r.cases.K == 8, location
+        assert r.combined is None and r.log_w_opt == -np.inf
+    if len(on_line) > 1:  # equal scores: tied, ordered by name
+        assert study.ranking(branch) == sorted(on_line)
+        assert study.ties(branch) == [tuple(sorted(on_line))]
+
+
 # -- floating-point noise decides nothing ---------------------------------------------------
 
 
