@@ -15,8 +15,10 @@ represented by a large number of poses". This module runs it at that scale:
    one. Backups on a moving link use ``R_r`` of eq. (9).
 3. **Combination.** The ``K = n_ia * c_t`` cases of each branch and location go through
    :func:`ftjam.combination.combine` (eqs. 13-20, log weights, ``G`` one column at a time).
-4. **Ranking.** Per branch, the locations are ranked by ``log w_opt`` (eq. 20): the larger,
-   the better the backup at that location serves every failure case.
+4. **Ranking.** Per branch, the locations whose ``s_opt`` restores every failure case come
+   first, ranked by ``log w_opt`` (eq. 20): the larger, the better the backup at that location
+   serves every case. The others follow, by the number of cases they restore; the result says
+   when no location restores every case (:meth:`StudyResult.restores_all`).
 
 It runs on any :class:`~ftjam.kinematics.ParallelManipulator` (a catalogue entry or a
 description file); every branch, active joint (revolute or prismatic) and backup location of
@@ -96,17 +98,22 @@ CHUNK_COLUMNS = 4
 #: Largest condition number (2-norm, of each studied branch Jacobian ``iJ`` and of the parallel
 #: Jacobian ``J_a``, in radians and metres) of a pose that the study uses by default; poses above
 #: it are *nearly singular*, excluded and counted (``run_study(..., keep_near_singular=True)``
-#: keeps them). The reason: as a branch nears a singularity, ``d = |N^T c_j|`` of a jammed joint
-#: falls like ``1 / kappa``, and unless ``B`` vanishes as fast the ratios ``|B a| / d`` of that
-#: pose grow without bound for every axis. One such pose then holds the largest ratios of the
-#: study and adds its large ``log f`` to ``log w`` of eq. (16) (the test suite makes a pose of the
-#: example singular and measures both), so a single pose can dominate ``log w`` while the design is
-#: meant for the whole workspace. Near a singularity of ``J_a`` (a parallel singularity: the
-#: platform moves with the actuators locked) the manipulability ``|J_a|`` that eq. (12) compares
-#: with is itself degenerate, and the literal two-determinant path loses about ``log10 kappa``
-#: digits. ``10^4`` lies far above the branch Jacobians of the catalogue's manipulators in their
-#: documented workspaces and below the inverse kinematics' singularity cut-off (``1 / sqrt(TOL)``),
-#: so it separates the poses that are merely reachable from the ones that are usable.
+#: keeps them). What such a pose does: as a branch nears a singularity, ``d = |N^T c_j|`` of a
+#: jammed joint falls like ``1 / kappa`` while ``N`` and ``B`` (of the five healthy columns) stay
+#: regular, so the ratios ``|B a| / d`` of that pose grow without bound for every axis. But
+#: ``d`` is common to every candidate axis and to every backup location of its case: it adds the
+#: same ``-log d`` to every ``log w_k`` of eq. (16) and to every location's ``log w_opt``, so it
+#: cancels in the ratios of the weights, in ``u1``, in the senses, in ``s_opt`` and in the ranking
+#: of the locations that restore every case; and the max-min axis ignores the pose, whose ratios
+#: are never the smallest (the test suite makes a pose of the example singular and checks each
+#: of these). What it does change is the score: ``log w_opt`` and ``log w_opt / K`` grow by the
+#: pose's large ``log f``, which says that the healthy branch is poor there, not that a backup is
+#: good. Near a singularity of ``J_a`` (a parallel singularity: the platform moves with the
+#: actuators locked) the pose is not a usable task pose at all, and the literal two-determinant
+#: path of eq. (12) loses about ``log10 kappa`` digits. ``10^4`` lies far above the branch
+#: Jacobians of the catalogue's manipulators in their documented workspaces and below the inverse
+#: kinematics' singularity cut-off (``1 / sqrt(TOL)``), so it separates the poses that are merely
+#: reachable from the ones that are usable.
 COND_MAX = 1e4
 
 
@@ -516,6 +523,32 @@ class LocationResult:
         return int(np.count_nonzero(~self.restorable))
 
     @property
+    def n_restored(self):
+        """Number of cases that ``s_opt`` restores: a ratio of eq. (19) above zero.
+
+        Zero by the zero rule of :mod:`ftjam.combination` means the jammed joint stays jammed
+        for the platform (no motion lost by the jam is regained); unrestorable cases count as
+        not restored.
+        """
+        return int(np.count_nonzero(self.f_opt > 0))
+
+    @property
+    def restores_all(self):
+        """Whether ``s_opt`` restores every one of the ``K`` cases (``n_restored == K``)."""
+        return self.n_restored == self.cases.K
+
+    @property
+    def log_w_restored(self):
+        """Sum of ``log f_opt`` over the restored cases (``-inf`` if none is restored).
+
+        Equal to ``log_w_opt`` (eq. 20) when the location restores every case; for the others
+        it is the score that orders locations restoring the same number of cases
+        (:meth:`StudyResult.ranking`).
+        """
+        f = self.f_opt[self.f_opt > 0]
+        return float(np.sum(np.log(f))) if f.size else -np.inf
+
+    @property
     def s_opt(self):
         """Backup axis of eq. (18), in world coordinates at the design pose, shape (3,).
 
@@ -625,11 +658,16 @@ class StudyResult:
         return sorted({b for b, _ in self.results})
 
     def ranking(self, branch):
-        """Location names of one branch, best first, by ``log w_opt`` of eq. (20).
+        """Location names of one branch, best first.
 
-        Scores within the tie tolerance count as equal and are ordered by name (the tie rule
-        of :func:`ftjam.checks.rank_by_score`), so that rounding noise cannot reorder them;
-        :meth:`ties` lists the tied groups.
+        The order: first the locations whose ``s_opt`` restores every case
+        (:attr:`LocationResult.restores_all`), by ``log w_opt`` of eq. (20); then the others, by
+        the number of cases they restore (more first) and, among equal numbers, by
+        :attr:`LocationResult.log_w_restored`. Scores within the tie tolerance count as equal
+        and are ordered by name (the tie rule of :func:`ftjam.checks.rank_by_score`), so that
+        rounding noise and the order the locations were given in cannot reorder them;
+        :meth:`ties` lists the tied groups and :meth:`restores_all` says whether the first
+        location restores every case.
 
         Parameters
         ----------
@@ -639,7 +677,7 @@ class StudyResult:
         return self._ranked(branch)[0]
 
     def ties(self, branch):
-        """The groups of locations of one branch whose ``log w_opt`` are tied, best first.
+        """The groups of locations of one branch that are tied in :meth:`ranking`, best first.
 
         Parameters
         ----------
@@ -649,20 +687,59 @@ class StudyResult:
         Returns
         -------
         list of tuple of str
-            Only the groups of two or more locations.
+            Only the groups of two or more locations (the same number of restored cases and
+            scores within the tolerance).
         """
         return [g for g in self._ranked(branch)[1] if len(g) > 1]
 
-    def _ranked(self, branch):
+    def _items(self, branch):
         items = [(name, r) for (b, name), r in self.results.items() if b == branch]
         if not items:
             raise ValueError(f"branch = {branch!r} was not studied")
-        return rank_by_score([n for n, _ in items], [r.log_w_opt for _, r in items])
+        return items
+
+    def _ranked(self, branch):
+        strata = {}
+        for name, r in self._items(branch):
+            strata.setdefault((r.restores_all, r.n_restored), []).append((name, r))
+        order, groups = [], []
+        for key in sorted(strata, reverse=True):  # restoring every case first, then by count
+            items = strata[key]
+            o, g = rank_by_score([n for n, _ in items], [r.log_w_restored for _, r in items])
+            order += o
+            groups += g
+        return order, groups
+
+    def restoring_locations(self, branch):
+        """The locations of one branch whose ``s_opt`` restores every case, best first.
+
+        Parameters
+        ----------
+        branch : int
+            0-based branch that was studied.
+
+        Returns
+        -------
+        list of str
+            Empty when no location studied restores every case of the branch.
+        """
+        return [n for n in self.ranking(branch) if self.results[branch, n].restores_all]
+
+    def restores_all(self, branch):
+        """Whether some location of one branch restores every case (its best location does).
+
+        Parameters
+        ----------
+        branch : int
+            0-based branch that was studied.
+        """
+        return bool(self.restoring_locations(branch))
 
     def best_location(self, branch):
-        """The location of one branch with the largest ``log w_opt`` (eq. 20).
+        """The first location of :meth:`ranking` (among tied locations, the first by name).
 
-        The first of :meth:`ranking` (among tied locations, the first by name).
+        It restores every case whenever some location does; :meth:`restores_all` says whether
+        it does.
 
         Parameters
         ----------
@@ -687,6 +764,8 @@ class StudyResult:
                     "min_f_opt": r.min_f_opt,
                     "degenerate": None if r.combined is None else bool(r.combined.degenerate),
                     "unrestorable_cases": r.n_unrestorable,
+                    "n_restored": r.n_restored,
+                    "restores_all": r.restores_all,
                     "worst_case": {
                         "joint": r.worst_joint,
                         "pose": [float(x) for x in self.poses[r.worst_pose_index]],
@@ -707,6 +786,7 @@ class StudyResult:
             },
             "results": rows,
             "best_location": {str(b): self.best_location(b) for b in self.branches},
+            "restores_all": {str(b): self.restores_all(b) for b in self.branches},
             "ranking": {str(b): self.ranking(b) for b in self.branches},
             "ties": {str(b): [list(g) for g in self.ties(b)] for b in self.branches},
             "timing": dict(self.timing),
@@ -717,9 +797,10 @@ def location_table(study, branch):
     """The ranking of one branch's backup locations as a text table, best first.
 
     One row per location, in the order of :meth:`StudyResult.ranking`: its rank (``2=`` marks
-    locations tied by the tie rule, ordered by name), ``log w_opt / K`` (eq. 20 per case),
-    the worst ratio ``min f_opt``, the unit of the ratios and the number of cases no axis at
-    the location restores.
+    locations tied by the tie rule, ordered by name), how many of the ``K`` cases its
+    ``s_opt`` restores, ``log w_opt / K`` (eq. 20 per case), the worst ratio ``min f_opt``,
+    the unit of the ratios and the number of cases no axis at the location restores. A last
+    line says so when no location restores every case of the branch.
 
     Parameters
     ----------
@@ -736,8 +817,8 @@ def location_table(study, branch):
     --------
     >>> study = run_study([EXAMPLE_POSE], locations=[LOCATION_A])
     >>> print(location_table(study, 0))
-    rank  location        log w_opt/K   min f_opt   unit   unrestorable cases
-    1     A                    +0.052      0.9150   1          0
+    rank  location          restored   log w_opt/K   min f_opt   unit   unrestorable cases
+    1     A                      2/2        +0.052      0.9150   1          0
     """
     if not isinstance(study, StudyResult):
         raise ValueError(f"study must be a StudyResult, got {type(study).__name__}")
@@ -747,15 +828,20 @@ def location_table(study, branch):
         first = 1 + len(rank)
         for name in g:
             rank[name] = f"{first}=" if len(g) > 1 else f"{first}"
-    lines = ["rank  location        log w_opt/K   min f_opt   unit   unrestorable cases"]
+    lines = [
+        "rank  location          restored   log w_opt/K   min f_opt   unit   unrestorable cases"
+    ]
     for name in order:
         r = study.results[branch, name]
         score = r.log_w_opt / r.cases.K
         score = "-inf" if not np.isfinite(score) else f"{score:+.3f}"
+        restored = f"{r.n_restored}/{r.cases.K}"
         lines.append(
-            f"{rank[name]:5s} {name:14s} {score:>12s}   {r.min_f_opt:9.4f}   {r.unit:4s}   "
-            f"{r.n_unrestorable:5d}"
+            f"{rank[name]:5s} {name:16s} {restored:>9s}  {score:>12s}   {r.min_f_opt:9.4f}   "
+            f"{r.unit:4s}   {r.n_unrestorable:5d}"
         )
+    if not study.restores_all(branch):
+        lines.append(f"no location restores every case of branch {branch}")
     return "\n".join(lines)
 
 

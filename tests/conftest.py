@@ -198,6 +198,77 @@ def tie_prone_cases(draw, max_pairs=6):
     return np.vstack([B, -B]), np.concatenate([d, d])
 
 
+@st.composite
+def cancelling_cases(draw, max_extra=3):
+    """``(B, d)`` where the paper's senses cancel: one of two families, drawn by hypothesis.
+
+    ``antiparallel_orthogonal``: a row ``a`` and a row along ``-a`` (the same line, opposite
+    given senses) with rows orthogonal to ``a``: every weight is zero, the senses stay as
+    given and ``a`` cancels in eq. (18), so the paper's ``s_opt`` restores neither case of
+    ``a``'s line. ``mirror_antiparallel``: rows and the mirror images ``y -> -y`` of their
+    opposites, so that mirror twins enter with opposite given senses.
+    """
+    kind = draw(st.sampled_from(["antiparallel_orthogonal", "mirror_antiparallel"]))
+    if kind == "antiparallel_orthogonal":
+        Q = draw(rotations.filter(lambda Q: _clear_of_thresholds(Q.T)))
+        n = draw(st.integers(1, max_extra))
+        others = Q[:, 1:3] @ draw(unit_rows(n, 2)).T  # columns: unit vectors orthogonal to a
+        rows = np.vstack([Q[:, 0], -Q[:, 0], others.T])
+        scale = draw(arrays(len(rows), 0.2, 2.0))
+        return rows * scale[:, None], draw(arrays(len(rows), 0.2, 2.0))
+    n = draw(st.integers(1, max_extra))
+    B = draw(clear_unit_rows(n)) * draw(arrays((n, 1), 0.2, 2.0))
+    d = draw(arrays(n, 0.2, 2.0))
+    return np.vstack([B, -B @ MIRROR_Y]), np.concatenate([d, d])
+
+
+def mirror_pose(pose):
+    """The mirror image ``y -> -y`` of a pose of the example (branch 1 maps to itself)."""
+    tx, ty, tz, px, py, pz = pose
+    return np.array([-tx, ty, -tz, px, -py, pz])
+
+
+_EXAMPLE_MODEL = []
+
+
+def _example_model():
+    """The example manipulator, built once."""
+    if not _EXAMPLE_MODEL:
+        _EXAMPLE_MODEL.append(ftjam.model.example_manipulator())
+    return _EXAMPLE_MODEL[0]
+
+
+@st.composite
+def example_mirror_cases(draw):
+    """``(B, d)`` of branch 1 of the example at location A, at two poses near the example pose.
+
+    ``pair``: a pose within 2 degrees and 1 cm of the example pose and its mirror image;
+    ``symmetric``: two poses that are their own mirror images (offsets in ``theta_y``,
+    ``p_x``, ``p_z`` only), so that each pose's two cases are orthogonal and every weight is
+    zero, as at the example pose; ``theta_x``: the poses ``theta_x = +-t``.
+    """
+    from ftjam.model import EXAMPLE_POSE
+    from ftjam.study import failure_cases
+
+    kind = draw(st.sampled_from(["pair", "symmetric", "theta_x"]))
+    pose0 = np.asarray(EXAMPLE_POSE, dtype=float)
+    if kind == "pair":
+        pose = pose0 + draw(arrays(6)) * [2.0, 2.0, 2.0, 0.01, 0.01, 0.01]
+        poses = np.array([pose, mirror_pose(pose)])
+    elif kind == "symmetric":
+        offsets = draw(arrays((2, 3))) * [2.0, 0.01, 0.01]
+        poses = np.tile(pose0, (2, 1))
+        poses[:, [1, 3, 5]] += offsets
+    else:
+        t = draw(bounded(-2.0, 2.0))
+        poses = np.tile(pose0, (2, 1))
+        poses[:, 0] += [t, -t]
+    model = _example_model()
+    assume(model.reachable(poses).all())
+    cases = failure_cases(model, poses, 0)
+    return cases.B, cases.d
+
+
 def perturbed(x, noise, relative=1e-12):
     """``x`` plus noise of ``relative`` times its largest magnitude (zeros move too)."""
     x = np.asarray(x, dtype=float)

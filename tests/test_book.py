@@ -21,6 +21,7 @@ import warnings
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -122,6 +123,100 @@ def test_api_page_documents_every_public_module():
     }
     modules |= {"ftjam", "ftjam.plotting"}
     assert modules - documented == set(), "modules without an API section"
+
+
+def _figure_cell(path, name):
+    """The caption and alt text of the figure ``name`` of a MyST chapter, whitespace joined."""
+    text = path.read_text()
+    start = text.index(f"name: {name}\n")
+    block = text[text.rindex("```{code-cell}", 0, start) : text.index("\n---\n", start)]
+    meta = yaml.safe_load(block.split("---\n", 1)[1])["mystnb"]
+    caption = " ".join(meta["figure"]["caption"].split())
+    alt = " ".join(meta["image"]["alt"].split())
+    return caption, alt
+
+
+def _quadrant(axis):
+    """Where an axis line lands on the book's hemisphere map: "upper-left", "lower-right", ..."""
+    from ftjam.plotting import lambert_project
+
+    X, Y = lambert_project(axis)[0]
+    return ("upper" if Y > 0 else "lower") + "-" + ("left" if X < 0 else "right")
+
+
+def _lobe(axis, B):
+    """The lobe of the map of ``prod_g |B_g . s|`` an axis line lies in: signs of ``B_g . u``
+    for the upper representative ``u`` of the line."""
+    from ftjam.plotting import fold_to_upper
+
+    return tuple(np.sign(B @ fold_to_upper(axis)[0]).astype(int).tolist())
+
+
+def test_example_product_map_caption_and_alt_text_match_the_computed_lobes():
+    """Figure fig-example-product-map (many_cases): the caption and the alt text say where the
+    star (s_opt) and the square (max-min axis) lie; the computed axes must lie there, in two
+    mirror-image lobes, each twin in the other's lobe."""
+    import ftjam
+    from ftjam.methods import max_min_method
+
+    p_r = np.array([0.300, 0.0, 0.416])
+    N_1 = np.array([0, 0.044, 0, -0.973, 0, 0.225])
+    N_3 = np.array([0.001, 0, 0.196, 0, -0.981, 0])
+    B = np.array([ftjam.backup_row(N_1, p_r), ftjam.backup_row(N_3, p_r)])
+    d = np.linalg.norm(B, axis=1) / np.array([1.294, 1.716])
+    ex, mm = ftjam.combine(B, d), max_min_method(B, d)
+    caption, alt = _figure_cell(BOOK / "many_cases.md", "fig-example-product-map")
+    star = re.search(r"\$\\mathbf\{s\}_\{opt\}\$ \(star\) lies in the (\w+-\w+) lobe", caption)
+    square = re.search(r"max-min axis \(square\) in the (\w+-\w+) one", caption)
+    assert star and square, caption
+    assert star.group(1) == _quadrant(ex.s_opt) and square.group(1) == _quadrant(mm.axis)
+    alt_star = re.search(r"red star sits in the bright lobe in the (\w+) (\w+)", alt)
+    alt_square = re.search(r"green square in the bright lobe in the (\w+) (\w+)", alt)
+    assert alt_star and alt_square, alt
+    assert "-".join(alt_star.groups()) == _quadrant(ex.s_opt)
+    assert "-".join(alt_square.groups()) == _quadrant(mm.axis)
+    # two different lobes, mirror images: each axis's twin lies in the other's lobe
+    assert _lobe(ex.s_opt, B) != _lobe(mm.axis, B)
+    assert _lobe(ex.alternatives[1], B) == _lobe(mm.axis, B)
+    assert _lobe(mm.alternatives[1], B) == _lobe(ex.s_opt, B)
+    assert "mirror" in caption and "mirror" in alt
+
+
+def test_the_max_min_twins_are_named_by_one_rule_on_every_page():
+    """many_cases computes the max-min pair from the printed null vectors, the example notebook
+    from the reconstruction: the same rule picks the same twin, and the other is its mirror."""
+    import ftjam
+    from ftjam.methods import max_min_method
+    from ftjam.model import ACTIVE, EXAMPLE_POSE, LOCATION_A, example_manipulator
+
+    p_r = np.array([0.300, 0.0, 0.416])
+    N = [np.array([0, 0.044, 0, -0.973, 0, 0.225]), np.array([0.001, 0, 0.196, 0, -0.981, 0])]
+    B = np.array([ftjam.backup_row(n, p_r) for n in N])
+    printed = max_min_method(B, np.linalg.norm(B, axis=1) / np.array([1.294, 1.716]))
+    model = example_manipulator()
+    J = model.branch_jacobians(EXAMPLE_POSE)[0]
+    cases = [ftjam.failure_case(J, j, LOCATION_A.p_r(model, EXAMPLE_POSE)) for j in ACTIVE[0]]
+    rebuilt = max_min_method([b for b, _ in cases], [dd for _, dd in cases])
+    mirror = np.array([1.0, -1.0, 1.0])
+    for mm in (printed, rebuilt):
+        assert mm.tie and len(mm.alternatives) == 2
+        np.testing.assert_allclose(mm.alternatives[1], mm.axis * mirror, atol=1e-6)
+    assert np.array_equal(np.sign(printed.axis), np.sign(rebuilt.axis))
+    assert np.abs(printed.axis - rebuilt.axis).max() < 2e-3
+    notebook = (ROOT / "notebooks" / "example.ipynb").read_text()
+    assert "maxmin.alternatives[1:]" in notebook and "tied twin" in notebook
+    chapter = (BOOK / "many_cases.md").read_text()
+    assert "mm.alternatives[1]" in chapter and "ex_maxmin_twin" in chapter
+
+
+def test_own_manipulator_imports_location_table_in_a_visible_cell():
+    nb = json.loads((ROOT / "notebooks" / "own_manipulator.ipynb").read_text())
+    (cell,) = [
+        c for c in nb["cells"] if c["cell_type"] == "code" and "location_table" in "".join(
+            c["source"]) and "import" in "".join(c["source"])
+    ]  # fmt: skip
+    tags = cell["metadata"].get("tags", [])
+    assert not [t for t in tags if t.startswith(("remove", "hide"))]
 
 
 def test_mathjax_is_a_local_copy_with_its_licence():

@@ -54,3 +54,15 @@ def test_the_console_script_runs_a_command():
     )
     assert done.returncode == 2
     assert "argument --poses: must be a positive integer, got 0" in done.stderr
+
+
+def test_the_cli_page_prints_the_options_of_study():
+    """The API page of the command line shows `study --help` from the parser itself, so every
+    option is listed and none is typed by hand."""
+    from pathlib import Path
+
+    page = (Path(__file__).resolve().parents[1] / "book" / "api" / "cli.md").read_text()
+    study = page[page.index("## `ftjam.cli.study`") :]
+    assert "from ftjam.cli.study import add_arguments" in study
+    assert "print(parser.format_help())" in study
+    assert page.startswith("---\nfile_format: mystnb\n")  # executed by the build

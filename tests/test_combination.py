@@ -1,11 +1,25 @@
+import warnings
+from unittest import mock
+
 import numpy as np
 import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import ftjam
-from conftest import arrays, failure_cases, perturbed, random_unit, tie_prone_cases
+import ftjam.combination
+from conftest import (
+    arrays,
+    cancelling_cases,
+    example_mirror_cases,
+    failure_cases,
+    fewer_examples,
+    perturbed,
+    random_unit,
+    tie_prone_cases,
+)
 from ftjam.checks import TOL, canonical_sign
+from ftjam.methods import max_min_method
 
 
 def seeded_cases(seed, K=None):
@@ -278,3 +292,100 @@ def test_noise_of_1e_12_changes_no_rounded_result_sense_or_flag(case, data):
     assert q.tied.tolist() == r.tied.tolist()
     assert q.best_single == r.best_single
     assert np.isfinite(q.log_w).tolist() == np.isfinite(r.log_w).tolist()
+
+
+# -- the guarantee: never a silent axis that restores nothing -------------------------------
+
+#: Sets where the sense choice is a tie or fragile: exact ties (mirror images, equal scores,
+#: orthogonal and antiparallel candidates, all-zero weights), sets where the paper's senses
+#: cancel, and pairs of poses of the example about its mirror plane.
+TIE_PRONE_SETS = st.one_of(tie_prone_cases(), cancelling_cases(), example_mirror_cases())
+
+
+def _combine_and_record(B, d, **options):
+    """``combine(B, d)`` and whether it raised a UserWarning."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        r = ftjam.combine(B, d, **options)
+    return r, any(issubclass(w.category, UserWarning) for w in caught)
+
+
+def _assert_guarantee(B, d, r, warned):
+    """The guarantee of :mod:`ftjam.combination` for one result.
+
+    If the max-min axis restores every case (every ratio above zero), so does ``s_opt``;
+    otherwise the result says so: ``restores_all`` is false and a UserWarning was raised
+    unless the search proved that no axis restores every case.
+    """
+    assert r.restores_all == bool(np.all(r.f_opt > 0))
+    np.testing.assert_allclose(r.f_opt, ftjam.optimal_ratios(B, d, r.s_opt))
+    if r.restores_all:
+        return
+    mm = max_min_method(B, d)
+    assert not mm.min_f > 0, (
+        f"s_opt restores {int(np.count_nonzero(r.f_opt))} of {r.K} cases while the max-min "
+        f"axis {mm.axis} restores all of them (worst ratio {mm.min_f:.3g})"
+    )
+    assert warned or "proves" in r.reasons[-1]
+
+
+@given(TIE_PRONE_SETS)
+def test_combine_restores_every_case_whenever_the_max_min_axis_does(case):
+    B, d = case
+    r, warned = _combine_and_record(B, d)
+    _assert_guarantee(B, d, r, warned)
+    if r.fallback is not None:
+        assert r.fallback in ("best_single", "max_min") and r.restores_all
+
+
+def _paper_senses(S, log_w, weights, senses, fragile, order, tol, forced=None):
+    """A realignment that keeps the paper's senses (to take the robust realignment away)."""
+    senses = senses.copy()
+    for k, sense in (forced or {}).items():
+        senses[k] = sense
+    return senses, []
+
+
+@fewer_examples(2)
+@given(st.one_of(cancelling_cases(), example_mirror_cases()))
+def test_the_guarantee_alone_restores_every_case_when_the_senses_cancel(case):
+    """With the robust realignment taken away, the paper's senses cancel on these sets; the
+    guarantee (best single axis or max-min axis) must still return an axis restoring all."""
+    B, d = case
+    with mock.patch.object(ftjam.combination, "_robust_senses", _paper_senses):
+        r, warned = _combine_and_record(B, d)
+    _assert_guarantee(B, d, r, warned)
+    if np.any(r.paper_f_opt == 0):
+        assert r.fallback in ("best_single", "max_min")
+        assert "restores every case and is returned instead" in r.reasons[-1]
+
+
+def test_the_guarantee_checks_can_fail():
+    """On a cancelling set the paper's axis restores neither case of the cancelled line, so
+    the property above fails without the guarantee and the robust realignment."""
+    B = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    d = np.ones(3)
+    r, warned = _combine_and_record(B, d)
+    np.testing.assert_array_equal(r.paper_f_opt, [0.0, 0.0, 1.0])  # eq. (18): a - a + b = b
+    assert r.fragile and r.restores_all and np.all(r.f_opt > 0) and not warned
+    with mock.patch.object(ftjam.combination, "_robust_senses", _paper_senses):
+        bare, warned = _combine_and_record(B, d, guarantee=False)
+        guarded, _ = _combine_and_record(B, d)
+    assert not bare.restores_all and not warned
+    with pytest.raises(AssertionError, match="restores 1 of 3 cases"):
+        _assert_guarantee(B, d, bare, warned)
+    assert guarded.fallback == "max_min" and guarded.restores_all  # every weight is zero
+    _assert_guarantee(B, d, guarded, False)
+
+
+def test_the_example_mirror_pair_cancels_in_the_paper_path_and_not_in_combine():
+    """Two poses theta_x = +-0.5 degrees about the example pose: the paper's senses cancel the
+    two joint-1 candidates, its s_opt restores no jam of joint 1; combine restores all four."""
+    model = ftjam.model.example_manipulator()
+    poses = np.tile(np.asarray(ftjam.model.EXAMPLE_POSE, float), (2, 1))
+    poses[:, 0] += [0.5, -0.5]
+    cases = ftjam.study.failure_cases(model, poses, 0)
+    r, warned = _combine_and_record(cases.B, cases.d)
+    assert np.all(r.paper_f_opt[cases.joint == 0] < 1e-3)
+    assert r.fragile and r.restores_all and not warned
+    assert np.all(r.f_opt > 0.9)

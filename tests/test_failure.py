@@ -359,3 +359,61 @@ def test_literal_ratio_of_a_large_backup_column_is_large_not_zero():
     assert ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [0, 1.0, 0, 0, 0, 0]) == 0.0
     with pytest.raises(ValueError, match="column must be finite"):
         ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [np.nan, 0, 0, 0, 0, 0])
+
+
+# -- the actuator's view of f -------------------------------------------------------------
+
+
+@given(branch_jacobians(), st.integers(0, 5), unit_vectors(), arrays(3), arrays(6))
+def test_after_the_switch_the_backup_runs_at_1_over_f_and_carries_f_times_the_torque(
+    J, j, a, p, twist
+):
+    """For the same platform twist, the backup's rate is 1/f times the rate the jammed joint
+    needed (row j of J'^{-1} is row j of J^{-1} divided by x_j, |x_j| = f), and against the
+    constraint wrench N it carries f times the jammed joint's torque; the power is the same."""
+    c_r = ftjam.revolute_column(a, p)
+    B, d = ftjam.failure_case(J, j, p)
+    f = ftjam.axis_ratio(B, d, a)
+    assume(f > 1e-3)
+    J_switched = ftjam.replace_column(J, j, c_r)
+    assume(np.linalg.cond(J_switched) < MAX_COND)
+    rates = np.linalg.solve(J, twist)  # the healthy branch, jammed joint j included
+    rates_after = np.linalg.solve(J_switched, twist)  # joint j's place taken by the backup
+    scale = max(1.0, float(np.abs(rates).max()), float(np.abs(rates_after).max()))
+    assert abs(rates_after[j]) * f == pytest.approx(abs(rates[j]), abs=1e-8 * scale)
+    # the other joints make up the rest: q'_k = q_k - (x_k / x_j) q_j, x = J^{-1} c_r
+    x = np.linalg.solve(J, c_r)
+    np.testing.assert_allclose(rates_after[j], rates[j] / x[j], atol=1e-8 * scale)
+    others = np.arange(6) != j
+    np.testing.assert_allclose(
+        rates_after[others], rates[others] - x[others] / x[j] * rates[j], atol=1e-8 * scale
+    )
+    # by duality: the joint torques that balance the wrench N are J^T N; only the jammed joint
+    # (then the backup) carries it, the healthy joints of the branch do no work against N
+    N = ftjam.constraint_wrench(J, j)
+    torques, torques_after = J.T @ N, J_switched.T @ N
+    np.testing.assert_allclose(torques[others], 0.0, atol=1e-9)
+    np.testing.assert_allclose(torques_after[others], 0.0, atol=1e-9)
+    assert abs(torques_after[j]) == pytest.approx(f * abs(torques[j]), rel=1e-9, abs=1e-12)
+    assert torques_after[j] * rates_after[j] == pytest.approx(
+        torques[j] * rates[j], rel=1e-7, abs=1e-9 * scale
+    )
+
+
+def test_the_actuator_view_by_hand():
+    """The book's exercise: a planar branch with joints at A1 = (0, 0), A2 = (1, 0) and
+    A3 = P = (1, 1). Joint 1 jams; the constraint force runs along the line x = 1 through A2
+    and A3, at distance 1 from A1 and 2 from a backup at (-1, 0): f = 2, so the backup turns at
+    half the jammed joint's rate and carries twice its torque."""
+    P = np.array([1.0, 1.0])
+    J = np.column_stack([ftjam.planar_revolute_column(P - A) for A in ([0, 0], [1, 0], [1, 1])])
+    c_r = ftjam.planar_revolute_column(P - np.array([-1.0, 0.0]))
+    N = ftjam.constraint_wrench(J, 0)
+    np.testing.assert_allclose(np.abs(N), [0.0, 0.0, 1.0], atol=1e-12)  # a force along y
+    f = abs(N @ c_r) / abs(N @ J[:, 0])
+    assert f == pytest.approx(2.0)
+    twist = np.array([0.5, 0.2, -0.3])  # [omega_z, v_x, v_y] of P
+    rates = np.linalg.solve(J, twist)
+    rates_after = np.linalg.solve(ftjam.replace_column(J, 0, c_r), twist)
+    assert rates_after[0] == pytest.approx(rates[0] / 2.0)
+    assert abs(N @ c_r) == pytest.approx(2.0 * abs(N @ J[:, 0]))

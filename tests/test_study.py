@@ -572,3 +572,130 @@ def test_noise_of_1e_12_in_poses_and_geometry_changes_no_ranking_or_rounded_axis
     a = run_study(poses, MODEL, branches=[0], keep_near_singular=True)
     b = run_study(perturbed(poses, pose_noise), other, branches=[0], keep_near_singular=True)
     assert _summary(b) == _summary(a)
+
+
+# -- rankings that mean what they say -----------------------------------------------------
+
+
+def _location_result(name, B, d, branch=0):
+    """A LocationResult of made-up cases (zero rows of B: cases no axis restores)."""
+    from ftjam.model import BackupLocation
+    from ftjam.study import FailureCases, LocationResult
+
+    B, d = np.asarray(B, float), np.asarray(d, float)
+    K = B.shape[0]
+    loc = BackupLocation(name, 0)
+    cases = FailureCases(B, d, np.arange(K) // 2, np.tile([0, 2], K // 2), branch, loc)
+    restorable = np.linalg.norm(B, axis=1) > 0
+    combined = ftjam.combine(B[restorable], d[restorable]) if restorable.any() else None
+    return LocationResult(branch, loc, cases, combined, restorable, 0.0)
+
+
+def _made_up_study(*locations):
+    from ftjam.study import StudyResult
+
+    results = {(0, r.location.name): r for r in locations}
+    return StudyResult(poses=np.zeros((2, 6)), results=results, model_name="made-up")
+
+
+_ONES = np.ones(4)
+#: four cases along one direction; scaled rows give worse (finite) scores
+_ALL = np.array([[1.0, 0.1, 0.0], [1.0, -0.1, 0.0], [1.0, 0.0, 0.1], [1.0, 0.0, -0.1]])
+_THREE = np.array([[1.0, 0.1, 0.0], [1.0, -0.1, 0.0], [1.0, 0.0, 0.1], [0.0, 0.0, 0.0]])
+_ONE = np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+
+
+def test_locations_that_restore_every_case_rank_first_then_by_cases_restored():
+    """Two locations that each leave a case unrestored have log w_opt = -inf; the one that
+    restores more cases ranks first, whatever their names, and the ones that restore every
+    case rank above both, by eq. (20)."""
+    study = _made_up_study(
+        _location_result("a_one", _ONE, _ONES),  # first by name among the -inf scores
+        _location_result("b_three", _THREE, _ONES),
+        _location_result("c_all_weak", 0.5 * _ALL, _ONES),
+        _location_result("d_all", _ALL, _ONES),
+    )
+    r = study.results
+    assert [r[0, n].n_restored for n in ("a_one", "b_three", "c_all_weak", "d_all")] == [1, 3, 4, 4]
+    assert [r[0, n].restores_all for n in ("a_one", "b_three", "d_all")] == [False, False, True]
+    assert r[0, "a_one"].log_w_opt == r[0, "b_three"].log_w_opt == -np.inf
+    assert study.ranking(0) == ["d_all", "c_all_weak", "b_three", "a_one"]
+    assert study.best_location(0) == "d_all" and study.restores_all(0)
+    assert study.restoring_locations(0) == ["d_all", "c_all_weak"]
+    assert study.ties(0) == []
+    assert r[0, "d_all"].log_w_restored == pytest.approx(r[0, "d_all"].log_w_opt)
+
+
+def test_a_branch_where_no_location_restores_every_case_says_so():
+    study = _made_up_study(
+        _location_result("a_one", _ONE, _ONES), _location_result("b_three", _THREE, _ONES)
+    )
+    assert not study.restores_all(0) and study.restoring_locations(0) == []
+    assert study.best_location(0) == "b_three"
+    table = ftjam.study.location_table(study, 0).splitlines()
+    assert table[-1] == "no location restores every case of branch 0"
+    assert table[1].split()[:3] == ["1", "b_three", "3/4"]
+    out = study.to_dict()
+    assert out["restores_all"] == {"0": False}
+    rows = {row["location"]: row for row in out["results"]}
+    assert (rows["b_three"]["n_restored"], rows["b_three"]["restores_all"]) == (3, False)
+
+
+def test_tied_locations_are_flagged_and_ordered_by_name_in_the_table():
+    study = _made_up_study(
+        _location_result("twin_b", _ALL, _ONES),
+        _location_result("twin_a", _ALL, _ONES),
+        _location_result("weak", 0.5 * _ALL, _ONES),
+    )
+    assert study.ranking(0) == ["twin_a", "twin_b", "weak"]
+    assert study.ties(0) == [("twin_a", "twin_b")]
+    table = ftjam.study.location_table(study, 0).splitlines()
+    assert [line.split()[0] for line in table[1:]] == ["1=", "1=", "3"]
+    assert all("4/4" in line for line in table[1:])
+    assert "no location restores" not in table[-1]
+
+
+def test_cli_shows_the_cases_restored_and_a_branch_without_a_restoring_location(capsys):
+    args = ["study", "--poses", "3", "--branches", "0", "--no-progress"]
+    assert cli_main(args + ["--locations", "forearm_mid", "link1_end"]) == 0
+    out = capsys.readouterr().out
+    assert "cases restored" in out and "3/6" in out
+    assert "no location restores every case" in out
+    assert cli_main(args + ["--locations", "A", "forearm_mid", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["restores_all"] == {"0": True}
+    rows = {row["location"]: row for row in summary["results"]}
+    assert (rows["A"]["n_restored"], rows["A"]["restores_all"]) == (6, True)
+    assert (rows["forearm_mid"]["n_restored"], rows["forearm_mid"]["restores_all"]) == (3, False)
+
+
+def test_a_nearly_singular_pose_shifts_every_log_weight_alike_and_steers_nothing(poses):
+    """What COND_MAX's documentation says a nearly singular pose does: its d is tiny, but d is
+    common to every candidate axis and every location, so every log w_k and every location's
+    log w_opt move by one constant; s_opt, the ranking and the max-min axis's worst ratio do
+    not move. Only the score does."""
+    from ftjam.methods import max_min_method
+    from ftjam.study import COND_MAX
+
+    bad, kappa = _nearly_singular_pose(MODEL, 2 * COND_MAX)
+    kept = run_study(np.vstack([poses, bad]), branches=[0], keep_near_singular=True)
+    cases = kept.results[0, "A"].cases
+    at_bad = cases.pose_index == len(poses)
+    assert cases.d[at_bad].min() < 0.01 * cases.d[~at_bad].min()
+    assert np.linalg.norm(cases.B[at_bad], axis=1).max() < 10  # N and B stay bounded
+    d_calm = np.where(at_bad, np.median(cases.d[~at_bad]), cases.d)  # as if healthy there
+    near, calm = ftjam.combine(cases.B, cases.d), ftjam.combine(cases.B, d_calm)
+    finite = np.isfinite(near.log_w)
+    shift = near.log_w[finite] - calm.log_w[finite]
+    assert np.ptp(shift) < 1e-9 * max(1.0, float(np.abs(shift).max()))
+    assert shift[0] == pytest.approx(np.sum(np.log(d_calm / cases.d)), rel=1e-9)
+    np.testing.assert_allclose(near.s_opt, calm.s_opt, atol=1e-12)
+    assert near.log_w_opt - calm.log_w_opt > np.log(10)  # the score is what moves
+    shifts = []
+    for name in kept.restoring_locations(0):
+        r = kept.results[0, name]
+        shifts.append(r.log_w_opt - ftjam.combine(r.cases.B, d_calm).log_w_opt)
+    assert len(shifts) >= 2 and np.ptp(shifts) < 1e-9 * max(1.0, abs(shifts[0]))
+    with_pose = max_min_method(cases.B, cases.d)
+    without_pose = max_min_method(cases.B[~at_bad], cases.d[~at_bad])
+    assert with_pose.min_f == pytest.approx(without_pose.min_f, rel=1e-5)

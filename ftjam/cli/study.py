@@ -38,7 +38,8 @@ def register(subparsers):
         description=(
             "Run the paper's method over c_t task poses of a manipulator (the paper's example "
             "by default) for every branch, active joint and backup location; report s_opt, "
-            "f_opt and log w_opt per location and rank the locations per branch by eq. (20)."
+            "f_opt, the cases restored and log w_opt per location and rank the locations per "
+            "branch: those that restore every case first, by eq. (20)."
         ),
     )
     add_arguments(p)
@@ -253,13 +254,26 @@ def run_command(args, parser):
         paper = f" (the paper's branch {b + 1})" if result.model_name == DEFAULT_MODEL else ""
         units = {result.results[b, n].unit for n in result.ranking(b)}
         unit = units.pop() if len(units) == 1 else "mixed"
-        print(f"\nbranch {b}{paper}: location, s_opt, log w_opt, min f_opt (ratio unit: {unit})")
+        print(
+            f"\nbranch {b}{paper}: location, s_opt, cases restored, log w_opt, min f_opt "
+            f"(ratio unit: {unit})"
+        )
         for name in result.ranking(b):
             r = result.results[b, name]
             s = "none" if r.s_opt is None else ", ".join(f"{x:+.3f}" for x in r.s_opt)
             note = f"  ({r.n_unrestorable} cases unrestorable)" if r.n_unrestorable else ""
-            print(f"  {name:16s} [{s}]  {r.log_w_opt:12.3f}  {r.min_f_opt:8.4f}{note}")
-        print(f"  best location by eq. (20): {result.best_location(b)}")
+            restored = f"{r.n_restored}/{r.cases.K}"
+            print(
+                f"  {name:16s} [{s}]  {restored:>11s}  {r.log_w_opt:12.3f}  {r.min_f_opt:8.4f}"
+                f"{note}"
+            )
+        if result.restores_all(b):
+            print(f"  best location by eq. (20): {result.best_location(b)}")
+        else:
+            print(
+                f"  no location restores every case; the best, by the number of cases "
+                f"restored: {result.best_location(b)}"
+            )
     print(f"\nwall time: {result.timing['total']:.2f} s")
     return 0
 

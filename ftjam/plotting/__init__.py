@@ -7,6 +7,7 @@ calls ``plt.show()``.
 from .baseline import plot_baseline_times
 from .drawing import plot_branch_side_view, plot_jam_cartoon, plot_labelled_manipulator
 from .flowchart import METHOD_STEPS, plot_flowchart
+from .fragility import FragilitySweep, fragility_sweep, plot_fragility_sweep
 from .geometry import force_line_arms, plot_moment_arm
 from .hemisphere import (
     fold_to_upper,
@@ -60,6 +61,9 @@ __all__ = [
     "plot_jam_cartoon",
     "METHOD_STEPS",
     "plot_flowchart",
+    "FragilitySweep",
+    "fragility_sweep",
+    "plot_fragility_sweep",
     "force_line_arms",
     "plot_moment_arm",
     "fold_to_upper",
