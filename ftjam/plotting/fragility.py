@@ -165,8 +165,9 @@ def plot_fragility_sweep(sweep, quantity="axis", ax=None):
     ----------
     sweep : FragilitySweep
     quantity : {"axis", "pair_min_f"}, optional
-        ``"axis"``: the ``y`` component of ``s_opt`` at one pose (paper and library; the jump to
-        the mirror twin) with its two ratios on the same axes; ``"pair_min_f"``: the worst ratio
+        ``"axis"``: the ``y`` component of ``s_opt`` at one pose (paper and library, as markers
+        at the offsets computed: the jump to the mirror twin) with its two ratios on the same
+        axes; ``"pair_min_f"``: the worst ratio
         of the mirror pair of poses at the paper's and the library's ``s_opt`` (the
         cancellation) and at the max-min axis.
     ax : Axes, optional
@@ -200,9 +201,10 @@ def plot_fragility_sweep(sweep, quantity="axis", ax=None):
     t = sweep.offsets
     if quantity == "axis":
         lines = [
-            ("paper", sweep.paper_s[:, 1], dict(color="tab:blue", lw=3.0, label="paper: $s_y$")),
+            ("paper", sweep.paper_s[:, 1],
+             dict(color="tab:blue", ls="none", marker="o", ms=8, label="paper: $s_y$")),
             ("library", sweep.library_s[:, 1],
-             dict(color="tab:orange", lw=1.5, ls="--", label="library: $s_y$")),
+             dict(color="tab:orange", ls="none", marker="x", ms=8, mew=2, label="library: $s_y$")),
             ("f_1", sweep.library_f[:, 0],
              dict(color="tab:green", lw=1.5, label="$f_1$ (joint 1 jammed)")),
             ("f_3", sweep.library_f[:, 1],
@@ -212,9 +214,9 @@ def plot_fragility_sweep(sweep, quantity="axis", ax=None):
     else:
         lines = [
             ("paper", sweep.pair_paper_min_f,
-             dict(color="tab:blue", lw=3.0, marker="o", ms=4, label="paper's $s_{opt}$")),
+             dict(color="tab:blue", ls="none", marker="o", ms=8, label="paper's $s_{opt}$")),
             ("library", sweep.pair_library_min_f,
-             dict(color="tab:orange", lw=1.5, ls="--", marker="s", ms=4,
+             dict(color="tab:orange", ls="none", marker="x", ms=8, mew=2,
                   label="library's $s_{opt}$")),
         ]  # fmt: skip
         if np.isfinite(sweep.pair_max_min_f).any():
