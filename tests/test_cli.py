@@ -96,3 +96,15 @@ def test_study_refuses_an_unknown_search_link(capsys):
         main(["study", "--poses", "2", "--search-location", "elbow"])
     assert exc.value.code == 2
     assert "--search-location" in capsys.readouterr().err
+
+
+def test_the_cli_page_prints_the_options_of_study():
+    """The API page of the command line shows `study --help` from the parser itself, so every
+    option is listed and none is typed by hand."""
+    from pathlib import Path
+
+    page = (Path(__file__).resolve().parents[1] / "book" / "api" / "cli.md").read_text()
+    study = page[page.index("## `ftjam.cli.study`") :]
+    assert "from ftjam.cli.study import add_arguments" in study
+    assert "print(parser.format_help())" in study
+    assert page.startswith("---\nfile_format: mystnb\n")  # executed by the build
