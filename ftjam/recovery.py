@@ -971,9 +971,9 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     >>> from ftjam.model import example_manipulator
     >>> m = example_manipulator()
     >>> poses, times = circle_path(m, n=41)
-    >>> sim = simulate_jam(m, poses, times, branch=0, joint=0, at=5.0, location="A")
+    >>> sim = simulate_jam(m, poses, times, branch=0, joint=2, at=5.0, location="A")
     >>> sim.jam_index, bool(sim.followed.all()), round(float(sim.det_ratio[sim.jam_index]), 4)
-    (20, True, 1.2962)
+    (20, True, 1.2185)
     """
     if not isinstance(model, ParallelManipulator):
         raise ValueError(f"model must be a ParallelManipulator, got {type(model).__name__}")
