@@ -6,6 +6,14 @@ the manipulability after a jam, relative to before, is as high as possible over 
 joint and many task poses. One function per equation (1)-(20); see :mod:`ftjam.equations`.
 """
 
+from .backups import BackupLocation
+from .catalogue import (
+    builtin_manipulator,
+    builtin_manipulators,
+    catalogue_table,
+    load_manipulator,
+    manipulator_from_dict,
+)
 from .checks import TOL
 from .combination import (
     CombineResult,
@@ -21,15 +29,7 @@ from .combination import (
     single_case_ratios,
     weighted_axis_set,
 )
-from .description import (
-    builtin_manipulator,
-    builtin_manipulators,
-    catalogue_table,
-    description_from_dict,
-    load_manipulator,
-    manipulator_from_dict,
-    read_description,
-)
+from .description import description_from_dict, read_description
 from .design import LocationSearch, search_location, search_region
 from .equations import EQUATIONS
 from .failure import (
@@ -66,7 +66,6 @@ from .model import (
     ACTIVE,
     EXAMPLE_POSE,
     LOCATION_A,
-    BackupLocation,
     Geometry,
     default_backup_locations,
     example_manipulator,

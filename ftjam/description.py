@@ -1,4 +1,4 @@
-r"""Manipulator descriptions: a TOML file (or a dict) -> a validated description -> a model.
+r"""Manipulator descriptions: a TOML file (or a dict) -> a validated description (data only).
 
 A description gives every joint of every branch in the world frame at the **home pose**, where
 every joint value is zero (the product-of-exponentials convention of *Modern Robotics*; see
@@ -45,7 +45,6 @@ from __future__ import annotations
 
 import numbers
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -64,12 +63,33 @@ __all__ = [
     "ManipulatorDescription",
     "description_from_dict",
     "read_description",
+]
+
+#: Loaders that moved to :mod:`ftjam.catalogue` (a description is data; the loaders build models).
+_MOVED_TO_CATALOGUE = (
     "load_manipulator",
     "manipulator_from_dict",
     "builtin_manipulators",
     "builtin_manipulator",
     "catalogue_table",
-]
+)
+
+
+def __getattr__(name):
+    """The loaders' old import path, ``ftjam.description.load_manipulator`` and the like.
+
+    Parameters
+    ----------
+    name : str
+        An attribute of the module; one of the loaders of :mod:`ftjam.catalogue` is looked up
+        there when it is first asked for (this module does not import the models' modules).
+    """
+    if name in _MOVED_TO_CATALOGUE:
+        from . import catalogue  # deferred: catalogue comes after description in the data flow
+
+        return getattr(catalogue, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 #: Joint types and the number of one-DOF joints each expands to.
 JOINT_TYPES = {"R": 1, "P": 1, "U": 2, "S": 3}
@@ -409,144 +429,3 @@ def read_description(path):
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"path: {path.name} is not valid TOML: {exc}") from exc
     return description_from_dict(data)
-
-
-def manipulator_from_dict(data):
-    """The :class:`~ftjam.kinematics.ParallelManipulator` of a description given as a dict.
-
-    Parameters
-    ----------
-    data : dict
-        The description, with the keys of a description file (as ``tomllib`` reads it).
-
-    Returns
-    -------
-    ftjam.kinematics.ParallelManipulator
-
-    Examples
-    --------
-    >>> from ftjam.description import tomllib
-    >>> from importlib import resources
-    >>> text = resources.files("ftjam.manipulators").joinpath("6-rus.toml").read_text()
-    >>> manipulator_from_dict(tomllib.loads(text)).n_branches
-    6
-    """
-    from .kinematics import ParallelManipulator
-
-    return ParallelManipulator(description_from_dict(data))
-
-
-def load_manipulator(path):
-    """Load a manipulator from a TOML description file (or a dict, by the same code).
-
-    Parameters
-    ----------
-    path : str, pathlib.Path or dict
-
-    Returns
-    -------
-    ftjam.kinematics.ParallelManipulator
-
-    Examples
-    --------
-    >>> from importlib import resources
-    >>> path = resources.files("ftjam.manipulators").joinpath("gough-stewart.toml")
-    >>> load_manipulator(path).name
-    'gough-stewart'
-    """
-    from .kinematics import ParallelManipulator
-
-    if isinstance(path, dict):
-        return manipulator_from_dict(path)
-    return ParallelManipulator(read_description(path))
-
-
-# ------------------------------------------------------------------------------------------
-# The catalogue
-# ------------------------------------------------------------------------------------------
-
-
-def _catalogue():
-    return resources.files("ftjam.manipulators")
-
-
-def builtin_manipulators():
-    """Names of the manipulators shipped with the package.
-
-    Examples
-    --------
-    >>> builtin_manipulators()
-    ('6-rus', 'gough-stewart', 'paper-3rrrs')
-    """
-    return tuple(
-        sorted(p.name[: -len(".toml")] for p in _catalogue().iterdir() if p.name.endswith(".toml"))
-    )
-
-
-def builtin_manipulator(name):
-    """Load a manipulator of the catalogue by name (see :func:`builtin_manipulators`).
-
-    The paper's example (``"paper-3rrrs"``) is also :func:`ftjam.model.example_manipulator`,
-    which adds its named link frames and its :class:`~ftjam.model.Geometry`.
-
-    Parameters
-    ----------
-    name : str
-        A name of :func:`builtin_manipulators`.
-
-    Returns
-    -------
-    ftjam.kinematics.ParallelManipulator
-
-    Examples
-    --------
-    >>> builtin_manipulator("6-rus").active[0]
-    (0,)
-    >>> builtin_manipulator("delta")
-    Traceback (most recent call last):
-    ...
-    ValueError: name must be one of ('6-rus', 'gough-stewart', 'paper-3rrrs'), got 'delta'
-    """
-    names = builtin_manipulators()
-    if name not in names:
-        raise ValueError(f"name must be one of {names}, got {name!r}")
-    from .kinematics import ParallelManipulator
-
-    with resources.as_file(_catalogue().joinpath(f"{name}.toml")) as path:
-        return ParallelManipulator(read_description(path))
-
-
-def catalogue_table():
-    """One row per catalogue entry, for listings (``python -m ftjam models``).
-
-    Returns
-    -------
-    list of dict
-        ``name``, ``branches`` (e.g. ``"6 x UPS"``), ``active`` (the active joints' types),
-        ``backups`` (names of the candidate backup locations), ``description``, ``source``.
-
-    Examples
-    --------
-    >>> [(r["name"], r["branches"]) for r in catalogue_table()]
-    [('6-rus', '6 x RUS'), ('gough-stewart', '6 x UPS'), ('paper-3rrrs', '3 x RRRS')]
-    """
-    rows = []
-    for name in builtin_manipulators():
-        with resources.as_file(_catalogue().joinpath(f"{name}.toml")) as path:
-            d = read_description(path)
-        kinds = sorted({"".join(t for t, _ in b.groups) for b in d.branches})
-        active = sorted({b.joint_types[j] for b in d.branches for j in b.active})
-        backups = []
-        for b in d.branches:
-            backups += [s.name for s in b.backups if s.name not in backups]
-        rows.append(
-            {
-                "name": d.name,
-                "branches": f"{len(d.branches)} x {'/'.join(kinds)}",
-                "active": "".join(active),
-                "backups": tuple(backups),
-                "description": d.description,
-                "source": d.source,
-            }
-        )
-    return rows

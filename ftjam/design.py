@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize
 
+from .backups import BackupLocation
 from .checks import (
     TOL,
     canonical_axis,
@@ -56,7 +57,6 @@ from .link_cases import (
     paper_score_at,
 )
 from .methods import global_max_method
-from .model import BackupLocation
 from .regions import Region, characteristic_length, default_region, unit_free_log_w
 from .study import study_location
 

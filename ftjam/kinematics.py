@@ -58,7 +58,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from .backups import BackupLocation
 from .checks import TOL, check_array, check_index
+from .description import ManipulatorDescription
 from .jacobians import branch_jacobian
 from .jacobians import parallel_jacobian as _core_parallel_jacobian
 
@@ -544,8 +546,6 @@ class ParallelManipulator:
     n_joints = 6
 
     def __init__(self, description, *, geometry=None, link_frames=None, backup_locations=None):
-        from .description import ManipulatorDescription
-
         if not isinstance(description, ManipulatorDescription):
             raise ValueError(
                 f"description must be a ManipulatorDescription, got {type(description).__name__}"
@@ -597,8 +597,6 @@ class ParallelManipulator:
         ['A', 'base_mid', 'link1_mid']
         """
         if self._backups is None:
-            from .model import BackupLocation
-
             names = []
             for b in self.description.branches:
                 names += [s.name for s in b.backups if s.name not in names]

@@ -152,7 +152,7 @@ def link_cases(
     """The failure cases of one branch over many poses, affine in the backup's point on a link.
 
     Equal, point by point, to :func:`ftjam.study.failure_cases` of a
-    :class:`~ftjam.model.BackupLocation` at that point of the link (tested). Poses whose
+    :class:`~ftjam.backups.BackupLocation` at that point of the link (tested). Poses whose
     condition number exceeds ``cond_max`` (:func:`ftjam.study.pose_conditions`) are left out
     unless ``keep_near_singular``.
 

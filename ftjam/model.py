@@ -40,8 +40,8 @@ readings. Newton's method (:mod:`ftjam.kinematics`) then stays on that working m
 
 **Backup locations.**
 
-A :class:`BackupLocation` is a point and an axis frame fixed on a link of a branch, given in that
-link's frame. The example names three links (:data:`LINKS`), with frames:
+A :class:`~ftjam.backups.BackupLocation` is a point and an axis frame fixed on a link of a
+branch, given in that link's frame. The example names three links (:data:`LINKS`), with frames:
 
 * ``base`` (link 0): origin at the branch's base corner, axes of the branch frame;
 * ``link1`` (link 1, the upper arm): origin ``J1``, rotation ``Rz(psi) Ry(q1)``;
@@ -57,7 +57,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .checks import TOL, check_array, check_rotation
+from .backups import BackupLocation  # re-exported: ftjam.model.BackupLocation keeps working
+from .checks import TOL, check_array
+from .description import description_from_dict, read_description
 from .kinematics import (  # BranchChain and pose_from_platform: re-exported for old imports
     BranchChain,  # noqa: F401
     ParallelManipulator,
@@ -457,8 +459,6 @@ def example_manipulator(geometry=None):
     >>> np.round(np.degrees(example_manipulator().joint_angles(EXAMPLE_POSE)[0, :3]), 1)
     array([-21. , 124.1,   0. ])
     """
-    from .description import description_from_dict, read_description
-
     if geometry is None:
         from importlib import resources
 
@@ -483,227 +483,6 @@ def example_manipulator(geometry=None):
 # ------------------------------------------------------------------------------------------
 # Backup locations
 # ------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class BackupLocation:
-    r"""A candidate place for the backup joint: a point and an axis frame fixed on one link.
-
-    Parameters
-    ----------
-    name : str
-    link : int or str
-        The link carrying the backup: an index (0: the base; ``k``: the link after joint ``k``,
-        whose frame is the world frame at the home pose) or a name of the model's
-        ``link_frames`` (the example's ``"base"``, ``"link1"``, ``"forearm"``, module notes).
-    point : array_like, shape (3,)
-        The backup's point ``A_r`` in the link's frame, metres (the same on every branch).
-    axis_frame : array_like, shape (3, 3), optional
-        Orientation of the backup's own frame relative to the link frame (identity if omitted):
-        the frame in which :meth:`axis_in_frame` reports an axis. It cancels in ``R_r``.
-    branch_points : sequence of (array_like, shape (3,) or None), optional
-        A point per branch instead of ``point`` (a description's backups: the world points at
-        the home pose); ``None`` where a branch has no such location.
-    type : {"R", "P"}, optional
-        The backup joint's type: ``"R"``, revolute (the paper's, column ``[a; a x p_r]``), or
-        ``"P"``, prismatic (column ``[0; u]``: its ratio ``|F . u| / d`` does not depend on the
-        point, only on the link's rotation ``R_r``; see :func:`ftjam.failure.batched_backup_rows`).
-
-    Examples
-    --------
-    >>> m = example_manipulator()
-    >>> LOCATION_A.p_r(m, EXAMPLE_POSE)
-    array([0.3  , 0.   , 0.416])
-    >>> LOCATION_A.R_r(m, EXAMPLE_POSE).tolist() == np.eye(3).tolist()
-    True
-    """
-
-    name: str
-    link: object
-    point: tuple = (0.0, 0.0, 0.0)
-    axis_frame: tuple = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
-    branch_points: tuple = None
-    type: str = "R"
-
-    def __post_init__(self):
-        if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"name must be a non-empty string, got {self.name!r}")
-        if self.type not in ("R", "P"):
-            raise ValueError(f"type must be a backup joint type 'R' or 'P', got {self.type!r}")
-        link = self.link
-        if isinstance(link, str):
-            if not link:
-                raise ValueError("link must be a link index or a non-empty link name, got ''")
-        elif isinstance(link, bool) or not isinstance(link, (int, np.integer)) or link < 0:
-            raise ValueError(f"link must be a link index >= 0 or a link name, got {link!r}")
-        else:
-            object.__setattr__(self, "link", int(link))
-        point = check_array(self.point, "point", shape=(3,))
-        frame = check_rotation(self.axis_frame, "axis_frame")
-        object.__setattr__(self, "point", tuple(float(x) for x in point))
-        object.__setattr__(self, "axis_frame", tuple(tuple(float(x) for x in r) for r in frame))
-        if self.branch_points is not None:
-            points = tuple(
-                None if p is None else tuple(float(x) for x in check_array(p, "branch_points",
-                                                                           shape=(3,)))
-                for p in self.branch_points
-            )  # fmt: skip
-            object.__setattr__(self, "branch_points", points)
-
-    def local_point(self, branch=0):
-        """The backup's point in its link's frame on ``branch``, shape (3,).
-
-        Parameters
-        ----------
-        branch : int, optional
-            0-based branch.
-
-        Raises
-        ------
-        ValueError
-            If the location has no point on that branch.
-        """
-        if self.branch_points is None:
-            return np.array(self.point)
-        if not 0 <= branch < len(self.branch_points) or self.branch_points[branch] is None:
-            raise ValueError(f"backup location {self.name!r} has no point on branch {branch}")
-        return np.array(self.branch_points[branch])
-
-    def on_base(self, model):
-        """Whether the location is on the base (link 0) of ``model``.
-
-        Parameters
-        ----------
-        model : ParallelManipulator
-            The manipulator whose link carries the backup.
-
-        Returns
-        -------
-        bool
-        """
-        return model.link_index(self.link) == 0
-
-    def position(self, model, pose, branch=0):
-        """World position of the backup's point ``A_r``: (3,) or (M, 3).
-
-        Parameters
-        ----------
-        model : ParallelManipulator
-            The manipulator whose links carry the backup.
-        pose : array_like, shape (6,) or (M, 6)
-            Task pose(s): ``theta_x, theta_y, theta_z`` in degrees, ``p_x, p_y, p_z`` in metres.
-        branch : int, optional
-            0-based branch whose link carries the backup (the paper's branch 1 is 0).
-
-        Examples
-        --------
-        >>> LOCATION_A.position(example_manipulator(), EXAMPLE_POSE, branch=0)
-        array([-0.3,  0. ,  0. ])
-        """
-        origin, R = model.link_frame(pose, self.link, branch)
-        return origin + np.einsum("...ij,j->...i", R, self.local_point(branch))
-
-    def p_r(self, model, pose, branch=0):
-        """``p_r = P - A_r`` of eqs. (5), (8): the platform point relative to the backup.
-
-        Parameters
-        ----------
-        model : ParallelManipulator
-        pose : array_like, shape (6,) or (M, 6)
-        branch : int, optional
-
-        Returns
-        -------
-        numpy.ndarray, shape (3,) or (M, 3)
-
-        Examples
-        --------
-        >>> LOCATION_A.p_r(example_manipulator(), [EXAMPLE_POSE] * 2).shape
-        (2, 3)
-        """
-        return model.platform_point(pose) - self.position(model, pose, branch)
-
-    def rotation(self, model, pose, branch=0):
-        """World orientation of the backup's frame: link rotation times ``axis_frame``.
-
-        Parameters
-        ----------
-        model : ParallelManipulator
-            The manipulator whose links carry the backup.
-        pose : array_like, shape (6,) or (M, 6)
-            Task pose(s): ``theta_x, theta_y, theta_z`` in degrees, ``p_x, p_y, p_z`` in metres.
-        branch : int, optional
-            0-based branch whose link carries the backup (the paper's branch 1 is 0).
-
-        Examples
-        --------
-        >>> LOCATION_A.rotation(example_manipulator(), EXAMPLE_POSE).tolist() == np.eye(3).tolist()
-        True
-        """
-        _, R = model.link_frame(pose, self.link, branch)
-        return R @ np.array(self.axis_frame)
-
-    def R_r(self, model, pose, design_pose=None, branch=0):
-        r"""The rotation of eq. (9) from the design pose ``c_0`` to ``pose``: (3, 3) or (M, 3, 3).
-
-        .. math::
-
-            {}^{i}(R_r)_{c_0,c} = {}^{i}(R_r)_{c}\;{}^{i}(R_r)_{c_0}^{T}
-
-        Parameters
-        ----------
-        model : ParallelManipulator
-        pose : array_like, shape (6,) or (M, 6)
-            The pose ``c``.
-        design_pose : array_like, shape (6,), optional
-            The design pose ``c_0`` at which the backup's axis is given (the model's home pose,
-            for the example the example pose, if omitted).
-        branch : int, optional
-
-        Returns
-        -------
-        numpy.ndarray, shape (3, 3) or (M, 3, 3)
-            The identity exactly for a backup on the base.
-
-        Examples
-        --------
-        >>> loc = BackupLocation("mid", "link1", (0.0, 0.0, 0.2))
-        >>> R = loc.R_r(example_manipulator(), [0, 0, 0, 0, 0, 0.43])
-        >>> bool(np.allclose(R @ R.T, np.eye(3))), bool(np.allclose(R, np.eye(3)))
-        (True, False)
-        """
-        design_pose = model.home_pose if design_pose is None else design_pose
-        R_c = self.rotation(model, pose, branch)
-        R_c0 = self.rotation(model, design_pose, branch)
-        if np.ndim(R_c0) != 2:
-            raise ValueError("design_pose must be one pose, shape (6,)")
-        if self.on_base(model):
-            # the base does not move: R_c = R_c0 and the product is the identity exactly
-            return np.broadcast_to(np.eye(3), R_c.shape).copy()
-        return R_c @ R_c0.T
-
-    def axis_in_frame(self, model, axis, design_pose=None, branch=0):
-        """A world axis at the design pose expressed in the backup's own frame, shape (3,).
-
-        Parameters
-        ----------
-        model : ParallelManipulator
-            The manipulator whose link carries the backup.
-        axis : array_like, shape (3,)
-            A direction in the world frame at the design pose.
-        design_pose : array_like, shape (6,), optional
-            The pose ``c_0`` at which the axis is designed (eq. 9); the example pose by default.
-        branch : int, optional
-            0-based branch whose link carries the backup.
-
-        Examples
-        --------
-        >>> LOCATION_A.axis_in_frame(example_manipulator(), [0.0, -1.0, 0.0])
-        array([ 0., -1.,  0.])
-        """
-        a = check_array(axis, "axis", shape=(3,))
-        design_pose = model.home_pose if design_pose is None else design_pose
-        return self.rotation(model, design_pose, branch).T @ a
 
 
 #: Location A of Section 4: the base corner of the branch.

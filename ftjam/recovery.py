@@ -16,7 +16,7 @@ manipulator cannot follow is refused.
 **The jam.** Active joint ``joint`` of branch ``branch`` jams at time ``at``; its reading is
 frozen at its value at ``at`` (the pose at ``at`` is interpolated between its neighbouring
 instants, linearly in the pose coordinates, when ``at`` is not an instant of the path). The
-backup of :class:`~ftjam.model.BackupLocation` ``location``, a revolute joint on link ``k`` of
+backup of :class:`~ftjam.backups.BackupLocation` ``location``, a revolute joint on link ``k`` of
 that branch, is released with angle 0. The branch is now a new serial chain
 (:class:`ReconfiguredBranch`): joints ``1..k``, the backup, joints ``k+1..6``, with the jammed
 joint rigid. Its forward kinematics is the product of exponentials of
@@ -86,6 +86,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, RotationSpline
 
+from .backups import BackupLocation
 from .checks import TOL, check_array, check_axis, check_count, check_index, check_number
 from .failure import constraint_wrench, ratio_unit
 from .jacobians import branch_jacobian
@@ -100,7 +101,6 @@ from .kinematics import (
     products_of_exponentials,
     twist_columns,
 )
-from .model import BackupLocation
 from .planar import Planar3RRR, cross2
 from .screws import revolute_column
 

@@ -297,7 +297,7 @@ def check_poe_jacobian_numeric(n=2):
     at ``n`` seeded poses of the documented workspace (column ``k`` with the other joints'
     values substituted first, so that the products stay small).
     """
-    from .description import builtin_manipulator, builtin_manipulators
+    from .catalogue import builtin_manipulator, builtin_manipulators
 
     errors, count = [], 0
     for name in builtin_manipulators():

@@ -1,4 +1,4 @@
-"""The interactive notebook's logic, without a browser: the state, its numbers, the widgets."""
+"""The interactive notebook's logic, without a browser: the state and its numbers."""
 
 from __future__ import annotations
 
@@ -11,7 +11,6 @@ import ftjam.reproduction as rep
 from ftjam.interactive import (
     POSE_NAMES,
     SLIDER_RANGES,
-    build_widgets,
     format_state,
     interactive_state,
 )
@@ -92,34 +91,6 @@ def test_bad_slider_values_raise_clear_errors(kwargs, message):
 def test_format_state_rejects_other_objects():
     with pytest.raises(ValueError, match="InteractiveState"):
         format_state({"f": 1.0})
-
-
-def _shown_text(box):
-    """The text the widget's output area shows (its stream outputs)."""
-    return "".join(o.get("text", "") for o in box.children[-1].outputs if o.get("name") == "stdout")
-
-
-def test_widgets_build_and_update_without_a_browser():
-    box = build_widgets(model=MODEL)
-    sliders = [w for row in box.children[:2] for w in row.children]
-    assert [w.description for w in sliders] == list(POSE_NAMES)
-    for w in sliders:
-        lo, hi, _ = SLIDER_RANGES[w.description]
-        assert w.min == lo and w.max == hi and lo <= w.value <= hi
-    assert "joint 1 of branch 1" in _shown_text(box)
-    assert [o["output_type"] for o in box.children[-1].outputs] == ["display_data", "stream"]
-    assert box.children[-1].outputs[0]["data"]["image/png"]
-    sliders[5].value = SLIDER_RANGES["p_z"][1]  # the highest platform: reachable, so f shows
-    out = _shown_text(box)
-    assert "f     =" in out and "not available" not in out
-    assert "p_z" not in out or "0.480" in out  # the view follows the slider
-    assert interactive_state(p_z=SLIDER_RANGES["p_z"][1], model=MODEL).f > 0
-    jam = box.children[2].children[0]
-    jam.value = 2
-    assert "joint 3 of branch 1" in _shown_text(box)
-    assert "joint 1 of branch 1" not in _shown_text(box)  # replaced, not appended
-    with pytest.raises(ValueError, match="unknown control"):
-        build_widgets(model=MODEL, speed=3)
 
 
 def test_slider_ranges_are_reachable_at_their_ends():

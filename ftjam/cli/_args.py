@@ -82,7 +82,7 @@ def manipulator(text):
     Returns the loaded :class:`~ftjam.kinematics.ParallelManipulator`; a name that is neither,
     or a description that does not load, is refused with the loader's message.
     """
-    from ..description import builtin_manipulator, builtin_manipulators, load_manipulator
+    from ..catalogue import builtin_manipulator, builtin_manipulators, load_manipulator
 
     if text == DEFAULT_MODEL:  # the paper's example, with its reconstructed Figure 2 geometry
         from ..model import example_manipulator

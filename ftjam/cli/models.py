@@ -40,7 +40,7 @@ def add_arguments(p):
 
 
 def run_command(args, parser=None):
-    """The ``models`` command: the rows of :func:`ftjam.description.catalogue_table`.
+    """The ``models`` command: the rows of :func:`ftjam.catalogue.catalogue_table`.
 
     Parameters
     ----------
@@ -54,7 +54,7 @@ def run_command(args, parser=None):
     int
         0.
     """
-    from ..description import catalogue_table
+    from ..catalogue import catalogue_table
 
     rows = catalogue_table()
     if args.json:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..checks import TOL, check_vector
+from ..interactive import InteractiveState
 from ._axes import axes2d as _axes2d
 
 __all__ = [
@@ -179,8 +180,6 @@ def plot_interactive_state(state, ax=None, resolution=121):
     ValueError
         If ``state`` is not an ``InteractiveState``.
     """
-    from ..interactive import InteractiveState
-
     if not isinstance(state, InteractiveState):
         raise ValueError(f"state must be an InteractiveState, got {type(state).__name__}")
     ax = plot_hemisphere_ratio(state.B, state.d, ax=ax, resolution=resolution)

@@ -1,0 +1,39 @@
+"""Backup locations: generic data on a link, evaluated on any model, batched over poses."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ftjam.backups import BackupLocation
+from ftjam.catalogue import builtin_manipulator
+from ftjam.model import EXAMPLE_POSE, LOCATION_A, example_manipulator
+
+MODEL = example_manipulator()
+
+
+def test_a_location_is_validated_naming_the_field():
+    with pytest.raises(ValueError, match="name must be a non-empty string"):
+        BackupLocation("", 0)
+    with pytest.raises(ValueError, match="type must be a backup joint type"):
+        BackupLocation("X", 0, type="S")
+    with pytest.raises(ValueError, match="link must be a link index >= 0"):
+        BackupLocation("X", True)
+    with pytest.raises(ValueError, match="point"):
+        BackupLocation("X", 0, (0.0, 0.0))
+
+
+def test_batched_over_poses_equals_pose_by_pose():
+    poses = np.array([EXAMPLE_POSE, (5.0, -3.0, 2.0, 0.02, -0.01, 0.42)])
+    loc = BackupLocation("mid", "link1", (0.0, 0.0, 0.2))
+    for branch in range(3):
+        batch = loc.p_r(MODEL, poses, branch), loc.R_r(MODEL, poses, branch=branch)
+        for k, pose in enumerate(poses):
+            np.testing.assert_array_equal(batch[0][k], loc.p_r(MODEL, pose, branch))
+            np.testing.assert_array_equal(batch[1][k], loc.R_r(MODEL, pose, branch=branch))
+
+
+def test_a_description_builds_its_locations_here():
+    model = builtin_manipulator("gough-stewart")
+    assert all(isinstance(loc, BackupLocation) for loc in model.backup_locations)
+    assert isinstance(LOCATION_A, BackupLocation)

@@ -1,0 +1,136 @@
+"""The package's layout: the modules import each other one way, with no import cycle.
+
+Every import of every module of ``ftjam/`` is read from its source (``ast``), at the top of the
+module and deferred inside functions alike. The graph of imports between ftjam modules has no
+cycle, once the few deferred imports listed in :data:`ALLOWED_DEFERRED` are left out; each of
+those is still deferred (inside a function) and still there (so that the list stays true).
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "ftjam"
+
+#: Deferred imports that close a cycle, each with its reason. Shrink this list; never grow it.
+ALLOWED_DEFERRED = {
+    # The loaders' old import path (``ftjam.description.load_manipulator``), kept by the
+    # module's ``__getattr__``: a description is data and does not import the models.
+    ("ftjam.description", "ftjam.catalogue"): "old import path of the loaders",
+    # The combination's comparison runs the certified max-min search of ftjam.methods, which
+    # itself combines cases: left for the re-layout of those two modules.
+    ("ftjam.combination", "ftjam.methods"): "combination <-> methods, not yet separated",
+}
+
+
+def _module_name(path):
+    parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+MODULES = {_module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
+
+
+def _imports(name, path):
+    """``{target: deferred}`` for the ftjam modules that module ``name`` imports.
+
+    ``deferred`` is True when every import of that target is inside a function or a class.
+    """
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    top = {id(node) for node in tree.body}
+    found = {}
+    for node in ast.walk(tree):
+        targets = []
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join(base + ([node.module] if node.module else []))
+            else:
+                module = node.module or ""
+            for alias in node.names:
+                sub = f"{module}.{alias.name}"
+                targets.append(sub if sub in MODULES else module)
+        elif isinstance(node, ast.Import):
+            targets = [alias.name for alias in node.names]
+        for target in targets:
+            if target in MODULES and target != name:
+                deferred = id(node) not in top
+                found[target] = found.get(target, True) and deferred
+    return found
+
+
+GRAPH = {name: _imports(name, path) for name, path in MODULES.items()}
+
+
+def _cycle(edges):
+    """One cycle of the directed graph ``{node: set of nodes}`` as a list, or None."""
+    state = {}
+
+    def visit(node, stack):
+        state[node] = "open"
+        stack.append(node)
+        for nxt in sorted(edges.get(node, ())):
+            if state.get(nxt) == "open":
+                return stack[stack.index(nxt) :] + [nxt]
+            if nxt not in state:
+                found = visit(nxt, stack)
+                if found:
+                    return found
+        state[node] = "done"
+        stack.pop()
+        return None
+
+    for node in sorted(edges):
+        if node not in state:
+            found = visit(node, [])
+            if found:
+                return found
+    return None
+
+
+def test_the_graph_reads_the_known_imports():
+    assert GRAPH["ftjam.model"]["ftjam.kinematics"] is False  # at the top of the module
+    assert GRAPH["ftjam.kinematics"]["ftjam.backups"] is False
+    assert "ftjam.plotting.interactive" in GRAPH["ftjam.widgets"]
+    assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+    assert _cycle({"a": {"b"}, "b": set()}) is None
+
+
+def test_no_import_cycle_at_the_top_of_the_modules():
+    edges = {a: {b for b, deferred in t.items() if not deferred} for a, t in GRAPH.items()}
+    assert _cycle(edges) is None
+
+
+def test_no_import_cycle_but_the_listed_deferred_imports():
+    edges = {a: {b for b in t if (a, b) not in ALLOWED_DEFERRED} for a, t in GRAPH.items()}
+    assert _cycle(edges) is None
+
+
+@pytest.mark.parametrize("edge", sorted(ALLOWED_DEFERRED))
+def test_each_allowed_import_is_deferred_and_still_closes_a_cycle(edge):
+    importer, imported = edge
+    assert GRAPH[importer].get(imported) is True, f"{importer} no longer defers {imported}"
+    rest = set(ALLOWED_DEFERRED) - {edge}
+    edges = {a: {b for b in t if (a, b) not in rest} for a, t in GRAPH.items()}
+    assert _cycle(edges) is not None, f"{importer} -> {imported} closes no cycle: unlist it"
+
+
+def test_the_old_import_paths_still_work():
+    import ftjam
+    import ftjam.backups
+    import ftjam.catalogue
+    import ftjam.description
+    import ftjam.model
+
+    assert ftjam.model.BackupLocation is ftjam.backups.BackupLocation
+    assert ftjam.BackupLocation is ftjam.backups.BackupLocation
+    assert ftjam.description.load_manipulator is ftjam.catalogue.load_manipulator
+    assert ftjam.description.builtin_manipulator is ftjam.catalogue.builtin_manipulator
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        _ = ftjam.description.nothing
