@@ -40,6 +40,8 @@ __all__ = [
     "check_count",
     "check_seed",
     "check_number",
+    "check_case",
+    "check_cases",
     "canonical_sign",
     "canonical_axis",
     "tied_with_best",
@@ -352,6 +354,105 @@ def check_number(x, name, what="number", minimum=None):
         qualifier = "a non-negative " if minimum == 0 else "a "
         raise ValueError(f"{name} must be {qualifier}{what}, got {x!r}")
     return float(x)
+
+
+def check_case(B, d, allow_zero=True):
+    """Validate one failure case ``(B, d)``: the row ``B`` (3,) and the positive ``d``.
+
+    Parameters
+    ----------
+    B : array_like, shape (3,)
+        The row ``B = N^T C(p_r) R_r`` of eq. (10).
+    d : float
+        ``d = |N^T c_j|``, the jammed joint's share of the constraint (the denominator of
+        eq. 12).
+    allow_zero : bool, optional
+        Whether a zero ``B`` (no backup axis restores the case) is accepted.
+
+    Returns
+    -------
+    B : numpy.ndarray, shape (3,)
+    d : float
+
+    Raises
+    ------
+    ValueError
+        If ``B`` is not a finite 3-vector (or is zero and ``allow_zero`` is false), or ``d`` is
+        not a positive finite number.
+
+    Examples
+    --------
+    >>> check_case([0, 1, 0], 0.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: d must be positive and finite, got 0.0
+    """
+    B = check_vector(B, "B", 3)
+    if not allow_zero and float(np.linalg.norm(B)) <= TOL:
+        raise ValueError("B is zero: no backup axis at this location restores the failure case")
+    try:
+        value = np.asarray(d, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"d must be a positive number, got {d!r}") from exc
+    if value.shape != ():
+        raise ValueError(f"d must be a positive number, got shape {value.shape}")
+    if not np.isfinite(value) or value <= 0:
+        raise ValueError(f"d must be positive and finite, got {d!r}")
+    return B, float(value)
+
+
+def check_cases(B, d, allow_zero_rows=False):
+    """Validate the failure cases ``(B, d)``: ``B`` shape (K, 3), ``d`` shape (K,), ``K >= 1``.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+        The rows ``B_g`` of the failure cases (eq. 10), one per case.
+    d : array_like, shape (K,)
+        The positive ``d_g = |N^T c_j|`` of the cases (the denominators of eq. 12).
+    allow_zero_rows : bool, optional
+        Whether a zero row of ``B`` (a case no backup axis restores: its ratio is 0 for every
+        axis) is accepted, as a map of the ratios accepts it.
+
+    Returns
+    -------
+    B : numpy.ndarray, shape (K, 3)
+    d : numpy.ndarray, shape (K,)
+
+    Raises
+    ------
+    ValueError
+        On wrong shapes, non-finite entries, ``K = 0``, a zero row of ``B`` (unless
+        ``allow_zero_rows``: no backup axis helps in that case) or ``d[g] <= 0`` (a singular
+        branch or ``J_a``).
+
+    Examples
+    --------
+    >>> check_cases([[0, 1, 0]], [0.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: d[0] = 0: the ratio of eq. (12) is undefined (singular branch or J_a)
+    """
+    B = check_array(B, "B", ndim=2)
+    if B.shape[1] != 3:
+        raise ValueError(f"B must have shape (K, 3), got {B.shape}")
+    K = B.shape[0]
+    if K == 0:
+        raise ValueError("B must hold at least one failure case (K = 0)")
+    d = check_array(d, "d", shape=(K,))
+    bad = np.flatnonzero(d <= 0)
+    if bad.size:
+        g = int(bad[0])
+        raise ValueError(
+            f"d[{g}] = {d[g]:.3g}: the ratio of eq. (12) is undefined (singular branch or J_a)"
+        )
+    if not allow_zero_rows:
+        norms = np.linalg.norm(B, axis=1)
+        zero = np.flatnonzero(norms <= TOL * max(1.0, float(norms.max())))
+        if zero.size:
+            g = int(zero[0])
+            raise ValueError(f"B[{g}] is zero: no backup axis at this location restores case {g}")
+    return B, d
 
 
 def canonical_sign(v, tol=TOL):

@@ -20,6 +20,8 @@ from .checks import (
     canonical_sign,
     check_array,
     check_axis,
+    check_case,
+    check_cases,
     check_index,
     check_rotation,
     check_twist_matrix,
@@ -283,6 +285,8 @@ __all__ = [
     "jammed_projection",
     "failure_case",
     "axis_ratio",
+    "axis_ratios",
+    "log_weight",
     "fault_tolerance_ratio",
     "fault_tolerance_ratio_det",
     "RATIO_UNITS",
@@ -535,11 +539,85 @@ def axis_ratio(B, d, a):
     >>> axis_ratio([0, -0.4, 0], 0.5, [0, 1, 0])
     0.8
     """
-    B = check_vector(B, "B", 3)
-    d = float(check_array(d, "d", shape=()))
-    if d <= 0:
-        raise ValueError(f"d must be positive and finite, got {d!r}")
+    B, d = check_case(B, d)
     return abs(float(B @ check_axis(a, "a"))) / d
+
+
+def axis_ratios(B, d, s):
+    r"""The ratios of eq. (12) of the cases ``(B_g, d_g)`` at the axes ``s``, the zero rule applied.
+
+    .. math::
+
+        f_g(\mathbf{s}) = \frac{|B_g\,\mathbf{s}|}{d_g}, \qquad f_g(\mathbf{s}) = 0
+        \ \text{when}\ |B_g\,\mathbf{s}| \le \mathrm{TOL}\,\lVert B_g\rVert
+
+    The zero rule (a ratio within :data:`~ftjam.checks.TOL` of zero, relative to ``|B_g|``, is
+    exactly 0: that axis does not restore the case) is the one of
+    :func:`ftjam.combination.optimal_ratios` and :func:`ftjam.combination.log_weights`.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+        The rows ``B_g`` of the failure cases (eq. 10); a zero row is accepted (its ratio is 0).
+    d : array_like, shape (K,)
+        The positive ``d_g = |N^T c_j|`` of the cases.
+    s : array_like, shape (..., 3)
+        Unit axes.
+
+    Returns
+    -------
+    numpy.ndarray, shape s.shape[:-1] + (K,)
+
+    Examples
+    --------
+    >>> axis_ratios([[0, -0.5, 0], [1, 0, 0]], [1, 1], [0, 1, 0])
+    array([0.5, 0. ])
+    """
+    B, d = check_cases(B, d, allow_zero_rows=True)
+    s = check_array(s, "s")
+    if s.ndim == 0 or s.shape[-1] != 3:
+        raise ValueError(f"s must have shape (..., 3), got {s.shape}")
+    proj = np.abs(s @ B.T)
+    proj[proj <= TOL * np.linalg.norm(B, axis=1)] = 0.0  # the zero rule: not restored
+    return proj / d
+
+
+def log_weight(B, d, s):
+    r"""``log w(s) = sum_g log f_g(s)`` of eq. (16) at any unit axes ``s``, the zero rule applied.
+
+    .. math::
+
+        \log w(\mathbf{s}) = \sum_g \log f_g(\mathbf{s}), \qquad
+        f_g(\mathbf{s}) = \frac{|B_g\,\mathbf{s}|}{d_g}
+
+    with the ratios of :func:`axis_ratios`: an axis that restores some case within the
+    tolerance of zero only has ``log w = -inf``.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+        The rows ``B_g`` of the failure cases (eq. 10).
+    d : array_like, shape (K,)
+        The positive ``d_g`` of the cases.
+    s : array_like, shape (..., 3)
+        Unit axes.
+
+    Returns
+    -------
+    numpy.ndarray, shape s.shape[:-1]
+        Natural logarithms; ``-inf`` where some ``f_g`` is zero.
+
+    Examples
+    --------
+    >>> w = np.exp(log_weight([[2.0, 0, 0], [0, 3.0, 0]], [1.0, 1.0], [0.6, 0.8, 0.0]))
+    >>> round(float(w), 6)  # (2 * 0.6) * (3 * 0.8)
+    2.88
+    >>> float(log_weight([[1.0, 0, 0]], [1.0], [0.0, 1.0, 1e-12]))
+    -inf
+    """
+    f = axis_ratios(B, d, s)
+    with np.errstate(divide="ignore"):
+        return np.sum(np.log(f), axis=-1)
 
 
 def fault_tolerance_ratio(J, j, column):

@@ -46,6 +46,7 @@ from sympy.polys.matrices import DomainMatrix
 
 from .checks import TOL, choose_axis
 from .combination import check_cases
+from .failure import log_weight
 from .model import _chain_lists, _ListAlgebra
 
 __all__ = [
@@ -1262,7 +1263,8 @@ class LagrangeResult:
     n_real : int or None
         Number of real unit stationary points among them.
     log_w : float or None
-        ``log w(axis) = sum_g log(|B_g axis| / d_g)`` on the original (unrounded) cases.
+        ``log w(axis) = sum_g log(|B_g axis| / d_g)`` on the original (unrounded) cases, by
+        :func:`ftjam.failure.log_weight` (its zero rule applied).
     message : str
         Why it failed, when it did.
     alternatives : tuple of numpy.ndarray
@@ -1380,12 +1382,10 @@ def lagrange_backup_axis(B, d, timeout=60.0, digits=6):
             None, "failed", payload["seconds"], payload["n_candidates"], 0,
             message="no real stationary point with F != 0",
         )  # fmt: skip
-    with np.errstate(divide="ignore"):
-        log_w = np.sum(np.log(np.abs(points @ B.T) / d), axis=1)
+    log_w = log_weight(B, d, points)  # the one log w(s), with its zero rule
     alternatives = choose_axis(points, log_w)  # the tie rule: mirror twins are alternatives
     best = alternatives[0]
-    with np.errstate(divide="ignore"):
-        best_log_w = float(np.sum(np.log(np.abs(B @ best) / d)))
+    best_log_w = float(log_weight(B, d, best))
     return LagrangeResult(
         axis=best,
         status="ok",

@@ -5,14 +5,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from hypothesis import given  # noqa: E402
 
 import ftjam  # noqa: E402
-from conftest import random_unit, unit_rows  # noqa: E402
+from conftest import random_unit  # noqa: E402
 from ftjam.plotting import (  # noqa: E402
-    fold_to_upper,
     lambert_project,
-    lambert_unproject,
     log_weight_field,
     plot_axis_hemisphere,
     plot_hemisphere_axes,
@@ -29,24 +26,6 @@ def _close_figures():
 
 def by_gid(artists, gid):
     return [a for a in artists if a.get_gid() == gid]
-
-
-@given(unit_rows(20))
-def test_projection_is_the_same_for_both_senses_and_inverts(s):
-    xy = lambert_project(s)
-    assert np.allclose(xy, lambert_project(-s))
-    assert np.all(np.sum(xy**2, axis=1) <= 1.0 + 1e-12)
-    back = lambert_unproject(xy[:, 0], xy[:, 1])
-    assert np.allclose(back, fold_to_upper(s))
-    assert np.allclose(np.abs(np.sum(back * s, axis=1)), 1.0)
-
-
-def test_projection_keeps_areas():
-    """Equal-area: a polar cap of height h (solid angle 2 pi h) maps to a disk of area pi h."""
-    for h in (0.1, 0.5, 1.0):
-        edge = np.array([np.sqrt(1 - (1 - h) ** 2), 0.0, 1.0 - h])
-        r = np.linalg.norm(lambert_project(edge)[0])
-        assert np.pi * r**2 == pytest.approx(2 * np.pi * h / 2)
 
 
 def test_log_weight_field_is_the_sum_of_log_ratios():
@@ -103,10 +82,6 @@ def test_field_is_the_product_of_the_ratios():
 @pytest.mark.parametrize(
     "call",
     [
-        lambda: lambert_project([0.0, 0.0, 0.0]),
-        lambda: lambert_project([[1.0, 2.0]]),
-        lambda: lambert_unproject([0.9], [0.9]),
-        lambda: lambert_unproject([0.1, 0.2], [0.1]),
         lambda: log_weight_field([[1.0, 0, 0]], [0.0], [1.0, 0, 0]),
         lambda: log_weight_field([[1.0, 0, 0]], [1.0, 2.0], [1.0, 0, 0]),
         lambda: plot_hemisphere_field([[1.0, 0, 0]], [1.0], quantity="max"),

@@ -13,8 +13,10 @@ maps the hemisphere onto the unit disk (the pole to the centre, the equator to t
 keeps areas: equal areas of the disk are equal solid angles of directions, so a cluster of axes
 looks as large as it is. Azimuth is the polar angle of the map; the rim is horizontal.
 
-* :func:`lambert_project` and :func:`lambert_unproject` are the projection and its inverse
-  (no matplotlib);
+* :func:`~ftjam.directions.lambert_project` and :func:`~ftjam.directions.lambert_unproject` are
+  the projection and its inverse, and :func:`~ftjam.directions.fold_to_upper` the upper
+  representative of a line (:mod:`ftjam.directions`, the one convention of the package;
+  importable from here as before);
 * :func:`log_weight_field` evaluates ``log w(s) = sum_g log f_g(s)``, ``f_g(s) = |B_g s|/d_g``
   (eqs. 12, 16), on unit directions;
 * :func:`plot_hemisphere_frame` draws the disk, circles of equal elevation and the azimuths of
@@ -30,8 +32,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import TOL, check_array, check_matrix
+from ..checks import check_cases
 from ..combination import CombineResult
+from ..directions import fold_to_upper, lambert_project, lambert_unproject
+from ..failure import log_weight
 from ._axes import axes2d
 
 __all__ = [
@@ -49,133 +53,8 @@ __all__ = [
 ELEVATIONS = (30.0, 60.0)
 
 
-def _unit_rows(s, name):
-    """``s`` as an (M, 3) array of unit rows; ``ValueError`` for a zero or non-finite row."""
-    arr = check_array(s, name)
-    if arr.ndim == 1:
-        arr = arr[None, :]
-    if arr.ndim != 2 or arr.shape[1] != 3:
-        raise ValueError(f"{name} must have shape (3,) or (M, 3), got {arr.shape}")
-    norms = np.linalg.norm(arr, axis=1)
-    if np.any(norms <= TOL):
-        raise ValueError(
-            f"{name} must hold nonzero directions; row {int(np.argmin(norms))} is zero"
-        )
-    return arr / norms[:, None]
-
-
-def fold_to_upper(s):
-    r"""The representative of each axis line ``+-s`` on the closed upper hemisphere.
-
-    Parameters
-    ----------
-    s : array_like, shape (3,) or (M, 3)
-        Directions (normalized here).
-
-    Returns
-    -------
-    numpy.ndarray, shape (M, 3)
-        Unit vectors with ``z > 0``, or on the equator (``|z| <= TOL``) with the first
-        non-negligible of ``x, y`` positive.
-
-    Raises
-    ------
-    ValueError
-        If a row is zero, non-finite or not of length 3.
-
-    Examples
-    --------
-    >>> (fold_to_upper([[0.0, 0.0, -2.0], [-1.0, 0.0, 0.0]]) + 0.0).tolist()
-    [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]
-    """
-    u = _unit_rows(s, "s")
-    flip = u[:, 2] < -TOL
-    equator = np.abs(u[:, 2]) <= TOL
-    first = np.where(np.abs(u[:, 0]) > TOL, u[:, 0], u[:, 1])
-    flip |= equator & (first < 0)
-    return np.where(flip[:, None], -u, u)
-
-
-def lambert_project(s):
-    r"""Lambert equal-area coordinates of axis lines, on the unit disk.
-
-    .. math::
-
-        (X, Y) = \frac{(s_x, s_y)}{\sqrt{1 + s_z}}
-
-    for the upper representative ``s`` of each line (:func:`fold_to_upper`).
-
-    Parameters
-    ----------
-    s : array_like, shape (3,) or (M, 3)
-
-    Returns
-    -------
-    numpy.ndarray, shape (M, 2)
-        Points with ``X**2 + Y**2 = 1 - s_z <= 1``.
-
-    Raises
-    ------
-    ValueError
-        If a row is zero, non-finite or not of length 3.
-
-    Examples
-    --------
-    >>> (lambert_project([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0]]).round(3) + 0.0).tolist()
-    [[0.0, 0.0], [0.0, 1.0]]
-    """
-    u = fold_to_upper(s)
-    # A line within TOL of the equator is on it: its z (of either sign, up to TOL) is read as 0,
-    # so that it lands on the boundary circle, never outside the disk.
-    return u[:, :2] / np.sqrt(1.0 + np.maximum(u[:, 2], 0.0))[:, None]
-
-
-def lambert_unproject(X, Y):
-    r"""The upper-hemisphere directions of Lambert map points (inverse of :func:`lambert_project`).
-
-    .. math::
-
-        s_z = 1 - (X^2 + Y^2), \qquad (s_x, s_y) = \sqrt{1 + s_z}\,(X, Y)
-
-    Parameters
-    ----------
-    X, Y : array_like, same shape
-        Points of the closed unit disk.
-
-    Returns
-    -------
-    numpy.ndarray, shape X.shape + (3,)
-
-    Raises
-    ------
-    ValueError
-        If the shapes differ, a value is not finite, or a point lies outside the unit disk.
-
-    Examples
-    --------
-    >>> lambert_unproject(0.0, 1.0).round(3).tolist()
-    [0.0, 1.0, 0.0]
-    """
-    X = check_array(X, "X")
-    Y = check_array(Y, "Y")
-    if X.shape != Y.shape:
-        raise ValueError(f"X and Y must have the same shape, got {X.shape} and {Y.shape}")
-    rho2 = X**2 + Y**2
-    if np.any(rho2 > 1.0 + 1e-9):
-        raise ValueError("X, Y must lie in the unit disk (X**2 + Y**2 <= 1)")
-    z = 1.0 - np.minimum(rho2, 1.0)
-    k = np.sqrt(1.0 + z)
-    return np.stack([k * X, k * Y, z], axis=-1)
-
-
 def _check_cases(B, d):
-    B = check_matrix(B, "B", cols=3)
-    d = check_array(d, "d", ndim=1)
-    if len(d) != len(B):
-        raise ValueError(f"d must have one entry per row of B: {len(d)} for {len(B)}")
-    if np.any(d <= 0):
-        raise ValueError("d must be positive (a zero d is a singular healthy branch)")
-    return B, d
+    return check_cases(B, d, allow_zero_rows=True)
 
 
 def log_weight_field(B, d, s):
@@ -196,7 +75,8 @@ def log_weight_field(B, d, s):
     Returns
     -------
     numpy.ndarray, shape s.shape[:-1]
-        Natural logarithms; ``-inf`` where some ``f_g`` is zero.
+        Natural logarithms; ``-inf`` where some ``f_g`` is zero, by the zero rule of
+        :func:`ftjam.failure.log_weight` (this is that function).
 
     Raises
     ------
@@ -209,13 +89,7 @@ def log_weight_field(B, d, s):
     >>> round(float(w), 6)  # (2 * 0.6) * (3 * 0.8)
     2.88
     """
-    B, d = _check_cases(B, d)
-    s = check_array(s, "s")
-    if s.shape[-1] != 3:
-        raise ValueError(f"s must have shape (..., 3), got {s.shape}")
-    f = np.abs(s @ B.T) / d
-    with np.errstate(divide="ignore"):
-        return np.sum(np.log(f), axis=-1)
+    return log_weight(B, d, s)
 
 
 def _disk(ax, figsize=(11.5, 10.5)):

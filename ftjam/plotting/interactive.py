@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import TOL, check_vector
+from ..checks import check_case
+from ..directions import lambert_project, lambert_unproject
 from ..interactive import InteractiveState
 from ._axes import axes2d as _axes2d
 
@@ -31,7 +32,7 @@ def hemisphere_point(a):
     ----------
     a : array_like, shape (3,) or (M, 3)
         Axis directions (normalized here; the sense with :math:`a_z > 0` is used, on the horizon
-        the one with :math:`a_y > 0`).
+        the sense rule's, :func:`ftjam.directions.fold_to_upper`).
 
     Returns
     -------
@@ -50,22 +51,8 @@ def hemisphere_point(a):
     >>> bool(np.allclose(hemisphere_point([0.0, -2.0, -2.0]), hemisphere_point([0.0, 1.0, 1.0])))
     True
     """
-    a = np.asarray(a, dtype=float)
-    single = a.ndim == 1
-    a = np.atleast_2d(a)
-    if a.shape[-1] != 3 or a.ndim != 2 or not np.all(np.isfinite(a)):
-        raise ValueError(f"a must be finite directions of shape (3,) or (M, 3), got {a.shape}")
-    norm = np.linalg.norm(a, axis=1, keepdims=True)
-    if np.any(norm <= TOL):
-        raise ValueError("a must not contain a zero direction")
-    a = a / norm
-    # One sense per axis line: z > 0, or on the horizon y > 0, or x > 0 (as ftjam.interactive).
-    key = np.where(
-        np.abs(a[:, 2]) > TOL, a[:, 2], np.where(np.abs(a[:, 1]) > TOL, a[:, 1], a[:, 0])
-    )
-    a = np.where(key[:, None] < 0, -a, a)
-    xy = a[:, :2] / np.sqrt(1.0 + a[:, 2:3]) + 0.0  # no -0.0
-    return xy[0] if single else xy
+    xy = lambert_project(a, name="a")
+    return xy[0] if np.ndim(a) == 1 else xy
 
 
 def hemisphere_direction(xy):
@@ -87,11 +74,9 @@ def hemisphere_direction(xy):
     [0.0, 1.0, 0.0]
     """
     xy = np.asarray(xy, dtype=float)
-    rho2 = np.sum(xy**2, axis=-1, keepdims=True)
-    if xy.shape[-1] != 2 or np.any(rho2 > 1.0 + TOL):
-        raise ValueError("xy must be points of the unit disk, shape (..., 2)")
-    rho2 = np.minimum(rho2, 1.0)
-    return np.concatenate([xy * np.sqrt(2.0 - rho2), 1.0 - rho2], axis=-1)
+    if xy.ndim == 0 or xy.shape[-1] != 2:
+        raise ValueError(f"xy must be points of the unit disk, shape (..., 2), got {xy.shape}")
+    return lambert_unproject(xy[..., 0], xy[..., 1], name="xy")
 
 
 def plot_hemisphere_ratio(B, d, ax=None, resolution=121, cmap="viridis", colorbar=True):
@@ -120,13 +105,7 @@ def plot_hemisphere_ratio(B, d, ax=None, resolution=121, cmap="viridis", colorba
     ValueError
         If ``B`` is not a finite 3-vector, ``d`` is not positive, or ``resolution`` is too small.
     """
-    B = check_vector(B, "B", 3)
-    try:
-        d = float(d)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"d must be a positive number, got {d!r}") from exc
-    if not np.isfinite(d) or d <= 0:
-        raise ValueError(f"d must be positive and finite, got {d!r}")
+    B, d = check_case(B, d)
     if isinstance(resolution, bool) or not isinstance(resolution, int | np.integer):
         raise ValueError(f"resolution must be an integer, got {resolution!r}")
     if resolution < 11:

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import TOL, check_array, check_index, check_matrix, check_vector
+from ..checks import TOL, check_array, check_case, check_index, check_matrix, check_vector
 from ..combination import CombineResult
 from ._axes import axes2d as _axes2d
 from ._axes import axes3d as _axes3d
@@ -188,17 +188,8 @@ def _check_resolution(resolution, name="resolution", minimum=4):
 
 
 def _check_case(B, d):
-    B = check_vector(B, "B", 3)
-    normB = float(np.linalg.norm(B))
-    if normB <= TOL:
-        raise ValueError("B is zero: no backup axis at this location restores the failure case")
-    try:
-        d = float(d)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"d must be a positive number, got {d!r}") from exc
-    if not np.isfinite(d) or d <= 0:
-        raise ValueError(f"d must be positive and finite, got {d!r}")
-    return B, d, normB
+    B, d = check_case(B, d, allow_zero=False)
+    return B, d, float(np.linalg.norm(B))
 
 
 def _check_axes_columns(S, name="S"):
