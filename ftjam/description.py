@@ -55,6 +55,7 @@ except ModuleNotFoundError:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
 from .checks import TOL
+from .screws import joint_twists
 
 __all__ = [
     "JOINT_TYPES",
@@ -234,10 +235,8 @@ def _text(value, where, field):
 
 
 def _home_jacobian(types, axes, points, P):
-    cols = []
-    for t, a, A in zip(types, axes, points, strict=True):
-        cols.append(np.concatenate([np.zeros(3), a]) if t == "P" else np.r_[a, np.cross(a, P - A)])
-    return np.column_stack(cols)
+    prismatic = np.array([t == "P" for t in types])
+    return joint_twists(np.asarray(axes), np.asarray(points), np.asarray(P), prismatic)
 
 
 def _branch(data, i, home_P):

@@ -63,6 +63,7 @@ from .checks import TOL, check_array, check_index
 from .description import ManipulatorDescription
 from .jacobians import branch_jacobian
 from .jacobians import parallel_jacobian as _core_parallel_jacobian
+from .screws import joint_twists
 
 __all__ = [
     "IK_RESIDUAL",
@@ -281,12 +282,8 @@ def _poe(theta, axes0, points0, prismatic, base_points, M_R, M_p, links=True):
     return out
 
 
-def _twists(axes, points, P, prismatic):
-    """Twist columns of eq. (1): ``[a; a x (P - A)]`` (R), ``[0; a]`` (P): (..., 6, 6)."""
-    moment = np.cross(axes, P[..., None, :] - points)
-    top = np.where(prismatic[..., None], 0.0, axes)
-    bottom = np.where(prismatic[..., None], axes, moment)
-    return np.swapaxes(np.concatenate([top, bottom], axis=-1), -1, -2)
+#: Twist columns of eq. (1), batched (the one formula, :func:`ftjam.screws.joint_twists`).
+_twists = joint_twists
 
 
 #: The sampler gives up when fewer than one drawn pose in this many is reachable.

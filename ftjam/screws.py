@@ -13,6 +13,7 @@ from .checks import TOL, check_array, check_axis, check_matrix, check_rotation, 
 
 __all__ = [
     "skew",
+    "joint_twists",
     "revolute_column",
     "prismatic_column",
     "planar_revolute_column",
@@ -41,6 +42,50 @@ def skew(v):
     """
     x, y, z = check_vector(v, "v")
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def joint_twists(axes, points, P, prismatic):
+    r"""The twist formula of eq. (1), batched: ``[a; a x (P - A)]`` (R), ``[0; a]`` (P).
+
+    .. math::
+
+        \mathbf{c}_k = \begin{bmatrix}\mathbf{a}_k \\ \mathbf{a}_k\times(P - A_k)
+        \end{bmatrix}\;\text{(R)},\qquad
+        \mathbf{c}_k = \begin{bmatrix}\mathbf{0} \\ \mathbf{a}_k\end{bmatrix}\;\text{(P)}
+
+    The one implementation of the formula: :func:`revolute_column` (one joint),
+    :func:`ftjam.kinematics.twist_columns` (chains, batched over poses) and the check of a
+    description at its home pose call it. It does not validate its input (its callers do).
+
+    Parameters
+    ----------
+    axes : numpy.ndarray, shape (..., n, 3) or (3,)
+        Unit joint axes ``a_k``.
+    points : numpy.ndarray, shape (..., n, 3) or (3,)
+        A point ``A_k`` on each axis.
+    P : numpy.ndarray, shape (..., 3)
+        The platform point.
+    prismatic : array_like of bool, shape (..., n) or ()
+        Which joints are prismatic.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 6, n), or (6,) for one joint given as (3,) vectors
+
+    Examples
+    --------
+    >>> joint_twists(np.array([[0.0, 0.0, 1.0]]), np.array([[1.0, 0.0, 0.0]]), np.zeros(3),
+    ...              np.array([False]))[:, 0]
+    array([ 0.,  0.,  1.,  0., -1.,  0.])
+    """
+    axes, points, P = np.asarray(axes), np.asarray(points), np.asarray(P)
+    prismatic = np.asarray(prismatic, dtype=bool)
+    if axes.ndim == 1:  # one joint: a batch of one
+        return joint_twists(axes[None], points[None], P, prismatic[None])[:, 0]
+    moment = np.cross(axes, P[..., None, :] - points)
+    top = np.where(prismatic[..., None], 0.0, axes)
+    bottom = np.where(prismatic[..., None], axes, moment)
+    return np.swapaxes(np.concatenate([top, bottom], axis=-1), -1, -2)
 
 
 def revolute_column(axis, p):
@@ -77,7 +122,7 @@ def revolute_column(axis, p):
     """
     a = check_axis(axis, "axis")
     p = check_vector(p, "p")
-    return np.concatenate([a, np.cross(a, p)])
+    return joint_twists(a, np.zeros(3), p, False)
 
 
 def prismatic_column(axis):
