@@ -52,6 +52,7 @@ reaches it from home along that path without a singularity.
 
 from __future__ import annotations
 
+import enum
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
@@ -68,6 +69,8 @@ from .screws import joint_twists
 __all__ = [
     "IK_RESIDUAL",
     "SINGULAR_RCOND",
+    "IKStatus",
+    "REASONS",
     "STEP_ANGLE",
     "STEP_LENGTH",
     "platform_rotation",
@@ -95,13 +98,36 @@ _FINAL_ITERATIONS = 30
 _MAX_STEPS = 64
 _CACHE_SIZE = 8
 
-#: Status codes of a branch at a pose and their text.
+
+class IKStatus(enum.IntEnum):
+    """The status of a branch at a pose after the inverse kinematics (stored as ``int8``).
+
+    Attributes
+    ----------
+    OK
+        Solved: the branch reaches the pose from home, nonsingular, in its working mode.
+    UNREACHABLE
+        Newton's method finds no configuration of the branch on the path from the home pose.
+    SINGULAR
+        The branch Jacobian at the solution has ``sigma_min <= SINGULAR_RCOND sigma_max``.
+    OTHER_MODE
+        The branch Jacobian's determinant changed sign on the path: another working mode.
+    """
+
+    OK = 0
+    UNREACHABLE = 1
+    SINGULAR = 2
+    OTHER_MODE = 3
+
+
+#: The text of each status code of a branch at a pose but :attr:`IKStatus.OK`.
 REASONS = {
-    1: "unreachable: Newton's method finds no configuration of the branch on the path of poses "
-    "from the home pose",
-    2: "singular: the branch Jacobian has no inverse (sigma_min <= sqrt(TOL) sigma_max)",
-    3: "another working mode: the branch Jacobian's determinant changed sign on the path from "
-    "the home pose (the branch crossed a singularity)",
+    IKStatus.UNREACHABLE: "unreachable: Newton's method finds no configuration of the branch "
+    "on the path of poses from the home pose",
+    IKStatus.SINGULAR: "singular: the branch Jacobian has no inverse "
+    "(sigma_min <= sqrt(TOL) sigma_max)",
+    IKStatus.OTHER_MODE: "another working mode: the branch Jacobian's determinant changed sign "
+    "on the path from the home pose (the branch crossed a singularity)",
 }
 
 
@@ -823,14 +849,14 @@ class ParallelManipulator:
         theta, status, J = self._continuation(poses, 1.0)
         # a branch that fails on the path may only have taken too long a step: retry it with
         # steps four times shorter (each failure is reported if the retry fails too)
-        again = np.flatnonzero((status != 0).any(axis=1))
+        again = np.flatnonzero((status != IKStatus.OK).any(axis=1))
         if again.size:
             th2, st2, J2 = self._continuation(poses[again], 0.25)
-            better = (status[again] != 0) & (st2 == 0)
+            better = (status[again] != IKStatus.OK) & (st2 == IKStatus.OK)
             sub_t, sub_s, sub_J = theta[again], status[again], J[again]
-            sub_t[better], sub_s[better], sub_J[better] = th2[better], 0, J2[better]
+            sub_t[better], sub_s[better], sub_J[better] = th2[better], IKStatus.OK, J2[better]
             theta[again], status[again], J[again] = sub_t, sub_s, sub_J
-        ok = status == 0
+        ok = status == IKStatus.OK
         if ok.any():
             J = J[ok]  # at the solution before its last Newton step: the same to ~1e-11
             # |det J| = prod sigma <= sigma_min sigma_max^5, so |det J| / |J|_F^6 bounds
@@ -842,7 +868,7 @@ class ParallelManipulator:
                 sv = np.linalg.svd(J[check], compute_uv=False)
                 singular[check] = sv[:, -1] <= SINGULAR_RCOND * sv[:, 0]
             sub = status[ok]
-            sub[singular] = 2
+            sub[singular] = IKStatus.SINGULAR
             status[ok] = sub
         theta.setflags(write=False)
         status.setflags(write=False)
@@ -861,14 +887,14 @@ class ParallelManipulator:
         )
         steps = np.clip(np.ceil(steps - 1e-12), 1, _MAX_STEPS / scale).astype(int)
         theta = np.zeros((M, nb, 6))
-        status = np.zeros((M, nb), dtype=np.int8)
+        status = np.full((M, nb), IKStatus.OK, dtype=np.int8)
         J = np.zeros((M, nb, 6, 6))  # the Jacobian at the last solution of each problem
         sign = np.broadcast_to(self._home_sign, (M, nb))
         for s in range(1, int(steps.max()) + 1):
             moving = s <= steps
             frac = np.minimum(s / steps, 1.0)
             final = s == steps
-            work = moving[:, None] & (status == 0)
+            work = moving[:, None] & (status == IKStatus.OK)
             m_idx, b_idx = np.nonzero(work)
             if m_idx.size == 0:
                 continue
@@ -881,7 +907,7 @@ class ParallelManipulator:
             tol = np.where(final[m_idx], IK_RESIDUAL, _MID_RESIDUAL)
             n_it = _FINAL_ITERATIONS if final[m_idx].any() else _MID_ITERATIONS
             th, st, det_sign, Jc = self._newton(theta[m_idx, b_idx], b_idx, R_t, p_t, tol, n_it)
-            st[(st == 0) & (det_sign != sign[m_idx, b_idx])] = 3
+            st[(st == IKStatus.OK) & (det_sign != sign[m_idx, b_idx])] = IKStatus.OTHER_MODE
             theta[m_idx, b_idx] = th
             status[m_idx, b_idx] = st
             J[m_idx, b_idx] = Jc
@@ -891,7 +917,7 @@ class ParallelManipulator:
         """Newton's method on flat branch problems: theta (n, 6) of branches ``b_idx``."""
         theta = theta.copy()
         n = theta.shape[0]
-        status = np.ones(n, dtype=np.int8)  # 1 until converged
+        status = np.full(n, IKStatus.UNREACHABLE, dtype=np.int8)  # until converged
         det_sign = np.zeros(n)
         J_conv = np.zeros((n, 6, 6))
         todo = np.arange(n)
@@ -907,7 +933,7 @@ class ParallelManipulator:
             J = self._jacobian_of(fk, b_idx=b_idx[todo])
             done = res < tol[todo]
             if done.any():
-                status[todo[done]] = 0
+                status[todo[done]] = IKStatus.OK
                 det_sign[todo[done]] = np.sign(np.linalg.det(J[done]))
                 J_conv[todo[done]] = J[done]
             finite = np.isfinite(res)
@@ -930,7 +956,7 @@ class ParallelManipulator:
         """Solve and raise on the first unreachable pose or singular branch."""
         poses, single = _as_poses(pose)
         theta, status = self._solve(poses)
-        bad = np.argwhere(status != 0)
+        bad = np.argwhere(status != IKStatus.OK)
         if bad.size:
             m, i = (int(x) for x in bad[0])
             where = "" if single else f"pose {m} of the batch: "
@@ -961,7 +987,7 @@ class ParallelManipulator:
         array([ True, False])
         """
         poses, single = _as_poses(pose)
-        ok = self._solve(poses)[1] == 0
+        ok = self._solve(poses)[1] == IKStatus.OK
         if not per_branch:
             ok = ok.all(axis=-1)
         return ok[0] if single else ok

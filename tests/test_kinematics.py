@@ -257,3 +257,17 @@ def test_sampling_an_unreachable_box_fails_fast():
     with pytest.raises(ValueError, match="only 0 of 1000 sampled poses"):
         ftjam.kinematics.sample_reachable(model, low, low + 1.0, 5, seed=0)
     assert sum(calls) == 1000
+
+
+def test_ik_status_codes_are_an_enum_with_the_old_values():
+    from ftjam.kinematics import REASONS, IKStatus
+
+    assert [int(s) for s in IKStatus] == [0, 1, 2, 3]
+    assert set(REASONS) == {IKStatus.UNREACHABLE, IKStatus.SINGULAR, IKStatus.OTHER_MODE}
+    assert REASONS[1] == REASONS[IKStatus.UNREACHABLE]  # the int8 codes of a status array
+    m = ftjam.example_manipulator()
+    far = np.array([0, 0, 0, 0, 0, 2.0])
+    status = m._solve(np.array([m.home_pose, far]))[1]
+    assert status.dtype == np.int8
+    assert (status[0] == IKStatus.OK).all() and (status[1] == IKStatus.UNREACHABLE).all()
+    assert m.branch_status(far)[0] == REASONS[status[1, 0]]
