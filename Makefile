@@ -58,7 +58,7 @@ test: venv lint browser-deps lab-setup
 	@$(MAKE) --no-print-directory -j2 --output-sync=target test-suite test-portable
 
 test-suite: venv lab-setup
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest --durations=12
 
 # The portable check: the results must not depend on the processor. Every notebook (nbval), the
 # numeric unit tests with the doctests (test_verify.py runs `verify-derivations`) under numeric
