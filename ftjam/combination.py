@@ -54,10 +54,64 @@ cancel in eq. (18): the paper's ``s_opt`` restores none of the cases they came f
    exists).
 
 The zero rule: a ratio with ``|cos(B_g, s)| <= TOL`` is exactly 0 (the case is not restored).
+
+Pruning (the exact pruned path)
+-------------------------------
+``combine(method="full")`` evaluates every entry of ``G``: ``K**2`` ratios. Eqs. (16)-(20)
+need far less. Write ``log w_k = sum_g log|cos(u_g, s_k)| + sum_g log(|B_g| / d_g)`` with
+``u_g = B_g / |B_g|``; then:
+
+* ``S_w`` enters only through its SVD, and a column whose weight is below
+  ``exp(-PRUNE_MARGIN) / K`` of the largest changes no sum of the SVD (nor of the weighted
+  variant of eq. 18) in double precision: all such columns together weigh less than
+  ``exp(-40) = 4.2e-18``, below half an ulp of the largest column, which is 1. Only the
+  candidates within :data:`PRUNE_MARGIN` ``+ log K`` of the largest ``log w`` need their exact
+  weights; the others' columns of ``S_w`` are set to 0.
+* The realignment and eq. (18) sum the **unweighted** unit vectors of every case, with the sense
+  given by ``u1 . s_k``: once ``u1`` is known, ``s_opt``, ``f_opt`` and ``log w_opt`` (eqs.
+  18-20) cost ``O(K)``.
+* Upper bounds of ``log w_k`` are cheap. The candidates are grouped into cells of a cube map of
+  lines (each face of the cube, a ``grid x grid`` division of its members' range in gnomonic
+  coordinates); a cell has ``n`` members, a centre ``c`` (their normalized mean) and an angular
+  radius ``rho``. If the plane ``s^perp`` misses the cell's cap (``|c . s| > sin rho``), every
+  ``u_g . s`` of the cell has one sign, ``log|x . s|`` is concave there, and with
+  ``x_g = u_g / (u_g . c)`` Jensen's inequality gives
+
+  .. math::
+
+      \sum_{g \in \text{cell}} \log|\mathbf{u}_g\cdot\mathbf{s}| \le L + n\log|\mathbf{m}\cdot
+      \mathbf{s}|,\qquad L = \sum_g \log(\mathbf{u}_g\cdot\mathbf{c}),\quad
+      \mathbf{m} = \frac{1}{n}\sum_g \mathbf{x}_g ,
+
+  tight to second order in ``rho``. A cell the plane cuts gives ``n log(|c . s| + 2 sin(rho /
+  2))`` or, where cheap, its members' exact terms. For a whole cell of candidates (every ``s`` in
+  a cap), the sum of Jensen's bounds is bounded again by its tangent plane (concave in ``s``
+  once ``s`` is scaled onto the plane tangent at the cap's centre, as in
+  :mod:`ftjam.methods`), and the pairs of cells that may hold perpendicular lines by the
+  angular bound ``|u . s| <= cos(max(0, phi - rho_A - rho_B))``.
+
+The pruned path (:func:`pruned_log_weights`) bounds every cell, visits the cells best bound
+first, bounds their candidates one by one, and evaluates exactly, best bound first, each
+candidate whose bound is within the margin of the largest exact ``log w`` found so far; the
+rest are dropped. An exact evaluation is the chunk of the full path that holds the candidate,
+through the same kernel: every exact ``log w_k`` has the bits of the full path, so the largest
+``log w``, its index and every column of ``S_w`` that is not 0 are the full path's, the SVD sees
+the same matrix up to columns below half an ulp, and ``u1``, the tie decisions, the senses,
+``s_opt``, ``f_opt``, ``log w_opt`` and the reasons are the same. The zero rule is the same (it
+is part of the kernel): a candidate with a zero ratio is exactly ``-inf`` when evaluated, and
+never dropped for being ``-inf`` otherwise. When many candidates have nearly equal weights
+nothing can be dropped (an all-equal set keeps every candidate) and the pruned path costs what
+the full path costs; no ``K x K`` array is ever held (memory linear in ``K``). The bounds are
+rigorous up to the rounding of the cosines (below ``1e-6`` in ``log w`` per case even at
+``|cos| = TOL``), which the factor ``exp(3.3)`` between ``exp(-40)`` and half an ulp absorbs.
+The results say which path ran (``method``), which log weights are exact (``log_w_exact``;
+the others hold their upper bounds, so ``log_w`` bounds the true weights everywhere) and how
+much work it took (``pruning``).
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -67,12 +121,21 @@ import numpy as np
 from .checks import REALIGN_TOL, TOL, canonical_sign, check_array, choose_axis, tied_with_best
 
 __all__ = [
+    "PRUNE_MARGIN",
+    "PRUNE_FROM_K",
+    "PRUNE_GRID_MAX",
+    "PRUNE_CELL_CASES",
+    "DOT_ROUNDING",
+    "ANGLE_SLACK",
+    "COMBINE_METHODS",
     "CombineResult",
     "check_cases",
     "axis_set",
     "single_case_ratios",
     "ratio_matrix",
     "log_weights",
+    "default_grid",
+    "pruned_log_weights",
     "weighted_axis_set",
     "principal_direction",
     "realign_axes",
@@ -256,28 +319,455 @@ def log_weights(B, d, S=None, chunk_entries=CHUNK_ENTRIES):
     """
     B, d = check_cases(B, d)
     S = axis_set(B) if S is None else _check_axes(S, "S")
-    Bn = np.linalg.norm(B, axis=1)
-    UT = np.ascontiguousarray((B / Bn[:, None]).T)  # (3, K): a chunk's rows are contiguous
-    base = float(np.sum(np.log(Bn / d)))
+    UT, base = _kernel_inputs(B, d)
     K, M = B.shape[0], S.shape[1]
-    step = max(1, int(chunk_entries) // K)
-    # log(c_1 c_2 ... c_16) = sum of the 16 logs: one log per group of 16 cosines. In a column
-    # without a zero ratio every |cos| > TOL, so a product of 16 is above TOL**16 = 1e-144,
-    # far from underflow; a column with a zero ratio is set to -inf whatever its product.
-    group = 16
-    KG = K - K % group
+    step = _chunk_columns(K, chunk_entries)
     out = np.empty(M)
     for k0 in range(0, M, step):
-        cos = np.ascontiguousarray(S[:, k0 : k0 + step].T) @ UT  # (m, K): column k of G, row-wise
-        m = cos.shape[0]
-        np.abs(cos, out=cos)
-        zero = cos.min(axis=1) <= TOL
-        prod = np.multiply.reduce(cos[:, :KG].reshape(m, group, KG // group), axis=1)
-        with np.errstate(divide="ignore"):
-            col = np.log(prod).sum(axis=1) + np.log(cos[:, KG:]).sum(axis=1) + base
-        col[zero] = -np.inf
-        out[k0 : k0 + step] = col
+        # column k of G, row-wise
+        out[k0 : k0 + step] = _log_weight_columns(
+            np.ascontiguousarray(S[:, k0 : k0 + step].T), UT, base
+        )
     return out
+
+
+#: Cosines multiplied together before one ``log`` in :func:`log_weights`. In a column without
+#: a zero ratio every ``|cos| > TOL``, so a product of 16 is above ``TOL**16 = 1e-144``, far
+#: from underflow; a column with a zero ratio is set to ``-inf`` whatever its product.
+_GROUP = 16
+
+
+def _kernel_inputs(B, d):
+    """The unit rows of ``B`` as columns ``(3, K)`` (contiguous) and ``sum_g log f_g``."""
+    Bn = np.linalg.norm(B, axis=1)
+    UT = np.ascontiguousarray((B / Bn[:, None]).T)  # (3, K): a chunk's rows are contiguous
+    return UT, float(np.sum(np.log(Bn / d)))
+
+
+def _chunk_columns(K, chunk_entries):
+    """Columns of ``G`` per chunk for ``chunk_entries`` entries at once (at least 1)."""
+    return max(1, int(chunk_entries) // K)
+
+
+def _log_weight_columns(cols, UT, base):
+    """``log w`` of the candidates ``cols`` (rows, ``(m, 3)``): the one kernel of eq. (16).
+
+    ``sum_g log|cos(s_g, s)| + base``, one ``log`` per product of :data:`_GROUP` cosines, a
+    column with ``|cos| <= TOL`` somewhere set to ``-inf``. Both paths of :func:`combine` call
+    it, so a candidate evaluated on the pruned path gets the bits of the full path.
+    """
+    K = UT.shape[1]
+    KG = K - K % _GROUP
+    cos = cols @ UT  # (m, K)
+    m = cos.shape[0]
+    np.abs(cos, out=cos)
+    zero = cos.min(axis=1) <= TOL
+    prod = np.multiply.reduce(cos[:, :KG].reshape(m, _GROUP, KG // _GROUP), axis=1)
+    with np.errstate(divide="ignore"):
+        col = np.log(prod).sum(axis=1) + np.log(cos[:, KG:]).sum(axis=1) + base
+    col[zero] = -np.inf
+    return col
+
+
+# ------------------------------------------------------------------------------------------
+# The exact pruned path (see the module notes, "Pruning")
+# ------------------------------------------------------------------------------------------
+
+#: Pruning margin of the pruned path, in ``log w``. A candidate is dropped when an upper bound
+#: of its ``log w_k`` lies more than ``PRUNE_MARGIN + log K`` below the largest ``log w`` found
+#: so far; the dropped candidates then weigh together less than ``K * exp(-PRUNE_MARGIN -
+#: log K) = exp(-40) = 4.2e-18`` of the largest weight, below half an ulp (``2**-53 =
+#: 1.1e-16``) of the largest column of ``S_w`` (which is 1): leaving them out changes no sum
+#: of eqs. (17)-(18) in double precision. The factor ``exp(3.3) = 26`` between the two numbers
+#: absorbs the rounding of the bounds themselves (below ``1e-6`` in ``log w`` at ``K = 10**6``).
+PRUNE_MARGIN = 40.0
+
+#: ``combine(method="auto")`` takes the full path for ``K <= PRUNE_FROM_K`` cases and the
+#: pruned path above. Both give the same ``s_opt``; the full path also gives every ``log w_k``
+#: exactly (the book's plots show them all), and at this size it takes under 0.1 s.
+PRUNE_FROM_K = 5000
+
+#: Divisions per cube face of the pruning cells at most (``3 * 32**2 = 3072`` cells).
+PRUNE_GRID_MAX = 32
+
+#: Cases per pruning cell the default grid aims at: ``grid = sqrt(K / PRUNE_CELL_CASES)``,
+#: between 2 and :data:`PRUNE_GRID_MAX`.
+PRUNE_CELL_CASES = 64
+
+#: Bound on the rounding error of ``|u . s|`` for two unit 3-vectors (three products and two
+#: sums, at most ``4 * 2**-53 = 4.4e-16`` each way, doubled to compare two evaluations): added
+#: to every cosine, or bound of one, that enters an upper bound of ``log w``.
+DOT_ROUNDING = 1e-15
+
+#: Radians added to every cell radius and taken from every angle that enters a bound, against
+#: the rounding of ``arcsin`` and ``arccos``.
+ANGLE_SLACK = 1e-12
+
+#: The methods of :func:`combine`.
+COMBINE_METHODS = ("auto", "full", "pruned")
+
+
+def default_grid(K):
+    """The default number of divisions per cube face of the pruning cells for ``K`` cases.
+
+    ``sqrt(K / PRUNE_CELL_CASES)`` rounded down, between 2 and :data:`PRUNE_GRID_MAX`: about
+    :data:`PRUNE_CELL_CASES` cases per cell while the cells are coarse, at most ``3 * 32**2``
+    cells. The grid changes the speed of the pruned path, never its result.
+
+    Parameters
+    ----------
+    K : int
+        Number of failure cases.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> default_grid(2), default_grid(20_000), default_grid(10**6)
+    (2, 17, 32)
+    """
+    K = _check_count(K, "K")
+    return int(min(PRUNE_GRID_MAX, max(2, math.isqrt(K // PRUNE_CELL_CASES))))
+
+
+def _check_count(n, name):
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+        raise ValueError(f"{name} must be a positive integer, got {n!r}")
+    return int(n)
+
+
+@dataclass(frozen=True, eq=False)
+class _Cells:
+    """The candidates grouped into cells of the cube map of lines (see the module notes).
+
+    Members of cell ``c`` are ``order[starts[c]:starts[c + 1]]``; ``V`` holds the unit
+    vectors in that order, each with the sense that makes its largest component positive.
+    """
+
+    order: np.ndarray  # (K,) candidates sorted by cell
+    starts: np.ndarray  # (M + 1,)
+    cell: np.ndarray  # (K,) cell of each candidate
+    V: np.ndarray  # (K, 3) sorted, sign-aligned unit vectors
+    C: np.ndarray  # (M, 3) unit centres
+    rho: np.ndarray  # (M,) angular radii, widened
+    n: np.ndarray  # (M,) member counts (float)
+    L: np.ndarray  # (M,) sum of log(v_g . c) over the members
+    m: np.ndarray  # (M, 3) mean of v_g / (v_g . c) over the members
+
+    @property
+    def M(self):
+        return self.C.shape[0]
+
+
+def _pruning_cells(U, grid):
+    """Group the unit rows ``U`` (K, 3) into the cells of a ``grid x grid`` cube map of lines."""
+    K = U.shape[0]
+    r = np.arange(K)
+    face = np.argmax(np.abs(U), axis=1)
+    V = U * np.where(U[r, face] < 0.0, -1.0, 1.0)[:, None]
+    lead = V[r, face]
+    key = face * grid * grid
+    for axis, scale in ((1, grid), (2, 1)):
+        # gnomonic coordinate (in [-1, 1]), in grid steps across the range of the face's members
+        x = V[r, (face + axis) % 3] / lead
+        low, span = np.zeros(3), np.ones(3)
+        for f in range(3):
+            on = x[face == f]
+            if on.size and on.max() > on.min():
+                low[f], span[f] = on.min(), on.max() - on.min()
+        i = np.clip(((x - low[face]) / span[face] * grid).astype(np.int64), 0, grid - 1)
+        key = key + i * scale
+    order = np.argsort(key, kind="stable")
+    sorted_key = key[order]
+    starts = np.concatenate([[0], np.flatnonzero(np.diff(sorted_key)) + 1, [K]])
+    first = starts[:-1]
+    counts = np.diff(starts)
+    member_cell = np.repeat(np.arange(first.size), counts)
+    cell = np.empty(K, dtype=np.int64)
+    cell[order] = member_cell
+    V = V[order]
+    C = np.add.reduceat(V, first, axis=0)
+    C /= np.linalg.norm(C, axis=1, keepdims=True)
+    Cm = C[member_cell]
+    chord = np.linalg.norm(V - Cm, axis=1)
+    angle = 2.0 * np.arcsin(np.minimum(chord / 2.0, 1.0))
+    rho = np.maximum.reduceat(angle, first) * (1.0 + 1e-9) + ANGLE_SLACK
+    dots = np.einsum("ij,ij->i", V, Cm)  # >= 1/3: a cell spans at most 1 x 1 of its face
+    L = np.add.reduceat(np.log(dots), first)
+    m = np.add.reduceat(V / dots[:, None], first, axis=0) / counts[:, None]
+    return _Cells(order, starts, cell, V, C, rho, counts.astype(float), L, m)
+
+
+def _cell_bounds(cells, block_entries):
+    r"""Upper bounds ``F_A >= sum_g log|u_g . s|`` for every ``s`` in each cell's cap.
+
+    Pairs of cells whose caps cannot hold a perpendicular pair of lines use Jensen's bound of
+    the case cell and the tangent plane of the candidate cap; the others the angular bound.
+    """
+    C, rho, n, L, m = cells.C, cells.rho, cells.n, cells.L, cells.m
+    M = cells.M
+    m_norm = np.linalg.norm(m, axis=1)
+    out = np.empty(M)
+    block = max(1, block_entries // M)
+    right = np.pi / 2 - ANGLE_SLACK
+    for a0 in range(0, M, block):
+        cA = C[a0 : a0 + block]
+        rA = rho[a0 : a0 + block, None]
+        phi = np.arccos(np.minimum(np.abs(cA @ C.T), 1.0)) - ANGLE_SLACK  # line angles
+        far = phi + rA + rho < right
+        crude = n * np.log(
+            np.minimum(1.0, np.cos(np.clip(phi - rA - rho, 0.0, None)) + DOT_ROUNDING)
+        )
+        mc = cA @ m.T  # nonzero on far pairs: m_B lies in the cone over cap B
+        mc_far = np.where(far, mc, 1.0)
+        log_mc = np.log(np.abs(mc_far))
+        at_centre = np.where(far, L + n * log_mc, 0.0).sum(axis=1)
+        grad = np.where(far, n / mc_far, 0.0) @ m  # (a, 3)
+        grad -= np.sum(grad * cA, axis=1, keepdims=True) * cA
+        tangent = at_centre + np.linalg.norm(grad, axis=1) * np.tan(rA[:, 0])
+        psi = np.arccos(np.minimum(np.abs(mc_far) / m_norm, 1.0)) - ANGLE_SLACK
+        pairwise = np.where(
+            far, L + n * (np.log(m_norm) + np.log(np.cos(np.clip(psi - rA, 0.0, None)))), 0.0
+        ).sum(axis=1)
+        out[a0 : a0 + block] = np.minimum(tangent, pairwise) + np.where(far, 0.0, crude).sum(axis=1)
+    return out
+
+
+def _candidate_bounds(s, cells, threshold, max_terms):
+    r"""Upper bounds ``>= sum_g log|u_g . s_k|`` for the candidate rows ``s`` (m, 3).
+
+    A cell whose cap the plane ``s_k^perp`` misses gives Jensen's bound
+    ``L_B + n_B log|m_B . s_k|``; a cell it cuts first the angular bound ``n_B log(|c_B . s_k|
+    + chord_B)``, then, for a candidate whose bound is still at least ``threshold`` and whose
+    cut cells hold at most ``max_terms`` members, every member's ``log(|u_g . s_k| +
+    DOT_ROUNDING)``. Returns the bounds and the number of single terms evaluated.
+    """
+    C, n, L, m = cells.C, cells.n, cells.L, cells.m
+    sin_rho = np.sin(cells.rho) + ANGLE_SLACK
+    chord = 2.0 * np.sin(cells.rho / 2.0) + DOT_ROUNDING
+    counts = np.diff(cells.starts)
+    L_all = float(L.sum())
+    out = np.empty(s.shape[0])
+    terms = 0
+    rows_per = max(1, _BOUND_ENTRIES // cells.M)
+    for r0 in range(0, s.shape[0], rows_per):
+        sc = s[r0 : r0 + rows_per]
+        cs = np.abs(sc @ C.T)
+        near = cs <= sin_rho
+        lm = np.abs(sc @ m.T)
+        lm[near] = 1.0
+        np.log(lm, out=lm)
+        bound = L_all - near @ L + lm @ n  # Jensen's bound of the cells the plane misses
+        rows, cols = np.nonzero(near)
+        if rows.size:
+            angular = n[cols] * np.log(np.minimum(1.0, cs[rows, cols] + chord[cols]))
+            bound += np.bincount(rows, weights=angular, minlength=sc.shape[0])
+            load = np.bincount(rows, weights=counts[cols], minlength=sc.shape[0])
+            refine = (bound >= threshold) & (load <= max_terms)
+            pick = refine[rows]
+            rows, cols = rows[pick], cols[pick]
+        if rows.size:
+            # the cut cells' members of the candidates still above the threshold
+            cnt = counts[cols]
+            exact_near = np.zeros(sc.shape[0])
+            ends = np.cumsum(cnt)
+            # expand at most _BOUND_ENTRIES members (or one pair's) at once
+            cut = np.searchsorted(ends, np.arange(_BOUND_ENTRIES, ends[-1], _BOUND_ENTRIES))
+            for p0, p1 in zip(np.r_[0, cut], np.r_[cut, rows.size], strict=True):
+                if p1 <= p0:
+                    continue
+                c_ = cnt[p0:p1]
+                rep = np.repeat(rows[p0:p1], c_)
+                offset = np.repeat(cells.starts[cols[p0:p1]] - (np.cumsum(c_) - c_), c_)
+                members = np.arange(rep.size) + offset
+                cos = np.abs(np.einsum("ij,ij->i", sc[rep], cells.V[members]))
+                exact_near += np.bincount(
+                    rep, weights=np.log(np.minimum(1.0, cos + DOT_ROUNDING)), minlength=sc.shape[0]
+                )
+                terms += rep.size
+            angular_rows = np.bincount(
+                rows,
+                weights=n[cols] * np.log(np.minimum(1.0, cs[rows, cols] + chord[cols])),
+                minlength=sc.shape[0],
+            )
+            has = np.bincount(rows, minlength=sc.shape[0]) > 0
+            bound[has] = np.minimum(bound[has], bound[has] - angular_rows[has] + exact_near[has])
+        out[r0 : r0 + rows_per] = bound
+    return out, terms
+
+
+#: Entries of the bound computations held at once (cell pairs, candidate-cell pairs, members).
+_BOUND_ENTRIES = 1 << 18
+
+#: Candidates bounded together on the pruned path (the members of whole cells, best first).
+_CELL_BATCH = 256
+
+#: Cells whose most central candidate is evaluated first, for a first lower bound.
+_FIRST_CELLS = 4
+
+#: What a (candidate, cell) term of a bound costs in terms of one ratio of the exact kernel
+#: (measured: about 25 ns against 1.2 ns; the bounds make more numpy temporaries per term): a
+#: candidate gets a bound of its own only when ``M * _BOUND_COST <= K``. Speed only.
+_BOUND_COST = 20
+
+#: The same for a member of a cut cell summed into a candidate's bound (gathers and scatters:
+#: about 80 ns): done only for candidates whose cut cells hold at most ``K / _NEAR_COST``
+#: members. Speed only.
+_NEAR_COST = 64
+
+
+def _pruned_log_weights(S, UT, base, step, grid):
+    """The pruned path on checked inputs (see :func:`pruned_log_weights`)."""
+    K = S.shape[1]
+    U = np.ascontiguousarray(S.T)
+    margin = PRUNE_MARGIN + math.log(K)
+    cells = _pruning_cells(U, grid)
+    M = cells.M
+    cell_ub = _cell_bounds(cells, _BOUND_ENTRIES) + base
+    log_w = cell_ub[cells.cell]  # an upper bound of every log w_k, tightened below
+    exact = np.zeros(K, dtype=bool)
+    stats = {"bounded": 0, "bound_terms": 0, "chunks": 0}
+    best = -np.inf
+
+    def evaluate(k):
+        # the chunk of the full path that holds candidate k, evaluated as the full path does
+        # (the same columns through the same kernel: the same bits, whatever the BLAS does)
+        nonlocal best
+        k0 = k - k % step
+        vals = _log_weight_columns(np.ascontiguousarray(S[:, k0 : k0 + step].T), UT, base)
+        log_w[k0 : k0 + step] = vals
+        exact[k0 : k0 + step] = True
+        stats["chunks"] += 1
+        best = max(best, float(vals.max()))
+
+    by_cell = np.argsort(-cell_ub, kind="stable")
+    # a first lower bound: the most central candidate of the best-bounded cells
+    first = by_cell[:_FIRST_CELLS]
+    for c in first:
+        k = cells.order[
+            cells.starts[c]
+            + int(np.argmax(cells.V[cells.starts[c] : cells.starts[c + 1]] @ cells.C[c]))
+        ]
+        if not exact[k]:
+            evaluate(int(k))
+    visited = 0
+    bound_each = M * _BOUND_COST <= K  # else a bound of its own costs more than exactness
+    pos = 0
+    while pos < M:
+        if cell_ub[by_cell[pos]] < best - margin:
+            break
+        # a batch of cells, best bound first, of about _CELL_BATCH members
+        stop = pos
+        members = 0
+        while stop < M and members < _CELL_BATCH and cell_ub[by_cell[stop]] >= best - margin:
+            members += cells.starts[by_cell[stop] + 1] - cells.starts[by_cell[stop]]
+            stop += 1
+        batch = by_cell[pos:stop]
+        visited += batch.size
+        pos = stop
+        cand = np.concatenate([cells.order[cells.starts[c] : cells.starts[c + 1]] for c in batch])
+        cand = cand[~exact[cand]]
+        if not cand.size:
+            continue
+        if bound_each:
+            ub, terms = _candidate_bounds(U[cand], cells, best - margin - base, K // _NEAR_COST)
+            stats["bounded"] += cand.size
+            stats["bound_terms"] += terms
+            log_w[cand] = np.minimum(log_w[cand], ub + base)
+        for k in cand[np.argsort(-log_w[cand], kind="stable")]:
+            if not exact[k] and log_w[k] >= best - margin:
+                evaluate(int(k))
+    n_exact = int(exact.sum())
+    stats.update(
+        method="pruned",
+        K=K,
+        grid=grid,
+        cells=M,
+        cells_visited=visited,
+        margin=margin,
+        kept=n_exact,
+        pruned=K - n_exact,
+        exact_terms=n_exact * K,
+        terms=n_exact * K + stats["bound_terms"],
+    )
+    return log_w, exact, stats
+
+
+def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
+    r"""Log weights of eq. (16) where they matter, upper bounds elsewhere: the pruned path.
+
+    .. math::
+
+        \log {}^{i}w_k = \sum_{g} \log f_{g,k} \;\le\; \text{bound}_k ,\qquad
+        \text{candidate } k \text{ dropped when } \text{bound}_k <
+        \max_{k'} \log w_{k'} - \mathtt{PRUNE\_MARGIN} - \log K
+
+    Every candidate gets an upper bound from its pruning cell, the candidates of the cells
+    that are not dropped a bound of their own, and those not dropped then the exact value,
+    best bound first, by the kernel of :func:`log_weights` (the same bits). See the module
+    notes ("Pruning") for the bounds and why the result of :func:`combine` is exact.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+        The rows ``B_g`` of the failure cases (eq. 10), one per case.
+    d : array_like, shape (K,)
+        The positive ``d_g = |N^T c_j|`` of the cases (the denominators of eq. 12).
+    chunk_entries : int, optional
+        Entries of ``G`` per chunk of the full path; with the same value a candidate's exact
+        ``log w_k`` has the bits of :func:`log_weights`.
+    grid : int, optional
+        Divisions per cube face of the pruning cells, 2 to :data:`PRUNE_GRID_MAX`
+        (:func:`default_grid` if omitted). Changes the speed and the bounds, not the exact
+        values.
+
+    Returns
+    -------
+    log_w : numpy.ndarray, shape (K,)
+        ``log w_k`` where ``exact[k]``, else an upper bound of it, below the largest
+        ``log w`` by more than ``PRUNE_MARGIN + log K``.
+    exact : numpy.ndarray of bool, shape (K,)
+        The candidates evaluated exactly (always including every one within the margin of
+        the largest).
+    stats : dict
+        ``method`` (``"pruned"``), ``K``, ``grid``, ``cells`` (non-empty cells),
+        ``cells_visited``, ``margin``, ``kept`` (candidates evaluated exactly), ``pruned``
+        (the others), ``bounded`` (candidates given a bound of their own), ``exact_terms``
+        (ratios ``f_{g,k}`` evaluated exactly, ``kept * K``), ``bound_terms`` (ratios
+        evaluated for the bounds) and ``terms`` (their sum; the full path evaluates ``K**2``).
+
+    Examples
+    --------
+    Two clusters of directions (as for a branch with two active joints), four columns of
+    ``G`` at a time (the study's chunks):
+
+    >>> rng = np.random.default_rng(0)
+    >>> B = np.repeat([[1.0, 0.2, 0.1], [0.1, 1.0, 0.3]], 1500, axis=0)
+    >>> B += 0.05 * rng.normal(size=(3000, 3))
+    >>> lw, exact, stats = pruned_log_weights(B, np.ones(3000), chunk_entries=4 * 3000)
+    >>> full = log_weights(B, np.ones(3000), chunk_entries=4 * 3000)
+    >>> bool(np.all(lw[exact] == full[exact])), bool(np.all(lw >= full - 1e-9))
+    (True, True)
+    >>> int(np.argmax(lw)) == int(np.argmax(full)), stats["kept"] < 100, stats["pruned"] > 2900
+    (True, True, True)
+    """
+    B, d = check_cases(B, d)
+    K = B.shape[0]
+    grid = _check_grid(grid, K)
+    UT, base = _kernel_inputs(B, d)
+    return _pruned_log_weights(axis_set(B), UT, base, _chunk_columns(K, chunk_entries), grid)
+
+
+def _check_grid(grid, K):
+    if grid is None:
+        return default_grid(K)
+    if isinstance(grid, bool) or not isinstance(grid, int | np.integer):
+        raise ValueError(f"grid must be an integer from 2 to {PRUNE_GRID_MAX}, got {grid!r}")
+    if not 2 <= grid <= PRUNE_GRID_MAX:
+        raise ValueError(f"grid must be an integer from 2 to {PRUNE_GRID_MAX}, got {grid!r}")
+    return int(grid)
 
 
 def weighted_axis_set(S, log_w):
@@ -497,9 +987,13 @@ class CombineResult:
     f : numpy.ndarray, shape (K,)
         Single-case optimal ratios (eq. 14).
     log_w : numpy.ndarray, shape (K,)
-        Log weights (eq. 16); ``-inf`` for a zero weight.
+        Log weights (eq. 16); ``-inf`` for a zero weight. On the pruned path, exact where
+        ``log_w_exact`` and an upper bound elsewhere (more than ``PRUNE_MARGIN + log K`` below
+        the largest), so that ``log_w >= `` the true log weights everywhere.
     S_w : numpy.ndarray, shape (3, K)
-        Weighted axes (eq. 17), scaled so the largest weight is 1.
+        Weighted axes (eq. 17), scaled so the largest weight is 1; on the pruned path the
+        columns of the pruned candidates are 0 (their weights are below ``exp(-PRUNE_MARGIN) /
+        K`` of the largest, see the module notes).
     u1 : numpy.ndarray, shape (3,)
         Principal direction of ``S_w``; zero when undetermined.
     S_aligned : numpy.ndarray, shape (3, K)
@@ -539,6 +1033,14 @@ class CombineResult:
         ``"best_single"`` or ``"max_min"`` when the guarantee replaced the realigned axis.
     restores_all : bool
         Whether ``s_opt`` restores every case (no ratio zero by the zero rule).
+    method : str
+        ``"full"`` or ``"pruned"``: the path that computed the log weights.
+    log_w_exact : numpy.ndarray of bool, shape (K,)
+        Where ``log_w`` is exact (everywhere on the full path).
+    pruning : dict
+        How much work the log weights took: ``method``, ``K``, ``kept`` (candidates evaluated
+        exactly), ``pruned``, ``terms`` (ratios ``f_{g,k}`` evaluated; ``K**2`` on the full
+        path) and, on the pruned path, the other statistics of :func:`pruned_log_weights`.
     """
 
     B: np.ndarray
@@ -564,6 +1066,9 @@ class CombineResult:
     alternatives: tuple = ()
     fallback: str | None = None
     restores_all: bool = True
+    method: str = "full"
+    log_w_exact: np.ndarray = field(default=None, repr=False)
+    pruning: dict = field(default_factory=dict, repr=False)
 
     @property
     def K(self):
@@ -572,7 +1077,7 @@ class CombineResult:
 
     @cached_property
     def G(self):
-        """The full ``K x K`` matrix of eq. (15), computed on first access."""
+        """The full ``K x K`` matrix of eq. (15), computed on first access (on either path)."""
         return ratio_matrix(self.B, self.d, self.S)
 
     @property
@@ -695,6 +1200,8 @@ def combine(
     realign_tol=REALIGN_TOL,
     guarantee=True,
     chunk_entries=CHUNK_ENTRIES,
+    method="auto",
+    grid=None,
 ):
     r"""Combine ``K`` failure cases into one backup axis, eqs. (13)-(20).
 
@@ -724,6 +1231,15 @@ def combine(
         Apply the guarantee (module notes); ``False`` returns the realigned axis as it is.
     chunk_entries : int, optional
         Entries of ``G`` evaluated at once.
+    method : {"auto", "full", "pruned"}, optional
+        ``"full"``: every log weight from every entry of ``G`` (``K**2`` ratios; eq. 16 as
+        printed). ``"pruned"``: the exact pruned path (:func:`pruned_log_weights`; about ``K``
+        times the candidates within reach of the largest weight). ``"auto"``: the full path
+        for ``K <= PRUNE_FROM_K``, else the pruned one. Both give the same ``s_opt``,
+        ``f_opt``, ``log_w_opt``, largest ``log w``, senses, flags and reasons (module notes).
+    grid : int, optional
+        Divisions per cube face of the pruning cells (:func:`pruned_log_weights`); the pruned
+        path's speed only.
 
     Returns
     -------
@@ -732,7 +1248,8 @@ def combine(
     Raises
     ------
     ValueError
-        On malformed ``B`` or ``d``, ``K = 0``, a zero row of ``B`` or ``d[g] <= 0``.
+        On malformed ``B`` or ``d``, ``K = 0``, a zero row of ``B``, ``d[g] <= 0``, an
+        unknown ``method`` or a bad ``grid``.
 
     Warns
     -----
@@ -757,10 +1274,24 @@ def combine(
     for name, flag in (("weighted", weighted), ("guarantee", guarantee)):
         if not isinstance(flag, bool | np.bool_):
             raise ValueError(f"{name} must be True or False, got {flag!r}")
+    if method not in COMBINE_METHODS:
+        raise ValueError(f"method must be one of {COMBINE_METHODS}, got {method!r}")
+    K = B.shape[0]
+    grid = _check_grid(grid, K)
+    if method == "auto":
+        method = "full" if K <= PRUNE_FROM_K else "pruned"
     S = axis_set(B)
     f = single_case_ratios(B, d)
-    log_w = log_weights(B, d, S, chunk_entries)
-    S_w = weighted_axis_set(S, log_w)
+    if method == "full":
+        log_w = log_weights(B, d, S, chunk_entries)
+        exact = np.ones(K, dtype=bool)
+        stats = {"method": "full", "K": K, "kept": K, "pruned": 0, "terms": K * K}
+        S_w = weighted_axis_set(S, log_w)
+    else:
+        UT, base = _kernel_inputs(B, d)
+        step = _chunk_columns(K, chunk_entries)
+        log_w, exact, stats = _pruned_log_weights(S, UT, base, step, grid)
+        S_w = weighted_axis_set(S, np.where(exact, log_w, -np.inf))
     u1, determined = principal_direction(S_w, tol)
     S_aligned, tied = realign_axes(S, u1, determined, tol)
     reasons = []
@@ -775,6 +1306,7 @@ def combine(
     if weighted:
         top = float(log_w.max())
         weights = np.zeros_like(log_w) if top == -np.inf else np.exp(log_w - top)
+        weights[~exact] = 0.0  # below exp(-PRUNE_MARGIN) / K each: see the module notes
         if not weights.any():
             weights = None
             reasons.append("weighted sum with all weights zero: fell back to the plain sum")
@@ -864,4 +1396,7 @@ def combine(
         alternatives=tuple(alternatives),
         fallback=fallback,
         restores_all=restores_all,
+        method=method,
+        log_w_exact=exact,
+        pruning=stats,
     )
