@@ -15,7 +15,9 @@ Every method here takes the same failure cases ``(B, d)`` of one branch and loca
 ``weighted``
     The same with the weighted sum ``sum_k w_k s_k`` in eq. (18) (``combine(weighted=True)``).
 ``best_single``
-    The single-case optimum ``s_k`` of largest weight ``w_k`` (eq. 16).
+    The single-case optimum ``s_k`` of largest weight ``w_k`` (eq. 16), found by
+    :func:`ftjam.combination.pruned_log_weights`.
+
 ``global_max``
     The maximum of ``log w(s)`` over the whole unit sphere, by branch and bound on a geodesic
     triangulation, with local Newton refinement and a **certified gap** (below).
@@ -25,6 +27,10 @@ Every method here takes the same failure cases ``(B, d)`` of one branch and loca
 ``lagrange``
     Ref. [4]'s Lagrange-multiplier approach, through
     :func:`ftjam.symbolic.lagrange_backup_axis`, where it finishes within its time limit.
+
+The first four need only the candidates within reach of the largest weight, so they take the
+pruned path of :mod:`ftjam.combination` whatever ``K``: its axes, largest weight and index are
+the full path's (see its module notes, "Pruning").
 
 Certified bounds
 ----------------
@@ -76,7 +82,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .checks import TOL, canonical_axis, check_array, choose_axis, tied_with_best
-from .combination import check_cases, combine, log_weights
+from .combination import check_cases, combine, pruned_log_weights
 from .study import CHUNK_COLUMNS
 
 __all__ = [
@@ -701,8 +707,9 @@ def paper_method(B, d):
     """
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
-    r = combine(B, d, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0])
-    return _result("paper", B, d, r.paper_s_opt, t0, details={"degenerate": r.degenerate})
+    r = combine(B, d, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0], method="pruned")
+    details = {"degenerate": r.degenerate, "kept": r.pruning["kept"]}
+    return _result("paper", B, d, r.paper_s_opt, t0, details=details)
 
 
 def robust_method(B, d):
@@ -721,8 +728,13 @@ def robust_method(B, d):
     """
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
-    r = combine(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
-    details = {"degenerate": r.degenerate, "fragile": r.fragile, "fallback": r.fallback}
+    r = combine(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0], method="pruned")
+    details = {
+        "degenerate": r.degenerate,
+        "fragile": r.fragile,
+        "fallback": r.fallback,
+        "kept": r.pruning["kept"],
+    }
     return _result("robust", B, d, r.s_opt, t0, details=details, alternatives=r.alternatives)
 
 
@@ -741,8 +753,12 @@ def weighted_method(B, d):
     """
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
-    r = combine(B, d, weighted=True, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0])
-    return _result("weighted", B, d, r.paper_s_opt, t0, details={"degenerate": r.degenerate})
+    r = combine(
+        B, d, weighted=True, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0],
+        method="pruned",
+    )  # fmt: skip
+    details = {"degenerate": r.degenerate, "kept": r.pruning["kept"]}
+    return _result("weighted", B, d, r.paper_s_opt, t0, details=details)
 
 
 def best_single_method(B, d):
@@ -750,7 +766,10 @@ def best_single_method(B, d):
 
     Weights tied with the largest (the tie rule of :mod:`ftjam.checks`) are alternatives; the
     axis returned is chosen among them by :func:`~ftjam.checks.choose_axis`, and
-    ``details["k"]`` is the lowest index of a case with that axis.
+    ``details["k"]`` is the lowest index of a case with that axis. The weights come from
+    :func:`ftjam.combination.pruned_log_weights`: every weight tied with the largest is exact
+    and the same as on the full path (the others lie more than ``PRUNE_MARGIN`` below it);
+    ``details["kept"]`` counts the candidates evaluated exactly.
 
     Parameters
     ----------
@@ -761,12 +780,13 @@ def best_single_method(B, d):
     """
     t0 = time.perf_counter()
     B, d = check_cases(B, d)
-    lw = log_weights(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
+    lw, _, stats = pruned_log_weights(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
     S = B / np.linalg.norm(B, axis=1, keepdims=True)
     alts = choose_axis(S, lw)
     tied = np.flatnonzero(tied_with_best(lw))
     k = int(tied[np.argmax(np.abs(S[tied] @ alts[0]) >= 1.0 - TOL)])
-    return _result("best_single", B, d, alts[0], t0, details={"k": k}, alternatives=tuple(alts))
+    details = {"k": k, "kept": stats["kept"]}
+    return _result("best_single", B, d, alts[0], t0, details=details, alternatives=tuple(alts))
 
 
 #: Largest number of connected regions of the triangles left open at the end of a branch and

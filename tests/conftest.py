@@ -58,6 +58,9 @@ def fewer_examples(divisor):
 #: Largest condition number of a random branch or J_a accepted by the property tests.
 MAX_COND = 1e4
 
+#: The golden ratio (the icosahedron's vertices).
+PHI = (1.0 + 5.0**0.5) / 2.0
+
 
 def bounded(low=-1.0, high=1.0):
     """Finite floats in ``[low, high]``."""
@@ -202,6 +205,88 @@ def perturbed(x, noise, relative=1e-12):
     """``x`` plus noise of ``relative`` times its largest magnitude (zeros move too)."""
     x = np.asarray(x, dtype=float)
     return x + relative * float(np.abs(x).max()) * np.asarray(noise, dtype=float)
+
+
+def spread(K, n=3, offset=0.0):
+    """``K`` deterministic, evenly spread points of ``[-1, 1]^n`` (a Kronecker sequence)."""
+    steps = np.array([5**0.5 - 1, 2**0.5, 3**0.5, 7**0.5, 11**0.5])[:n] / 2
+    return 2.0 * ((np.arange(1, K + 1)[:, None] * steps + offset) % 1.0) - 1.0
+
+
+@st.composite
+def clustered_cases(draw, min_clusters=1, max_clusters=4, min_size=1, max_size=60):
+    """``(B, d)`` in a few clusters of directions, as a branch's cases over many poses are.
+
+    Each cluster has a unit centre, a width in [0.001, 0.3] and ``min_size`` to ``max_size``
+    rows: the centre plus the width times the points of :func:`spread` turned by a drawn
+    rotation, scaled by 0.2 to 2; ``d`` in [0.2, 2]. Only these few numbers are drawn (the
+    sets can be large), so a failure shrinks to fewer, smaller, simpler clusters. Sets like
+    these are where the pruned combination prunes.
+    """
+    n = draw(st.integers(min_clusters, max_clusters))
+    centres = draw(unit_rows(n))
+    sizes = draw(st.lists(st.integers(min_size, max_size), min_size=n, max_size=n))
+    widths = draw(arrays(n, 1e-3, 0.3))
+    K = sum(sizes)
+    turns = np.concatenate([np.repeat(draw(rotations)[None], k, axis=0) for k in sizes])
+    noise = np.einsum("kij,kj->ki", turns, spread(K, offset=draw(bounded(0.0, 1.0))))
+    B = np.repeat(centres, sizes, axis=0) + np.repeat(widths, sizes)[:, None] * noise
+    assume(np.all(np.linalg.norm(B, axis=1) >= 0.1))
+    scale, d = (0.2 + 0.9 * (1.0 + spread(K, 2, draw(bounded(0.0, 1.0))))).T
+    return B * scale[:, None], d
+
+
+#: Axes of the regular polyhedra, unnormalized: every pair meets at the same angle, so every
+#: candidate of a set built from one of them has the same weight (eq. 16) up to rounding.
+SYMMETRIC_AXES = {
+    "cube diagonals": [[1, 1, 1], [1, 1, -1], [1, -1, 1], [-1, 1, 1]],
+    "icosahedron vertices": [
+        [0, 1, PHI],
+        [0, 1, -PHI],
+        [1, PHI, 0],
+        [1, -PHI, 0],
+        [PHI, 0, 1],
+        [PHI, 0, -1],
+    ],
+}
+
+
+@st.composite
+def prune_tie_cases(draw):
+    """``(B, d)`` on which a sense or a singular value may tie, or the pruned path cannot prune.
+
+    One of: a symmetric set (the axes of :data:`SYMMETRIC_AXES`, rotated, each repeated, one
+    scale and ``d`` for all: every weight equal); one direction repeated; random rows and their
+    mirror images in a random plane; random rows with antiparallel copies and, for some, an
+    exactly perpendicular partner (zero ratios); pairs of perpendicular rows (every weight
+    zero); one case.
+    """
+    kind = draw(
+        st.sampled_from(["symmetric", "repeated", "mirror", "orthogonal", "zero", "single"])
+    )
+    if kind == "symmetric":
+        axes = np.array(SYMMETRIC_AXES[draw(st.sampled_from(sorted(SYMMETRIC_AXES)))], float)
+        axes = axes / np.linalg.norm(axes, axis=1, keepdims=True)
+        B = np.tile(axes @ draw(rotations).T, (draw(st.integers(1, 5)), 1))
+        return B * draw(bounded(0.2, 2.0)), np.full(B.shape[0], draw(bounded(0.2, 2.0)))
+    if kind == "repeated":
+        K = draw(st.integers(1, 40))
+        B = draw(unit_vectors()) * draw(arrays((K, 1), 0.2, 2.0))
+        return B, draw(arrays(K, 0.2, 2.0))
+    if kind == "single":
+        return draw(failure_cases(K=1))
+    B, d = draw(failure_cases(min_K=1, max_K=20))
+    if kind == "mirror":
+        n = draw(unit_vectors())
+        return np.vstack([B, B - 2.0 * np.outer(B @ n, n)]), np.concatenate([d, d])
+    if kind == "orthogonal":
+        h = draw(st.integers(1, B.shape[0]))  # rows with a perpendicular partner
+        partners = np.cross(B[:h], draw(unit_rows(h)))
+        assume(np.all(np.linalg.norm(partners, axis=1) >= 0.1))
+        return np.vstack([B, -0.5 * B, partners]), np.concatenate([d, d, d[:h]])
+    partners = np.cross(B, draw(unit_rows(B.shape[0])))  # kind == "zero"
+    assume(np.all(np.linalg.norm(partners, axis=1) >= 0.1))
+    return np.vstack([B, partners]), np.concatenate([d, d])
 
 
 branch_counts = st.sampled_from([2, 3, 6])

@@ -1,11 +1,31 @@
+import tracemalloc
+
 import numpy as np
 import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import ftjam
-from conftest import arrays, failure_cases, perturbed, random_unit, tie_prone_cases
+from conftest import (
+    arrays,
+    clustered_cases,
+    failure_cases,
+    perturbed,
+    prune_tie_cases,
+    random_unit,
+    tie_prone_cases,
+)
 from ftjam.checks import TOL, canonical_sign
+from ftjam.combination import (
+    CHUNK_ENTRIES,
+    PRUNE_FROM_K,
+    PRUNE_GRID_MAX,
+    PRUNE_MARGIN,
+    default_grid,
+    pruned_log_weights,
+)
+from ftjam.study import failure_cases as study_cases
+from ftjam.study import sample_poses
 
 
 def seeded_cases(seed, K=None):
@@ -278,3 +298,186 @@ def test_noise_of_1e_12_changes_no_rounded_result_sense_or_flag(case, data):
     assert q.tied.tolist() == r.tied.tolist()
     assert q.best_single == r.best_single
     assert np.isfinite(q.log_w).tolist() == np.isfinite(r.log_w).tolist()
+
+
+# -- the exact pruned path --------------------------------------------------------------------
+
+
+def assert_same_combination(full, pruned):
+    """The pruned path's result is the full path's, as the module notes claim."""
+    assert full.method == "full" and pruned.method == "pruned"
+    K = full.K
+    exact = pruned.log_w_exact
+    # the same largest log w and index; every exact log w with the full path's bits
+    assert pruned.log_w.max() == full.log_w.max()
+    assert pruned.best_single == full.best_single
+    np.testing.assert_array_equal(pruned.log_w[exact], full.log_w[exact])
+    # the others are upper bounds, far enough below the largest to be dropped
+    rounding = 1e-9 * np.maximum(1.0, np.abs(full.log_w[~exact]))
+    assert np.all(pruned.log_w[~exact] >= full.log_w[~exact] - rounding)
+    assert np.all(pruned.log_w[~exact] < full.log_w.max() - PRUNE_MARGIN - np.log(K))
+    np.testing.assert_array_equal(pruned.S_w[:, exact], full.S_w[:, exact])
+    np.testing.assert_array_equal(pruned.S_w[:, ~exact], 0.0)
+    assert np.all(np.abs(full.S_w[:, ~exact]) < np.exp(-PRUNE_MARGIN) / K)
+    # the same SVD decisions, senses and flags
+    np.testing.assert_allclose(pruned.u1, full.u1, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(pruned.tied, full.tied)
+    np.testing.assert_array_equal(pruned.S_aligned, full.S_aligned)
+    assert pruned.degenerate == full.degenerate and pruned.reasons == full.reasons
+    # eqs. (18)-(20)
+    np.testing.assert_allclose(pruned.s_opt, full.s_opt, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(pruned.f_opt, full.f_opt, rtol=1e-12, atol=0)
+    if np.isfinite(full.log_w_opt):
+        assert pruned.log_w_opt == pytest.approx(full.log_w_opt, rel=1e-12, abs=0)
+    else:
+        assert pruned.log_w_opt == full.log_w_opt
+    stats = pruned.pruning
+    assert stats["kept"] == exact.sum() and stats["pruned"] == K - exact.sum()
+    assert stats["exact_terms"] == stats["kept"] * K
+    assert stats["terms"] == stats["exact_terms"] + stats["bound_terms"]
+
+
+chunkings = st.sampled_from([None, 1, 4, 7])  # columns of G at once (None: the default)
+
+
+def _both(B, d, weighted, grid, chunk):
+    kw = {"weighted": weighted}
+    kw["chunk_entries"] = CHUNK_ENTRIES if chunk is None else chunk * len(d)
+    full = ftjam.combine(B, d, method="full", **kw)
+    return full, ftjam.combine(B, d, method="pruned", grid=grid, **kw)
+
+
+grids = st.sampled_from([None, 2, 3, 8, PRUNE_GRID_MAX])
+
+
+@given(st.one_of(failure_cases(), clustered_cases()), st.booleans(), grids, chunkings)
+def test_pruned_path_equals_full_path_on_random_cases(case, weighted, grid, chunk):
+    B, d = case
+    assert_same_combination(*_both(B, d, weighted, grid, chunk))
+
+
+@given(
+    clustered_cases(min_clusters=2, min_size=50, max_size=150),
+    st.booleans(),
+    st.sampled_from([2, 3, 4, 8]),
+    st.sampled_from([1, 4]),
+)
+def test_pruned_path_equals_full_path_where_it_prunes(case, weighted, grid, chunk):
+    # several clusters of 50 to 150 cases, coarse cells, one or four columns per chunk: most
+    # of these sets are pruned, many through bounds of single candidates
+    B, d = case
+    assert_same_combination(*_both(B, d, weighted, grid, chunk))
+
+
+@given(st.one_of(tie_prone_cases(), prune_tie_cases()), st.booleans(), grids, chunkings)
+def test_pruned_path_equals_full_path_on_tie_prone_cases(case, weighted, grid, chunk):
+    B, d = case
+    full, pruned = _both(B, d, weighted, grid, chunk)
+    assert_same_combination(full, pruned)
+    if np.all(full.log_w == -np.inf):  # nothing to prune against: everything was evaluated
+        assert pruned.log_w_exact.all() and pruned.degenerate
+
+
+def test_equal_weights_cannot_be_pruned():
+    # the ten axes through opposite vertices of a dodecahedron (one scale, one d): every
+    # candidate meets the others at the same angles, so every weight is the same
+    phi = (1 + 5**0.5) / 2
+    axes = [[1, 1, 1], [1, 1, -1], [1, -1, 1], [-1, 1, 1]]
+    axes += [[0, 1 / phi, phi], [0, 1 / phi, -phi], [1 / phi, phi, 0], [1 / phi, -phi, 0]]
+    axes += [[phi, 0, 1 / phi], [phi, 0, -1 / phi]]
+    B = np.tile(np.array(axes) / np.linalg.norm(axes, axis=1, keepdims=True), (40, 1))
+    full, pruned = _both(B, np.ones(len(B)), False, 8, 4)
+    assert np.ptp(full.log_w) < 1e-9 * abs(full.log_w.max())
+    assert pruned.log_w_exact.all() and pruned.pruning["pruned"] == 0
+    assert_same_combination(full, pruned)
+
+
+def test_the_pruned_path_prunes_the_example():
+    model = ftjam.example_manipulator()
+    cases = study_cases(model, sample_poses(2000, seed=3, model=model), 0)
+    B, d = cases.B, cases.d
+    full, pruned = _both(B, d, False, None, 4)
+    assert_same_combination(full, pruned)
+    stats = pruned.pruning
+    assert stats["kept"] < 0.02 * cases.K and stats["terms"] < 0.02 * cases.K**2
+    # the grid changes the work, never the result
+    again = ftjam.combine(B, d, method="pruned", grid=PRUNE_GRID_MAX, chunk_entries=4 * len(d))
+    np.testing.assert_array_equal(again.s_opt, pruned.s_opt)
+    assert again.log_w_opt == pruned.log_w_opt and again.best_single == pruned.best_single
+
+
+@given(failure_cases(), grids)
+def test_pruned_log_weights_bound_every_log_weight(case, grid):
+    B, d = case
+    lw, exact, stats = pruned_log_weights(B, d, grid=grid)
+    full = ftjam.log_weights(B, d)
+    np.testing.assert_array_equal(lw[exact], full[exact])
+    assert np.all(lw[~exact] >= full[~exact] - 1e-9 * np.maximum(1.0, np.abs(full[~exact])))
+    assert lw.max() == full.max() and stats["grid"] == (
+        default_grid(len(d)) if grid is None else grid
+    )
+
+
+def test_auto_picks_the_path_by_K():
+    rng = np.random.default_rng(5)
+    small = ftjam.combine(rng.normal(size=(PRUNE_FROM_K, 3)), np.ones(PRUNE_FROM_K))
+    assert small.method == "full" and small.log_w_exact.all()
+    assert small.pruning == {
+        "method": "full",
+        "K": PRUNE_FROM_K,
+        "kept": PRUNE_FROM_K,
+        "pruned": 0,
+        "terms": PRUNE_FROM_K**2,
+    }
+    K = PRUNE_FROM_K + 1
+    B = np.repeat([[1.0, 0.1, 0.2], [0.2, 1.0, -0.3]], [K // 2, K - K // 2], axis=0)
+    B += 0.05 * rng.normal(size=(K, 3))
+    big = ftjam.combine(B, np.ones(K))
+    assert big.method == "pruned" and big.pruning["K"] == K
+    assert_same_combination(ftjam.combine(B, np.ones(K), method="full"), big)
+
+
+def test_the_pruned_path_keeps_G_on_demand():
+    B, d, _ = seeded_cases(11, K=30)
+    r = ftjam.combine(B, d, method="pruned")
+    np.testing.assert_array_equal(r.G, ftjam.ratio_matrix(B, d))
+
+
+def test_the_pruned_path_holds_no_K_by_K_array():
+    # K = 60000 clustered cases: G would take 28.8 GB; the pruned path holds a few arrays of K
+    rng = np.random.default_rng(2)
+    K = 60_000
+    B = np.repeat([[1.0, 0.1, 0.2], [0.2, 1.0, -0.3]], K // 2, axis=0)
+    B += 0.05 * rng.normal(size=(K, 3))
+    d = rng.uniform(0.5, 1.5, size=K)
+    tracemalloc.start()
+    r = ftjam.combine(B, d, method="pruned", chunk_entries=4 * K)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert r.pruning["kept"] < 100
+    assert peak < 400 * K  # bytes: about 50 float64 values per case, nothing of size K**2
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"method": "fast"}, "method must be one of"),
+        ({"method": None}, "method must be one of"),
+        ({"grid": 1}, "grid must be an integer from 2 to 32, got 1"),
+        ({"grid": 33}, "grid must be an integer from 2 to 32"),
+        ({"grid": 4.0}, "grid must be an integer"),
+        ({"grid": True}, "grid must be an integer"),
+    ],
+)
+def test_combine_rejects_a_bad_method_or_grid(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        ftjam.combine([[1.0, 0.0, 0.0], [0.0, 1.0, 1.0]], [1.0, 1.0], **kwargs)
+    if "grid" in kwargs:
+        with pytest.raises(ValueError, match=match):
+            pruned_log_weights([[1.0, 0.0, 0.0]], [1.0], grid=kwargs["grid"])
+
+
+def test_default_grid():
+    assert [default_grid(K) for K in (1, 255, 256, 20_000, 10**6)] == [2, 2, 2, 17, 32]
+    with pytest.raises(ValueError, match="K must be a positive integer"):
+        default_grid(0)

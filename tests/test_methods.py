@@ -25,6 +25,7 @@ from ftjam.methods import (
     paper_method,
     refine_log_weight,
     refine_worst_ratio,
+    robust_method,
     subdivide_triangles,
     triangle_caps,
     weighted_method,
@@ -311,3 +312,23 @@ def test_the_examples_mirror_twins_are_both_found_and_one_is_chosen_by_the_rule(
         # seeded with the twin first, the search still returns the same axis
         s = method(cases.B, cases.d, seeds=[twin])
         np.testing.assert_allclose(s.axis, r.axis, atol=1e-9)
+
+
+def test_the_simple_methods_take_the_exact_pruned_path():
+    model = ftjam.example_manipulator()
+    cases = study_cases(model, sample_poses(1500, seed=4, model=model), 0)
+    B, d = cases.B, cases.d
+    chunk = {"chunk_entries": 4 * cases.K}
+    for method, weighted in ((paper_method, False), (weighted_method, True)):
+        r = method(B, d)
+        full = ftjam.combine(B, d, weighted=weighted, guarantee=False, method="full", **chunk)
+        np.testing.assert_allclose(r.axis, full.paper_s_opt, rtol=0, atol=1e-12)
+        assert r.details["kept"] < cases.K / 10
+    r = robust_method(B, d)
+    np.testing.assert_allclose(r.axis, ftjam.combine(B, d, method="full", **chunk).s_opt, atol=1e-12)
+    assert r.details["kept"] < cases.K / 10
+    best = best_single_method(B, d)
+    full_log_w = ftjam.log_weights(B, d, **chunk)
+    k = best.details["k"]
+    assert k == int(np.argmax(full_log_w)) and best.details["kept"] < cases.K / 10
+    np.testing.assert_allclose(abs(best.axis @ B[k]), np.linalg.norm(B[k]), rtol=1e-15)
