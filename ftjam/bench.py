@@ -1,4 +1,4 @@
-r"""Benchmarks of the log weights of eq. (16) and of the design study; they print figures.
+r"""Benchmarks of the log weights of eq. (16), the combination and the study; they print figures.
 
 ``python -m ftjam bench [--json]`` measures, in one run and on the same failure cases (branch
 1, location A, ``c_t`` poses of the default workspace, ``K = 2 c_t`` cases):
@@ -10,26 +10,30 @@ r"""Benchmarks of the log weights of eq. (16) and of the design study; they prin
     (:func:`ftjam.failure.fault_tolerance_ratio_det`). Timed on a random subsample of entries
     and extrapolated to the ``K^2`` entries that the log weights need.
 ``identity``
-    The library's path, :func:`ftjam.combination.log_weights`, with the chunking the study
-    uses: ``f_{g,k} = |B_g . s_k| / d_g`` by the branch identity, all ``K^2`` entries.
-``floor``
-    A bare NumPy kernel that only evaluates ``sum_g log|B_g . s_k|`` for every ``k`` (one
-    matrix-vector product, ``abs``, ``log`` and a sum per column; no validation, no zero rule):
-    the least this computation costs in NumPy on this machine.
+    The library's full path, :func:`ftjam.combination.log_weights`, with the chunking the
+    study uses: ``f_{g,k} = |B_g . s_k| / d_g`` by the branch identity, all ``K^2`` entries.
 
-It prints each time, the speed-up of the identity path over the literal one, its ratio to the
-floor, and the largest relative disagreement between the paths (literal against identity on
-the subsample, entry by entry; floor against identity on every ``log w_k``). It then runs
-``python -m ftjam study --poses 10000 --locations A --json`` in a fresh process and reports
-its wall time and peak resident memory.
+It prints both times, the speed-up of the identity path over the literal one and the largest
+relative disagreement between them (entry by entry on the subsample), and checks every
+``log w_k`` against :func:`plain_log_weights`, an independent formulation (one ``log`` per
+entry). It then times :func:`ftjam.combination.combine` at growing ``K`` on the same cases
+(:func:`combine_scaling`): the literal path (extrapolated from the subsample's time per
+entry), the full ``K x K`` path (measured up to :data:`FULL_MEASURED_K` cases, beyond that
+extrapolated from :data:`FULL_SAMPLE_COLUMNS` columns of ``G``) and the exact pruned path
+(measured, with its peak memory in a fresh process), how far they agree and how much the
+pruning evaluated. The cases beyond ``2 c_t`` are turned copies of the sampled ones
+(:func:`scaled_cases`). Finally it runs ``python -m ftjam study --poses 10000 --locations A
+--json`` in a fresh process and reports its wall time and peak resident memory.
 
 ``python -m ftjam bench --compare --output notebooks/data/study_benchmark.json`` also runs
 the method comparison of :mod:`ftjam.methods` at ``c_t = 1, 10, 100, 1000, 10000`` and
 stores everything in that file (the study notebook plots it).
 
-Targets (on a 2-core machine): study within 20 s and 1 GB; identity within 2x of the floor;
-at least 1000x faster than the literal path; paths agree to ``1e-9`` relative. The figures
-depend on the machine and its load; no test asserts a time.
+Targets (on a 2-core machine; :data:`TARGETS`): study within 20 s and 1 GB; the identity path
+at least 1000x faster than the literal one; the two agree to ``1e-9`` relative; ``combine`` on
+``10**6`` cases within 60 s and 1 GB (the peak resident memory of a fresh process that loads
+the cases and combines them), the pruned path agreeing with the full one to ``1e-12``. The
+figures depend on the machine and its load; no test asserts a time.
 """
 
 from __future__ import annotations
@@ -40,11 +44,12 @@ import subprocess
 import sys
 import tempfile
 import time
+from functools import partial
 
 import numpy as np
 
-from .checks import TOL
-from .combination import log_weights
+from .checks import TOL, check_count, check_seed
+from .combination import check_cases, combine, log_weights
 from .failure import fault_tolerance_ratio_det
 from .model import LOCATION_A, example_manipulator
 from .screws import revolute_column
@@ -52,11 +57,17 @@ from .study import CHUNK_COLUMNS, failure_cases, sample_poses
 
 __all__ = [
     "TARGETS",
+    "SCALING_K",
+    "COMBINE_TARGET_K",
+    "FULL_MEASURED_K",
+    "FULL_SAMPLE_COLUMNS",
+    "TILE_DEGREES",
     "literal_ratios",
-    "floor_log_weights",
     "plain_log_weights",
     "identity_log_weights",
     "run_bench",
+    "scaled_cases",
+    "combine_scaling",
     "ik_timing",
     "run_study_process",
     "default_location",
@@ -70,7 +81,9 @@ TARGETS = {
     "study_seconds": 20.0,
     "model_study_seconds": 30.0,
     "study_peak_memory_mb": 1024.0,
-    "ratio_to_floor": 2.0,
+    "combine_seconds": 60.0,
+    "combine_peak_memory_mb": 1024.0,
+    "pruned_max_disagreement": 1e-12,
     "speedup_vs_literal": 1000.0,
     "max_disagreement": 1e-9,
     "ik_seconds": 5.0,
@@ -79,6 +92,20 @@ TARGETS = {
 
 #: The c_t of the method comparison.
 COMPARISON_CT = (1, 10, 100, 1000, 10000)
+
+#: The numbers of cases at which :func:`combine_scaling` times the combination.
+SCALING_K = (10_000, 100_000, 1_000_000)
+
+#: Up to this many cases the full path of :func:`ftjam.combination.combine` is timed whole.
+FULL_MEASURED_K = 20_000
+
+#: Beyond :data:`FULL_MEASURED_K`, the full path's time is that of this many columns of ``G``
+#: (random candidates, every case; the better of two runs), times ``K`` over their number: the
+#: log weights of eq. (16) are ``K`` such columns and the rest of the combination is ``O(K)``.
+FULL_SAMPLE_COLUMNS = 64
+
+#: Standard deviation, in degrees, of the random turns of the copies in :func:`scaled_cases`.
+TILE_DEGREES = 1.0
 
 
 def literal_ratios(model, poses, cases, rows, cols, design_pose=None):
@@ -123,41 +150,12 @@ def literal_ratios(model, poses, cases, rows, cols, design_pose=None):
     return out
 
 
-def floor_log_weights(B):
-    """The bare kernel: ``sum_g log|B_g . s_k|`` for every ``s_k = B_k / |B_k|``.
-
-    No validation and no zero rule. It uses the fastest formulation found for NumPy: four
-    columns of ``G`` at a time, and one ``log`` per product of 16 entries (``log`` dominates
-    the cost of a plain element-by-element kernel, :func:`plain_log_weights`).
-
-    Parameters
-    ----------
-    B : numpy.ndarray, shape (K, 3)
-
-    Returns
-    -------
-    numpy.ndarray, shape (K,)
-
-    Examples
-    --------
-    >>> floor_log_weights(np.array([[2.0, 0, 1.0], [1.0, 1.0, 0], [0, 1.0, 3.0]]))
-    array([ 0.98704051,  0.34657359, -0.05268026])
-    """
-    S = B / np.linalg.norm(B, axis=1, keepdims=True)
-    BT = np.ascontiguousarray(B.T)
-    K = B.shape[0]
-    KG = K - K % 16
-    out = np.empty(K)
-    for k0 in range(0, K, CHUNK_COLUMNS):
-        v = S[k0 : k0 + CHUNK_COLUMNS] @ BT
-        np.abs(v, out=v)
-        p = np.multiply.reduce(v[:, :KG].reshape(v.shape[0], 16, KG // 16), axis=1)
-        out[k0 : k0 + CHUNK_COLUMNS] = np.log(p).sum(axis=1) + np.log(v[:, KG:]).sum(axis=1)
-    return out
-
-
 def plain_log_weights(B):
-    """The same sums, one ``log`` per entry and one column of ``G`` at a time (for reference).
+    """``sum_g log|B_g . s_k|`` with one ``log`` per entry, one column of ``G`` at a time.
+
+    An independent formulation of the log weights (not the library's kernel, which takes one
+    ``log`` per product of 16 cosines and applies the zero rule), against which the benchmark
+    checks them.
 
     Parameters
     ----------
@@ -204,31 +202,47 @@ def _best_time(func, repeat):
 
 
 def run_bench(
-    c_t=10_000, seed=0, branch=0, location=LOCATION_A, literal_entries=1000, repeat=2, model=None
+    c_t=10_000,
+    seed=0,
+    branch=0,
+    location=LOCATION_A,
+    literal_entries=1000,
+    repeat=2,
+    model=None,
+    scaling=None,
+    memory=True,
 ):
-    """Time the literal, identity and floor paths on the same cases; return the figures.
+    """Time the literal and identity paths on the same cases, and optionally the combination.
 
     Parameters
     ----------
     c_t : int, optional
         Task poses (``K = n_ia c_t`` failure cases, ``n_ia`` active joints of the branch).
     seed : int, optional
-        Seed of the poses and of the literal subsample.
+        Seed of the poses, of the literal subsample and of :func:`combine_scaling`.
     branch : int, optional
     location : BackupLocation, optional
     literal_entries : int, optional
         Size of the literal subsample (about ``literal_entries`` entries of ``G``).
     repeat : int, optional
-        The identity and floor paths are timed this many times; the best time counts.
+        The identity path is timed this many times; the best time counts.
     model : ParallelManipulator, optional
         The manipulator (the paper's example if omitted); its poses are sampled from its
         description's workspace.
+    scaling : sequence of int, optional
+        Numbers of cases for :func:`combine_scaling` on these cases (e.g. :data:`SCALING_K`);
+        not run if omitted.
+    memory : bool, optional
+        Whether :func:`combine_scaling` measures the pruned path's memory in a fresh process.
 
     Returns
     -------
     dict
-        Times in seconds, ``speedup_vs_literal``, ``ratio_to_floor``, ``max_disagreement``
-        (relative) and its two parts.
+        Times in seconds, ``speedup_vs_literal``, ``max_disagreement`` (relative; the larger of
+        ``max_disagreement_literal``, literal against identity entry by entry on the
+        subsample, and ``max_disagreement_plain``, every ``log w_k`` against
+        :func:`plain_log_weights`) and, with ``scaling``, ``scaling`` (the rows of
+        :func:`combine_scaling`).
     """
     model = example_manipulator() if model is None else model
     poses = sample_poses(c_t, seed, model)
@@ -236,8 +250,7 @@ def run_bench(
     B, d = cases.B, cases.d
     K = cases.K
     t_identity, lw = _best_time(lambda: identity_log_weights(B, d), repeat)
-    t_floor, lw_floor = _best_time(lambda: floor_log_weights(B), repeat)
-    t_plain, lw_plain = _best_time(lambda: plain_log_weights(B), 1)
+    lw_plain = plain_log_weights(B)
     rng = np.random.default_rng(seed)
     n_cols = min(K, 4)
     n_rows = min(K, max(1, literal_entries // n_cols))
@@ -254,11 +267,8 @@ def run_bench(
     scale = np.maximum(G_id, TOL * f_rows[:, None])
     dis_literal = float(np.max(np.abs(G_lit - G_id) / scale))
     finite = np.isfinite(lw)
-    log_d = float(np.sum(np.log(d)))
-    dis_floor = max(
-        _relative(lw[finite], kernel[finite] - log_d) for kernel in (lw_floor, lw_plain)
-    )
-    return {
+    dis_plain = _relative(lw[finite], lw_plain[finite] - float(np.sum(np.log(d))))
+    fig = {
         "model": model.name,
         "c_t": c_t,
         "K": K,
@@ -270,14 +280,217 @@ def run_bench(
         "literal_seconds_per_entry": per_entry,
         "literal_seconds_extrapolated": t_literal,
         "identity_seconds": t_identity,
-        "floor_seconds": t_floor,
-        "plain_kernel_seconds": t_plain,
         "speedup_vs_literal": t_literal / t_identity,
-        "ratio_to_floor": t_identity / t_floor,
-        "max_disagreement": max(dis_literal, dis_floor),
+        "max_disagreement": max(dis_literal, dis_plain),
         "max_disagreement_literal": dis_literal,
-        "max_disagreement_floor": dis_floor,
+        "max_disagreement_plain": dis_plain,
     }
+    if scaling is not None:
+        fig["scaling"] = combine_scaling(B, d, scaling, seed, per_entry, memory)
+    return fig
+
+
+def scaled_cases(B, d, K, seed=0, degrees=TILE_DEGREES):
+    """``K`` failure cases from ``K_0`` realistic ones: the cases, then turned copies of them.
+
+    Rows ``0 .. K_0 - 1`` are ``(B, d)`` themselves (so the first ``K <= K_0`` cases are
+    sampled ones); each further copy turns every row ``B_g`` by its own random rotation (axis
+    uniform on the sphere, angle normal with standard deviation ``degrees``) and scales its
+    ``d_g`` by ``exp(N(0, 0.01))``: the same spread of directions as the sampled poses', a
+    little smoothed, standing in for more poses (whose inverse kinematics would dominate).
+
+    Parameters
+    ----------
+    B : array_like, shape (K_0, 3)
+        The rows ``B_g`` of the failure cases (eq. 10), one per case.
+    d : array_like, shape (K_0,)
+        The positive ``d_g = |N^T c_j|`` of the cases (the denominators of eq. 12).
+    K : int
+        Number of cases wanted.
+    seed : int, optional
+        Seed of the rotations.
+    degrees : float, optional
+        Standard deviation of the rotation angles.
+
+    Returns
+    -------
+    B : numpy.ndarray, shape (K, 3)
+    d : numpy.ndarray, shape (K,)
+
+    Examples
+    --------
+    >>> B, d = scaled_cases([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]], [1.0, 1.0], 5)
+    >>> B.shape, bool(np.allclose(np.linalg.norm(B, axis=1), [1, 2, 1, 2, 1]))
+    ((5, 3), True)
+    """
+    B, d = check_cases(B, d)
+    K = check_count(K, "K")
+    K0 = B.shape[0]
+    rng = np.random.default_rng(check_seed(seed))
+    blocks, ds = [B], [d]
+    for _ in range(1, -(-K // K0)):
+        axis = rng.normal(size=(K0, 3))
+        axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+        angle = np.radians(degrees) * rng.normal(size=(K0, 1))
+        c, s = np.cos(angle), np.sin(angle)
+        along = np.sum(axis * B, axis=1, keepdims=True) * axis
+        blocks.append(B * c + np.cross(axis, B) * s + along * (1.0 - c))  # Rodrigues
+        ds.append(d * np.exp(0.01 * rng.normal(size=K0)))
+    return np.concatenate(blocks)[:K], np.concatenate(ds)[:K]
+
+
+#: ``combine`` in a fresh process on the cases of an ``.npz`` file; it prints its peak resident
+#: memory (``VmHWM`` of ``/proc/self/status``, kilobytes) before and after, and the seconds.
+_COMBINE_CODE = (
+    "import sys, time\n"
+    "import numpy as np\n"
+    "from ftjam.combination import combine\n"
+    "def peak():\n"
+    "    try:\n"
+    "        with open('/proc/self/status', encoding='ascii') as fh:\n"
+    "            return float([l.split()[1] for l in fh if l.startswith('VmHWM:')][0])\n"
+    "    except (OSError, IndexError):\n"
+    "        return float('nan')\n"
+    "data = np.load(sys.argv[1])\n"
+    "B, d = data['B'], data['d']\n"
+    "before = peak()\n"
+    "t0 = time.perf_counter()\n"
+    "combine(B, d, method=sys.argv[2], chunk_entries=int(sys.argv[3]))\n"
+    "print(before, peak(), time.perf_counter() - t0)\n"
+)
+
+
+def _fresh_process_memory(B, d, method, chunk_entries):
+    """Peak resident memory (MB) of a fresh process combining ``(B, d)``, before and after."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "cases.npz")
+        np.savez(path, B=B, d=d)
+        cmd = [sys.executable, "-c", _COMBINE_CODE, path, method, str(chunk_entries)]
+        out = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    before, after, seconds = (float(x) for x in out.stdout.split())
+    return before / 1024.0, after / 1024.0, seconds
+
+
+def _agreement(full, pruned):
+    """Largest relative disagreement of eqs. (16)-(20) and whether the decisions are the same."""
+    if np.isfinite(full.log_w_opt):
+        d_opt = abs(pruned.log_w_opt - full.log_w_opt) / max(abs(full.log_w_opt), 1e-300)
+    else:
+        d_opt = 0.0 if pruned.log_w_opt == full.log_w_opt else np.inf
+    top = float(full.log_w.max())
+    d_top = 0.0 if pruned.log_w.max() == top else abs(pruned.log_w.max() - top) / abs(top)
+    f_rel = np.abs(pruned.f_opt - full.f_opt) / np.maximum(np.abs(full.f_opt), 1e-300)
+    disagreement = max(float(np.abs(pruned.s_opt - full.s_opt).max()), float(f_rel.max()))
+    same = (
+        pruned.best_single == full.best_single
+        and pruned.degenerate == full.degenerate
+        and pruned.reasons == full.reasons
+        and bool(np.array_equal(pruned.tied, full.tied))
+        and bool(np.array_equal(pruned.S_aligned, full.S_aligned))
+    )
+    return max(disagreement, float(d_opt), float(d_top)), same
+
+
+def combine_scaling(B, d, K_values=SCALING_K, seed=0, literal_seconds_per_entry=None, memory=True):
+    """The full and the pruned path of :func:`ftjam.combination.combine` at growing ``K``.
+
+    For each ``K`` the cases are :func:`scaled_cases` of ``(B, d)``; both paths run with the
+    study's chunking (four columns of ``G`` at a time, the fastest for the full path).
+
+    * **literal**: ``literal_seconds_per_entry * K**2`` (extrapolated; ``None`` without it);
+    * **full**: measured up to :data:`FULL_MEASURED_K`, then the time of
+      :data:`FULL_SAMPLE_COLUMNS` random columns of ``G`` times ``K`` over their number
+      (``full_measured`` says which);
+    * **pruned**: measured, with the peak resident memory of a fresh process that loads the
+      cases and combines them (``VmHWM``; ``pruned_memory_before_mb`` is the same process's
+      peak before it combines: the interpreter, numpy and the cases).
+
+    Agreement, where the full path was measured: ``max_disagreement``, the largest of the
+    absolute difference of ``s_opt``, the relative differences of ``f_opt``, ``log w_opt`` and
+    the largest ``log w``; ``same_decisions``: the same index of the largest weight, degeneracy,
+    reasons, tie flags and senses. Beyond, on the sampled columns: ``sample_disagreement``
+    (relative, where the pruned path evaluated exactly) and ``bounds_hold`` (its bounds are at
+    least the full path's values elsewhere), and ``top_disagreement``, the full path's
+    ``log w`` of the pruned path's best candidate against the pruned path's largest.
+
+    Parameters
+    ----------
+    B : array_like, shape (K_0, 3)
+        The rows ``B_g`` of the sampled failure cases (eq. 10).
+    d : array_like, shape (K_0,)
+        Their positive ``d_g = |N^T c_j|`` (the denominators of eq. 12).
+    K_values : sequence of int, optional
+        Numbers of cases.
+    seed : int, optional
+        Seed of the copies and of the sampled columns.
+    literal_seconds_per_entry : float, optional
+        The literal path's time per entry of ``G`` (from :func:`run_bench`).
+    memory : bool, optional
+        Measure the pruned path's memory in a fresh process.
+
+    Returns
+    -------
+    list of dict
+        One row per ``K``: ``K``, ``sampled`` (cases from sampled poses, the others turned
+        copies), the times ``literal_seconds_extrapolated``, ``full_seconds``,
+        ``pruned_seconds``, ``speedup_vs_full``, the memory, the agreement above and the
+        pruning statistics (``kept``, ``pruned``, ``bounded``, ``cells``, ``terms`` and
+        ``terms_fraction``, the terms over the full path's ``K**2``).
+    """
+    B, d = check_cases(B, d)
+    rows = []
+    rng = np.random.default_rng(check_seed(seed))
+    for K in K_values:
+        K = check_count(K, "K_values")
+        Bk, dk = scaled_cases(B, d, K, seed)
+        chunk = CHUNK_COLUMNS * K
+        t0 = time.perf_counter()
+        pruned = combine(Bk, dk, method="pruned", chunk_entries=chunk)
+        t_pruned = time.perf_counter() - t0
+        stats = pruned.pruning
+        row = {
+            "K": K,
+            "sampled": min(K, B.shape[0]),
+            "literal_seconds_extrapolated": (
+                None if literal_seconds_per_entry is None else literal_seconds_per_entry * K * K
+            ),
+            "pruned_seconds": t_pruned,
+            "kept": stats["kept"],
+            "pruned": stats["pruned"],
+            "bounded": stats["bounded"],
+            "cells": stats["cells"],
+            "terms": stats["terms"],
+            "terms_fraction": stats["terms"] / K**2,
+        }
+        if K <= FULL_MEASURED_K:
+            t0 = time.perf_counter()
+            full = combine(Bk, dk, method="full", chunk_entries=chunk)
+            row["full_seconds"] = time.perf_counter() - t0
+            row["full_measured"] = True
+            row["max_disagreement"], row["same_decisions"] = _agreement(full, pruned)
+        else:
+            cols = np.sort(rng.choice(K, size=min(K, FULL_SAMPLE_COLUMNS), replace=False))
+            S_cols = pruned.S[:, cols]
+            t_sample, sample = _best_time(partial(log_weights, Bk, dk, S_cols, chunk), 2)
+            row["full_seconds"] = t_sample * K / cols.size
+            row["full_measured"] = False
+            exact = pruned.log_w_exact[cols]
+            got = pruned.log_w[cols]
+            rel = np.abs(got[exact] - sample[exact]) / np.maximum(np.abs(sample[exact]), 1.0)
+            row["sample_disagreement"] = float(rel.max()) if rel.size else 0.0
+            slack = 1e-9 * np.maximum(np.abs(sample[~exact]), 1.0)
+            row["bounds_hold"] = bool(np.all(got[~exact] >= sample[~exact] - slack))
+            top = log_weights(Bk, dk, pruned.S[:, [pruned.best_single]], chunk)[0]
+            best = float(pruned.log_w.max())
+            row["top_disagreement"] = abs(top - best) / max(abs(best), 1.0)
+        row["speedup_vs_full"] = row["full_seconds"] / t_pruned
+        if memory:
+            before, peak, seconds = _fresh_process_memory(Bk, dk, "pruned", chunk)
+            row["pruned_memory_before_mb"] = before
+            row["pruned_peak_memory_mb"] = peak
+            row["pruned_seconds_fresh_process"] = seconds
+        rows.append(row)
+    return rows
 
 
 def _relative(a, b):
@@ -587,39 +800,60 @@ def run_comparison(
     return rows
 
 
+#: The number of cases at which the combination's targets apply.
+COMBINE_TARGET_K = 1_000_000
+
+
 def targets_met(fig):
     """Which of :data:`TARGETS` the figures meet.
 
     Parameters
     ----------
     fig : dict
-        The figures of :func:`run_bench` updated with :func:`run_study_process`.
+        The figures of :func:`run_bench` updated with :func:`run_study_process` (and, for the
+        combination's targets, with ``scaling`` rows up to :data:`COMBINE_TARGET_K` cases).
 
     Returns
     -------
     dict of str to bool
         One entry per key of :data:`TARGETS` that the figures measure; ``study_seconds`` is
         checked against ``model_study_seconds`` for a manipulator other than the example.
+        ``combine_seconds`` and ``combine_peak_memory_mb`` are the pruned path's at
+        :data:`COMBINE_TARGET_K` cases; ``pruned_max_disagreement`` holds when every scaling
+        row agrees within it, with the same decisions and bounds that hold.
     """
     example = fig.get("study_model", "paper-3rrrs") == "paper-3rrrs"
     seconds = TARGETS["study_seconds" if example else "model_study_seconds"]
-    return {
-        "study_seconds": fig["study_seconds"] <= seconds,
-        "study_peak_memory_mb": fig["study_peak_memory_mb"] <= TARGETS["study_peak_memory_mb"],
-        "ratio_to_floor": fig["ratio_to_floor"] <= TARGETS["ratio_to_floor"],
-        "speedup_vs_literal": fig["speedup_vs_literal"] >= TARGETS["speedup_vs_literal"],
-        "max_disagreement": fig["max_disagreement"] <= TARGETS["max_disagreement"],
-        **(
-            {"ik_seconds": fig["ik_seconds"] <= TARGETS["ik_seconds"]}
-            if "ik_seconds" in fig
-            else {}
-        ),
-        **(
-            {
-                "cost_per_case_vs_example": fig["cost_per_case_vs_example"]
-                <= TARGETS["cost_per_case_vs_example"]
-            }
-            if "cost_per_case_vs_example" in fig
-            else {}
-        ),
-    }
+    met = {}
+    if "study_seconds" in fig:
+        met["study_seconds"] = fig["study_seconds"] <= seconds
+        met["study_peak_memory_mb"] = fig["study_peak_memory_mb"] <= TARGETS["study_peak_memory_mb"]
+    met["speedup_vs_literal"] = fig["speedup_vs_literal"] >= TARGETS["speedup_vs_literal"]
+    met["max_disagreement"] = fig["max_disagreement"] <= TARGETS["max_disagreement"]
+    if "ik_seconds" in fig:
+        met["ik_seconds"] = fig["ik_seconds"] <= TARGETS["ik_seconds"]
+    if "cost_per_case_vs_example" in fig:
+        met["cost_per_case_vs_example"] = (
+            fig["cost_per_case_vs_example"] <= TARGETS["cost_per_case_vs_example"]
+        )
+    rows = fig.get("scaling") or []
+    big = [r for r in rows if r["K"] >= COMBINE_TARGET_K]
+    if big:
+        met["combine_seconds"] = all(r["pruned_seconds"] <= TARGETS["combine_seconds"] for r in big)
+        if all("pruned_peak_memory_mb" in r for r in big):
+            met["combine_peak_memory_mb"] = all(
+                r["pruned_peak_memory_mb"] <= TARGETS["combine_peak_memory_mb"] for r in big
+            )
+    if rows:
+        limit = TARGETS["pruned_max_disagreement"]
+        met["pruned_max_disagreement"] = all(
+            r.get("same_decisions", True)
+            and r.get("bounds_hold", True)
+            and max(
+                r.get(key, 0.0)
+                for key in ("max_disagreement", "sample_disagreement", "top_disagreement")
+            )
+            <= limit
+            for r in rows
+        )
+    return met

@@ -6,8 +6,9 @@ import pytest
 import ftjam
 import ftjam.cli.bench as bench_cli
 from ftjam.bench import (
+    FULL_MEASURED_K,
+    combine_scaling,
     default_location,
-    floor_log_weights,
     identity_log_weights,
     literal_ratios,
     model_study_figures,
@@ -15,6 +16,7 @@ from ftjam.bench import (
     run_bench,
     run_comparison,
     run_study_process,
+    scaled_cases,
     targets_met,
 )
 from ftjam.cli.bench import main
@@ -44,7 +46,6 @@ def test_the_kernels_compute_the_log_weights():
     G = literal_ratios(MODEL, poses, cases, np.arange(cases.K), np.arange(cases.K))
     np.testing.assert_allclose(lw, np.log(G).sum(axis=0), rtol=1e-9)
     log_d = np.sum(np.log(cases.d))
-    np.testing.assert_allclose(floor_log_weights(cases.B) - log_d, lw, rtol=1e-11)
     np.testing.assert_allclose(plain_log_weights(cases.B) - log_d, lw, rtol=1e-11)
 
 
@@ -54,26 +55,94 @@ def test_run_bench_figures():
     assert fig["literal_subsample_entries"] == 40
     assert fig["max_disagreement"] <= 1e-9
     assert fig["max_disagreement"] == max(
-        fig["max_disagreement_literal"], fig["max_disagreement_floor"]
+        fig["max_disagreement_literal"], fig["max_disagreement_plain"]
     )
-    for key in ("identity_seconds", "floor_seconds", "literal_seconds_extrapolated"):
+    for key in ("identity_seconds", "literal_seconds_extrapolated"):
         assert fig[key] > 0
     assert fig["speedup_vs_literal"] == pytest.approx(
         fig["literal_seconds_extrapolated"] / fig["identity_seconds"]
     )
-    assert fig["ratio_to_floor"] == pytest.approx(fig["identity_seconds"] / fig["floor_seconds"])
+    assert "scaling" not in fig and not any("floor" in key for key in fig)
+
+
+def test_scaled_cases_start_with_the_sampled_ones():
+    cases = failure_cases(MODEL, sample_poses(10, seed=2), 0)
+    B, d = scaled_cases(cases.B, cases.d, 75, seed=3)
+    assert B.shape == (75, 3) and d.shape == (75,)
+    np.testing.assert_array_equal(B[:20], cases.B)
+    np.testing.assert_array_equal(d[:20], cases.d)
+    # each copy turns every row a little (norms kept) and scales its d by about 1
+    copies = B[20:60].reshape(2, 20, 3)
+    np.testing.assert_allclose(
+        np.linalg.norm(copies, axis=2), np.linalg.norm(cases.B, axis=1)[None].repeat(2, 0)
+    )
+    cos = np.sum(copies * cases.B, axis=2) / np.linalg.norm(cases.B, axis=1) ** 2
+    assert np.all(cos > np.cos(np.radians(10))) and np.all(cos < 1.0)
+    assert np.all(np.abs(np.log(d[20:] / np.tile(cases.d, 3)[:55])) < 0.1)
+    np.testing.assert_array_equal(scaled_cases(cases.B, cases.d, 75, seed=3)[0], B)
+
+
+def test_combine_scaling_measures_both_paths_and_their_agreement():
+    cases = failure_cases(MODEL, sample_poses(300, seed=5), 0)
+    K_values = (400, FULL_MEASURED_K + 1000)
+    rows = combine_scaling(cases.B, cases.d, K_values, seed=1, literal_seconds_per_entry=1e-4)
+    small, big = rows
+    assert [r["K"] for r in rows] == list(K_values)
+    assert (small["sampled"], big["sampled"]) == (400, cases.K)
+    assert small["full_measured"] and not big["full_measured"]
+    assert small["max_disagreement"] <= 1e-12 and small["same_decisions"]
+    assert big["bounds_hold"] and big["sample_disagreement"] <= 1e-12
+    assert big["top_disagreement"] <= 1e-12
+    for r in rows:
+        assert r["literal_seconds_extrapolated"] == pytest.approx(1e-4 * r["K"] ** 2)
+        assert r["speedup_vs_full"] == pytest.approx(r["full_seconds"] / r["pruned_seconds"])
+        assert r["kept"] + r["pruned"] == r["K"] and r["terms"] >= r["kept"] * r["K"]
+        assert r["terms_fraction"] == pytest.approx(r["terms"] / r["K"] ** 2)
+        assert 10 < r["pruned_memory_before_mb"] <= r["pruned_peak_memory_mb"] < 1024
+    assert big["kept"] < 0.01 * big["K"]  # realistic cases: almost every candidate is dropped
+    met = targets_met({"speedup_vs_literal": 1e4, "max_disagreement": 0.0, "scaling": rows})
+    assert met == {
+        "speedup_vs_literal": True,
+        "max_disagreement": True,
+        "pruned_max_disagreement": True,
+    }
+    with pytest.raises(ValueError, match="K_values must be a positive integer"):
+        combine_scaling(cases.B, cases.d, [0], memory=False)
+
+
+def test_the_combination_targets_apply_at_a_million_cases():
+    row = {
+        "K": 10**6,
+        "pruned_seconds": 61.0,
+        "pruned_peak_memory_mb": 900.0,
+        "max_disagreement": 0.0,
+        "same_decisions": True,
+    }
+    met = targets_met({"speedup_vs_literal": 1e4, "max_disagreement": 0.0, "scaling": [row]})
+    assert not met["combine_seconds"] and met["combine_peak_memory_mb"]
+    assert met["pruned_max_disagreement"]
+    row["bounds_hold"] = False
+    assert not targets_met({"speedup_vs_literal": 1e4, "max_disagreement": 0.0, "scaling": [row]})[
+        "pruned_max_disagreement"
+    ]
 
 
 def test_cli_json_keys(capsys, tmp_path):
     out_file = tmp_path / "bench.json"
-    assert main(["--poses", "20", "--no-study", "--json", "--output", str(out_file)]) == 0
+    argv = ["--poses", "20", "--no-study", "--scaling", "30", "50", "--json"]
+    assert main([*argv, "--output", str(out_file)]) == 0
     fig = json.loads(capsys.readouterr().out)
-    keys = {"speedup_vs_literal", "ratio_to_floor", "max_disagreement", "identity_seconds"}
-    keys |= {"floor_seconds", "literal_seconds_extrapolated", "K", "c_t"}
+    keys = {"speedup_vs_literal", "max_disagreement", "identity_seconds"}
+    keys |= {"literal_seconds_extrapolated", "K", "c_t", "scaling", "targets_met"}
     assert keys <= set(fig)
+    assert [r["K"] for r in fig["scaling"]] == [30, 50]
     assert json.loads(out_file.read_text()) == fig
-    assert main(["--poses", "20", "--no-study"]) == 0
-    assert "speed-up over literal" in capsys.readouterr().out
+    assert main(["--poses", "20", "--no-study", "--scaling", "40"]) == 0
+    out = capsys.readouterr().out
+    assert "speed-up over literal" in out and "pruned" in out and "targets:" in out
+    assert "floor" not in out
+    assert main(["--poses", "20", "--no-study", "--no-scaling", "--no-ik"]) == 0
+    assert "targets" not in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(
@@ -86,6 +155,7 @@ def test_cli_json_keys(capsys, tmp_path):
         (["--model", "delta"], "argument --model: 'delta' is neither a manipulator"),
         (["--output", "/nonexistent-folder/x.json"], "argument --output: cannot write"),
         (["--output", "."], "argument --output: '.' is a directory, not a file"),
+        (["--scaling", "0"], "argument --scaling: must be a positive integer, got 0"),
     ],
 )
 def test_cli_refuses_bad_arguments_before_any_work(capsys, monkeypatch, argv, message):
@@ -125,7 +195,8 @@ def test_comparison_rows():
 
 
 def test_bench_on_another_model(capsys):
-    assert main(["--model", "6-rus", "--poses", "20", "--no-study", "--no-ik", "--json"]) == 0
+    argv = ["--model", "6-rus", "--poses", "20", "--no-study", "--no-ik", "--no-scaling"]
+    assert main([*argv, "--json"]) == 0
     fig = json.loads(capsys.readouterr().out)
     assert fig["model"] == "6-rus" and fig["location"] == "A" and fig["K"] == 20
     assert fig["max_disagreement"] < 1e-9

@@ -1,4 +1,4 @@
-"""``python -m ftjam bench``: literal vs identity vs kernel floor, and the full study."""
+"""``python -m ftjam bench``: literal vs identity, the full vs the pruned combination, the study."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import sys
 import numpy as np
 
 from ..bench import (
+    SCALING_K,
     TARGETS,
     default_location,
     ik_timing,
@@ -41,7 +42,7 @@ def register(subparsers):
 
     p = subparsers.add_parser(
         "bench",
-        help="benchmarks: literal vs identity vs kernel floor, and the full study",
+        help="benchmarks: literal vs identity, full vs pruned combination, the full study",
         description=bench.__doc__.split("\n\n")[0],
     )
     add_arguments(p)
@@ -77,6 +78,16 @@ def add_arguments(p):
     )
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.add_argument("--no-study", action="store_true", help="skip the full-study run")
+    p.add_argument(
+        "--scaling",
+        type=positive_int,
+        nargs="+",
+        default=list(SCALING_K),
+        metavar="K",
+        help="numbers of cases for the full vs pruned combination (default "
+        f"{' '.join(str(k) for k in SCALING_K)})",
+    )
+    p.add_argument("--no-scaling", action="store_true", help="skip the full vs pruned combination")
     p.add_argument(
         "--no-ik", action="store_true", help="skip the inverse-kinematics timing (gough-stewart)"
     )
@@ -119,7 +130,8 @@ def run_command(args, parser=None):
             f"from {', '.join(locations)}"
         )
     example = args.model == DEFAULT_MODEL
-    fig = run_bench(args.poses, args.seed, location=locations[name], model=model)
+    scaling = None if args.no_scaling else args.scaling
+    fig = run_bench(args.poses, args.seed, location=locations[name], model=model, scaling=scaling)
     if not args.no_ik:
         fig.update(ik_timing(n_poses=args.poses, seed=args.seed))
     if not args.no_study:
@@ -127,6 +139,7 @@ def run_command(args, parser=None):
             fig.update(run_study_process(args.poses, args.seed, (name,)))
         else:
             fig.update(model_study_figures(args.model, args.poses, args.seed, name))
+    if not args.no_study or scaling is not None:
         fig["targets"] = TARGETS
         fig["targets_met"] = targets_met(fig)
     fig["machine"] = {
@@ -151,16 +164,15 @@ def run_command(args, parser=None):
         f"  literal (two determinants per entry; {fig['literal_subsample_entries']} entries, "
         f"extrapolated): {fig['literal_seconds_extrapolated']:.4g} s"
     )
-    print(f"  identity (library log_weights): {fig['identity_seconds']:.3f} s")
-    print(f"  floor (bare numpy kernel):       {fig['floor_seconds']:.3f} s")
-    print(f"  plain kernel (a log per entry):  {fig['plain_kernel_seconds']:.3f} s")
+    print(f"  identity (library log_weights, the full path): {fig['identity_seconds']:.3f} s")
     print(f"  speed-up over literal: {fig['speedup_vs_literal']:.3g}x")
-    print(f"  ratio to floor: {fig['ratio_to_floor']:.3f}")
     print(
         f"  largest relative disagreement: {fig['max_disagreement']:.2e} "
-        f"(literal {fig['max_disagreement_literal']:.2e}, floor "
-        f"{fig['max_disagreement_floor']:.2e})"
+        f"(literal, on the subsample, {fig['max_disagreement_literal']:.2e}; every log w_k "
+        f"against a log per entry {fig['max_disagreement_plain']:.2e})"
     )
+    if "scaling" in fig:
+        _print_scaling(fig["scaling"])
     if "ik_seconds" in fig:
         print(
             f"inverse kinematics, {fig['ik_model']}: {fig['ik_poses']} poses "
@@ -184,9 +196,46 @@ def run_command(args, parser=None):
                 f"{fig['cost_per_case_vs_example']:.2f}x the example's "
                 f"({fig['cpu_cost_per_case_vs_example']:.2f}x in processor time)"
             )
+    if "targets_met" in fig:
         missed = [k for k, ok in fig["targets_met"].items() if not ok]
         print("targets: " + ("all met" if not missed else "missed: " + ", ".join(missed)))
     return 0
+
+
+def _print_scaling(rows):
+    """The table of :func:`ftjam.bench.combine_scaling`."""
+    print(
+        "combine (eqs. 13-20) on the same cases, four columns of G at a time; seconds "
+        "(* extrapolated: literal from its time per entry, full from sampled columns of G):"
+    )
+    print(
+        f"  {'K':>9} {'literal':>10} {'full':>10} {'pruned':>8} {'speed-up':>9} "
+        f"{'peak MB':>8} {'kept':>6} {'terms/K^2':>10}  agreement"
+    )
+    for r in rows:
+        lit = r["literal_seconds_extrapolated"]
+        lit = "-" if lit is None else f"{lit:.3g}*"
+        full = f"{r['full_seconds']:.3g}" + ("" if r["full_measured"] else "*")
+        mem = f"{r['pruned_peak_memory_mb']:.0f}" if "pruned_peak_memory_mb" in r else "-"
+        if r["full_measured"]:
+            agree = f"{r['max_disagreement']:.1e}, decisions " + (
+                "the same" if r["same_decisions"] else "DIFFER"
+            )
+        else:
+            agree = (
+                f"sampled columns {r['sample_disagreement']:.1e}, top "
+                f"{r['top_disagreement']:.1e}, bounds " + ("hold" if r["bounds_hold"] else "FAIL")
+            )
+        print(
+            f"  {r['K']:>9} {lit:>10} {full:>10} {r['pruned_seconds']:>8.3f} "
+            f"{r['speedup_vs_full']:>8.3g}x {mem:>8} {r['kept']:>6} "
+            f"{r['terms_fraction']:>10.2e}  {agree}"
+        )
+    sampled = rows[-1]["sampled"] if rows else 0
+    print(
+        f"  (the first {sampled} cases come from the sampled poses, the others are turned "
+        "copies; peak MB: a fresh process that loads the cases and combines them, VmHWM)"
+    )
 
 
 def main(argv=None):
