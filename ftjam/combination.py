@@ -99,11 +99,13 @@ through the same kernel: every exact ``log w_k`` has the bits of the full path, 
 the same matrix up to columns below half an ulp, and ``u1``, the tie decisions, the senses,
 ``s_opt``, ``f_opt``, ``log w_opt`` and the reasons are the same. The zero rule is the same (it
 is part of the kernel): a candidate with a zero ratio is exactly ``-inf`` when evaluated, and
-never dropped for being ``-inf`` otherwise. When many candidates have nearly equal weights
-nothing can be dropped (an all-equal set keeps every candidate) and the pruned path costs what
-the full path costs; no ``K x K`` array is ever held (memory linear in ``K``). The bounds are
-rigorous up to the rounding of the cosines (below ``1e-6`` in ``log w`` per case even at
-``|cos| = TOL``), which the factor ``exp(3.3)`` between ``exp(-40)`` and half an ulp absorbs.
+never dropped for being ``-inf`` otherwise (a dropped candidate's ``log_w`` is its finite
+bound even when its weight is 0). When many candidates have nearly equal weights nothing can be
+dropped (an all-equal set keeps every candidate; so does a single tight cluster of directions)
+and the pruned path costs what the full path costs; no ``K x K`` array is ever held (memory
+linear in ``K``). The bounds hold in exact arithmetic; the rounding of the full path's
+cosines, at most 3.3 in ``log w`` up to ``K = 5 * 10**6`` (:data:`PRUNE_MARGIN`), is absorbed by
+the factor ``exp(3.3)`` between ``exp(-40)`` and half an ulp.
 The results say which path ran (``method``), which log weights are exact (``log_w_exact``;
 the others hold their upper bounds, so ``log_w`` bounds the true weights everywhere) and how
 much work it took (``pruning``).
@@ -379,7 +381,10 @@ def _log_weight_columns(cols, UT, base):
 #: log K) = exp(-40) = 4.2e-18`` of the largest weight, below half an ulp (``2**-53 =
 #: 1.1e-16``) of the largest column of ``S_w`` (which is 1): leaving them out changes no sum
 #: of eqs. (17)-(18) in double precision. The factor ``exp(3.3) = 26`` between the two numbers
-#: absorbs the rounding of the bounds themselves (below ``1e-6`` in ``log w`` at ``K = 10**6``).
+#: absorbs rounding: the bounds hold in exact arithmetic on the stored unit vectors, and the
+#: full path's own ``log w_k`` differs from that by at most ``6.7e-16 / |cos|`` per case
+#: (:data:`DOT_ROUNDING`), below ``1e-12`` per case where ``|cos| >= 1e-3`` and ``6.7e-7`` even
+#: at ``|cos| = TOL``: at most 3.3 in all up to ``K = 5 * 10**6`` cases whatever the cosines.
 PRUNE_MARGIN = 40.0
 
 #: ``combine(method="auto")`` takes the full path for ``K <= PRUNE_FROM_K`` cases and the
@@ -394,9 +399,10 @@ PRUNE_GRID_MAX = 32
 #: between 2 and :data:`PRUNE_GRID_MAX`.
 PRUNE_CELL_CASES = 64
 
-#: Bound on the rounding error of ``|u . s|`` for two unit 3-vectors (three products and two
-#: sums, at most ``4 * 2**-53 = 4.4e-16`` each way, doubled to compare two evaluations): added
-#: to every cosine, or bound of one, that enters an upper bound of ``log w``.
+#: Bound on how far two evaluations of ``|u . s|`` for the same unit 3-vectors can differ:
+#: each is within ``3 * 2**-53 / (1 - 3 * 2**-53) = 3.3e-16`` of the exact product (three
+#: products and two sums, with or without fused multiply-adds), so two differ by less than
+#: ``6.7e-16``. Added to every cosine, or bound of one, that enters an upper bound of ``log w``.
 DOT_ROUNDING = 1e-15
 
 #: Radians added to every cell radius and taken from every angle that enters a bound, against
