@@ -100,7 +100,7 @@ SCALING_K = (10_000, 100_000, 1_000_000)
 FULL_MEASURED_K = 20_000
 
 #: Beyond :data:`FULL_MEASURED_K`, the full path's time is that of this many columns of ``G``
-#: (random candidates, every case; the better of two runs), times ``K`` over their number: the
+#: (random candidates, every case; the best of three runs), times ``K`` over their number: the
 #: log weights of eq. (16) are ``K`` such columns and the rest of the combination is ``O(K)``.
 FULL_SAMPLE_COLUMNS = 64
 
@@ -471,7 +471,7 @@ def combine_scaling(B, d, K_values=SCALING_K, seed=0, literal_seconds_per_entry=
         else:
             cols = np.sort(rng.choice(K, size=min(K, FULL_SAMPLE_COLUMNS), replace=False))
             S_cols = pruned.S[:, cols]
-            t_sample, sample = _best_time(partial(log_weights, Bk, dk, S_cols, chunk), 2)
+            t_sample, sample = _best_time(partial(log_weights, Bk, dk, S_cols, chunk), 3)
             row["full_seconds"] = t_sample * K / cols.size
             row["full_measured"] = False
             exact = pruned.log_w_exact[cols]
