@@ -68,8 +68,23 @@ need far less. Write ``log w_k = sum_g log|cos(u_g, s_k)| + sum_g log(|B_g| / d_
   candidates within :data:`PRUNE_MARGIN` ``+ log K`` of the largest ``log w`` need their exact
   weights; the others' columns of ``S_w`` are set to 0.
 * The realignment and eq. (18) sum the **unweighted** unit vectors of every case, with the sense
-  given by ``u1 . s_k``: once ``u1`` is known, ``s_opt``, ``f_opt`` and ``log w_opt`` (eqs.
-  18-20) cost ``O(K)``.
+  given by ``u1 . s_k``: once ``u1`` is known, the paper's ``s_opt``, ``f_opt`` and
+  ``log w_opt`` (eqs. 18-20), the fragility test and the guarantee's best single axis (the
+  largest weight, exact) cost ``O(K)``.
+* The robust realignment places the fragile candidates in decreasing order of weight, and that
+  order needs their weights exactly (and, for its groups of weights within ``REALIGN_TOL``,
+  the weights of any candidate that may lie among them). The pruned path evaluates exactly
+  the fragile candidates that it dropped, then every dropped candidate whose bound reaches the
+  smallest nonzero weight of a fragile one; a candidate below that comes after every fragile
+  one of nonzero weight and changes none of their places. A few
+  candidates near the plane ``u1^perp`` cost a few columns of ``G``; a fragile *gap* (the two
+  largest singular values of ``S_w`` within ``REALIGN_TOL``) makes every candidate fragile,
+  and the pruned path then evaluates every weight, at the full path's cost (still without a
+  ``K x K`` array). ``pruning["kept_by_pruning"]`` counts the candidates the pruning kept,
+  ``pruning["kept"]`` all those evaluated exactly.
+* Ties with the largest weight (:func:`~ftjam.checks.tied_with_best`: within ``TOL *
+  max(1, |log w|)``) lie far inside the margin unless ``|log w|`` exceeds ``4e10``; should it,
+  the candidates within the tie tolerance are evaluated too.
 * Upper bounds of ``log w_k`` are cheap. The candidates are grouped into cells of a cube map of
   lines (each face of the cube, a ``grid x grid`` division of its members' range in gnomonic
   coordinates); a cell has ``n`` members, a centre ``c`` (their normalized mean) and an angular
@@ -96,8 +111,10 @@ candidate whose bound is within the margin of the largest exact ``log w`` found 
 rest are dropped. An exact evaluation is the chunk of the full path that holds the candidate,
 through the same kernel: every exact ``log w_k`` has the bits of the full path, so the largest
 ``log w``, its index and every column of ``S_w`` that is not 0 are the full path's, the SVD sees
-the same matrix up to columns below half an ulp, and ``u1``, the tie decisions, the senses,
-``s_opt``, ``f_opt``, ``log w_opt`` and the reasons are the same. The zero rule is the same (it
+the same matrix up to columns below half an ulp, and ``u1``, the singular values, the tie and
+fragility decisions, the senses (the paper's and the robust ones), the paper's and the
+returned ``s_opt``, the alternatives, the guarantee's fallback, ``f_opt``, ``log w_opt`` and
+the reasons are the same. The zero rule is the same (it
 is part of the kernel): a candidate with a zero ratio is exactly ``-inf`` when evaluated, and
 never dropped for being ``-inf`` otherwise (a dropped candidate's ``log_w`` is its finite
 bound even when its weight is 0). When many candidates have nearly equal weights nothing can be
@@ -638,15 +655,10 @@ def _pruned_log_weights(S, UT, base, step, grid):
     best = -np.inf
 
     def evaluate(k):
-        # the chunk of the full path that holds candidate k, evaluated as the full path does
-        # (the same columns through the same kernel: the same bits, whatever the BLAS does)
         nonlocal best
+        stats["chunks"] += _evaluate_chunks(S, UT, base, step, log_w, exact, [k])
         k0 = k - k % step
-        vals = _log_weight_columns(np.ascontiguousarray(S[:, k0 : k0 + step].T), UT, base)
-        log_w[k0 : k0 + step] = vals
-        exact[k0 : k0 + step] = True
-        stats["chunks"] += 1
-        best = max(best, float(vals.max()))
+        best = max(best, float(log_w[k0 : k0 + step].max()))
 
     by_cell = np.argsort(-cell_ub, kind="stable")
     # a first lower bound: the most central candidate of the best-bounded cells
@@ -685,20 +697,46 @@ def _pruned_log_weights(S, UT, base, step, grid):
         for k in cand[np.argsort(-log_w[cand], kind="stable")]:
             if not exact[k] and log_w[k] >= best - margin:
                 evaluate(int(k))
+    # the tie rule's margin (tied_with_best) is far below PRUNE_MARGIN for any log w short of
+    # 4e10 in size; should it not be, the candidates within it are evaluated too
+    if np.isfinite(best):
+        tie = TOL * max(1.0, abs(best))
+        if tie >= margin:
+            late = np.flatnonzero(~exact & (log_w >= best - tie))
+            stats["chunks"] += _evaluate_chunks(S, UT, base, step, log_w, exact, late)
+    stats.update(method="pruned", K=K, grid=grid, cells=M, cells_visited=visited, margin=margin)
+    return log_w, exact, _count_work(stats, exact)
+
+
+def _evaluate_chunks(S, UT, base, step, log_w, exact, ks):
+    """Evaluate exactly the chunks of the full path that hold the candidates ``ks``.
+
+    The same columns through the same kernel as :func:`log_weights` with the same chunks: the
+    same bits, whatever the BLAS does. Writes ``log_w`` and ``exact`` in place; returns the
+    number of chunks evaluated (those already exact are skipped).
+    """
+    ks = np.asarray(ks, dtype=np.int64)
+    starts = np.unique(ks - ks % step)
+    starts = starts[~exact[starts]]
+    for k0 in starts:
+        k0 = int(k0)
+        cols = np.ascontiguousarray(S[:, k0 : k0 + step].T)
+        log_w[k0 : k0 + step] = _log_weight_columns(cols, UT, base)
+        exact[k0 : k0 + step] = True
+    return int(starts.size)
+
+
+def _count_work(stats, exact):
+    """``stats`` with the counts of the pruning (kept, pruned, terms) brought up to date."""
+    K = exact.size
     n_exact = int(exact.sum())
     stats.update(
-        method="pruned",
-        K=K,
-        grid=grid,
-        cells=M,
-        cells_visited=visited,
-        margin=margin,
         kept=n_exact,
         pruned=K - n_exact,
         exact_terms=n_exact * K,
         terms=n_exact * K + stats["bound_terms"],
     )
-    return log_w, exact, stats
+    return stats
 
 
 def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
@@ -1046,7 +1084,9 @@ class CombineResult:
     pruning : dict
         How much work the log weights took: ``method``, ``K``, ``kept`` (candidates evaluated
         exactly), ``pruned``, ``terms`` (ratios ``f_{g,k}`` evaluated; ``K**2`` on the full
-        path) and, on the pruned path, the other statistics of :func:`pruned_log_weights`.
+        path) and, on the pruned path, the other statistics of :func:`pruned_log_weights` and
+        ``kept_by_pruning`` (the candidates the pruning kept; ``kept`` adds those a fragile
+        realignment needed, see the module notes).
     """
 
     B: np.ndarray
@@ -1149,6 +1189,25 @@ def _weight_order(log_w, tol):
             groups.append([k])
             top = lw
     return [k for g in groups for k in sorted(g)]
+
+
+def _fragile_order(log_w, fragile, tol):
+    """The fragile candidates in the order of :func:`_weight_order`, from the weights needed.
+
+    The order of the whole set restricted to the fragile candidates, computed on the
+    candidates whose log weight is at least the smallest finite one of a fragile candidate,
+    and the fragile ones of weight zero: a candidate below that comes after every fragile one
+    of nonzero weight in the scan of :func:`_weight_order` and cannot change their groups, nor
+    the index order of the group of zero weights. So the pruned path needs the exact weights
+    of these candidates only.
+    """
+    finite = fragile & np.isfinite(log_w)
+    keep = fragile.copy()
+    if finite.any():
+        keep |= log_w >= log_w[finite].min()
+    sub = np.flatnonzero(keep)
+    order = sub[_weight_order(log_w[sub], tol)]
+    return order[fragile[order]]
 
 
 def _robust_senses(S, log_w, weights, senses, fragile, order, tol, forced=None):
@@ -1297,6 +1356,7 @@ def combine(
         UT, base = _kernel_inputs(B, d)
         step = _chunk_columns(K, chunk_entries)
         log_w, exact, stats = _pruned_log_weights(S, UT, base, step, grid)
+        stats["kept_by_pruning"] = stats["kept"]
         S_w = weighted_axis_set(S, np.where(exact, log_w, -np.inf))
     u1, determined = principal_direction(S_w, tol)
     S_aligned, tied = realign_axes(S, u1, determined, tol)
@@ -1329,7 +1389,16 @@ def combine(
     ambiguous, alternatives = [], [paper_s_opt]
     s_opt, S_opt_aligned = paper_s_opt, S_aligned
     if fragile.any():
-        order = _weight_order(log_w, realign_tol)
+        if method == "pruned":
+            # the order of the fragile candidates needs their exact weights, and those of the
+            # candidates that may lie among them (module notes, "Pruning")
+            stats["chunks"] += _evaluate_chunks(S, UT, base, step, log_w, exact, fragile)
+            low = log_w[fragile & np.isfinite(log_w)]
+            if low.size:
+                among = np.flatnonzero(~exact & (log_w >= low.min()))
+                stats["chunks"] += _evaluate_chunks(S, UT, base, step, log_w, exact, among)
+            _count_work(stats, exact)
+        order = _fragile_order(log_w, fragile, realign_tol)
         senses, ambiguous = _robust_senses(S, log_w, weights, senses, fragile, order, realign_tol)
         S_opt_aligned = S * senses
         s_opt, _ = _resultant_or_fallback(S_opt_aligned, weights, u1, determined, log_w, S)

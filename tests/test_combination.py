@@ -14,6 +14,7 @@ from conftest import (
     prune_tie_cases,
     random_unit,
     tie_prone_cases,
+    unit_vectors,
 )
 from ftjam.checks import TOL, canonical_sign
 from ftjam.combination import (
@@ -21,6 +22,8 @@ from ftjam.combination import (
     PRUNE_FROM_K,
     PRUNE_GRID_MAX,
     PRUNE_MARGIN,
+    _fragile_order,
+    _weight_order,
     default_grid,
     pruned_log_weights,
 )
@@ -316,14 +319,25 @@ def assert_same_combination(full, pruned):
     rounding = 1e-9 * np.maximum(1.0, np.abs(full.log_w[~exact]))
     assert np.all(pruned.log_w[~exact] >= full.log_w[~exact] - rounding)
     assert np.all(pruned.log_w[~exact] < full.log_w.max() - PRUNE_MARGIN - np.log(K))
-    np.testing.assert_array_equal(pruned.S_w[:, exact], full.S_w[:, exact])
-    np.testing.assert_array_equal(pruned.S_w[:, ~exact], 0.0)
-    assert np.all(np.abs(full.S_w[:, ~exact]) < np.exp(-PRUNE_MARGIN) / K)
+    # S_w: the pruning's columns as on the full path, the others (dropped by the pruning; some
+    # evaluated later for a fragile realignment) 0 where the full path has below e^-40 / K
+    kept = pruned.S_w.any(axis=0)
+    np.testing.assert_array_equal(pruned.S_w[:, kept], full.S_w[:, kept])
+    assert np.all(np.abs(full.S_w[:, ~kept]) < np.exp(-PRUNE_MARGIN) / K)
+    assert kept.sum() <= pruned.pruning["kept_by_pruning"]
     # the same SVD decisions, senses and flags
     np.testing.assert_allclose(pruned.u1, full.u1, rtol=0, atol=1e-12)
     np.testing.assert_array_equal(pruned.tied, full.tied)
     np.testing.assert_array_equal(pruned.S_aligned, full.S_aligned)
     assert pruned.degenerate == full.degenerate and pruned.reasons == full.reasons
+    # the paper's realignment, its fragility, the robust realignment and the guarantee
+    np.testing.assert_array_equal(pruned.paper_S_aligned, full.paper_S_aligned)
+    np.testing.assert_allclose(pruned.paper_s_opt, full.paper_s_opt, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(pruned.singular_values, full.singular_values, rtol=1e-12, atol=1e-15)
+    assert (pruned.fragile, pruned.ambiguous) == (full.fragile, full.ambiguous)
+    assert (pruned.fallback, pruned.restores_all) == (full.fallback, full.restores_all)
+    assert pruned.tie == full.tie and len(pruned.alternatives) == len(full.alternatives)
+    np.testing.assert_allclose(pruned.alternatives, full.alternatives, rtol=0, atol=1e-12)
     # eqs. (18)-(20)
     np.testing.assert_allclose(pruned.s_opt, full.s_opt, rtol=0, atol=1e-12)
     np.testing.assert_allclose(pruned.f_opt, full.f_opt, rtol=1e-12, atol=0)
@@ -331,8 +345,12 @@ def assert_same_combination(full, pruned):
         assert pruned.log_w_opt == pytest.approx(full.log_w_opt, rel=1e-12, abs=0)
     else:
         assert pruned.log_w_opt == full.log_w_opt
+    np.testing.assert_allclose(pruned.paper_f_opt, full.paper_f_opt, rtol=1e-12, atol=0)
     stats = pruned.pruning
     assert stats["kept"] == exact.sum() and stats["pruned"] == K - exact.sum()
+    assert stats["kept_by_pruning"] <= stats["kept"]
+    if not full.fragile:  # only a fragile realignment asks for more exact weights
+        assert stats["kept_by_pruning"] == stats["kept"]
     assert stats["exact_terms"] == stats["kept"] * K
     assert stats["terms"] == stats["exact_terms"] + stats["bound_terms"]
 
@@ -376,6 +394,63 @@ def test_pruned_path_equals_full_path_on_tie_prone_cases(case, weighted, grid, c
     assert_same_combination(full, pruned)
     if np.all(full.log_w == -np.inf):  # nothing to prune against: everything was evaluated
         assert pruned.log_w_exact.all() and pruned.degenerate
+
+
+def _around_x(n, spread=0.3):
+    """``4 n`` rows about the x axis, symmetric in y and z: ``u1`` is exactly ``e_x``."""
+    t = np.linspace(0.1, 1.0, n)[:, None]
+    half = np.hstack([np.ones((n, 1)), spread * t, spread * t**2])
+    return np.vstack([half * s for s in ([1, 1, 1], [1, -1, 1], [1, 1, -1], [1, -1, -1])])
+
+
+@pytest.mark.parametrize("x", [0.0, 1e-7, -3e-7])
+@pytest.mark.parametrize("weighted", [False, True])
+def test_pruned_fragile_candidates_get_their_exact_weights(x, weighted):
+    # a heavy cluster about e_x and a few rows (nearly) perpendicular to it: their senses are
+    # fragile (|u1 . s_k| <= REALIGN_TOL; tied as well for x = 0), their weights far below the
+    # largest, so the pruning drops them and the robust realignment needs them back
+    signs = np.array([[1, 1, 1], [1, -1, 1], [1, 1, -1], [1, -1, -1]])
+    rows = np.vstack([[x, 1.0, 0.2] * signs, [x, 0.3, 1.0] * signs])  # symmetric, as the cluster
+    B = np.vstack([_around_x(250, spread=0.6), rows])
+    full, pruned = _both(B, np.ones(len(B)), weighted, 4, 4)
+    assert full.fragile and pruned.pruning["kept_by_pruning"] < len(B) / 2
+    assert full.degenerate == (x == 0.0)
+    assert pruned.log_w_exact[-8:].all()  # the fragile ones, evaluated for their order
+    assert_same_combination(full, pruned)
+
+
+def test_a_fragile_gap_needs_every_weight():
+    # three clusters about e_x, e_y and e_z, each the others turned by a third of a turn about
+    # (1, 1, 1): sigma_1 = sigma_2 up to rounding, every sense is fragile, and the robust
+    # realignment orders every candidate by its weight
+    X = _around_x(60, spread=0.6)
+    B = np.vstack([X, X[:, [2, 0, 1]], X[:, [1, 2, 0]]])
+    full, pruned = _both(B, np.ones(len(B)), False, 4, 4)
+    gap = full.singular_values[0] - full.singular_values[1]
+    assert full.fragile and gap <= 1e-6 * full.singular_values[0]
+    assert pruned.pruning["kept_by_pruning"] < 0.6 * len(B) and pruned.log_w_exact.all()
+    assert_same_combination(full, pruned)
+
+
+@given(clustered_cases(min_clusters=1, min_size=20), unit_vectors(), st.booleans(), grids)
+def test_pruned_path_equals_full_path_with_fragile_rows(case, axis, weighted, grid):
+    # clustered cases and rows perpendicular to the first one's direction (often fragile)
+    B, d = case
+    perp = np.cross(B[0], axis)
+    assume(np.linalg.norm(perp) >= 0.1 * np.linalg.norm(B[0]))
+    B = np.vstack([B, perp, np.cross(B[0], perp)])
+    assert_same_combination(*_both(B, np.concatenate([d, [1.0, 0.7]]), weighted, grid, 4))
+
+
+def test_fragile_order_is_the_weight_order_of_the_fragile_candidates():
+    rng = np.random.default_rng(8)
+    for _ in range(200):
+        K = int(rng.integers(1, 30))
+        log_w = np.round(rng.normal(size=K), 5) + rng.choice([0.0, 4e-7, 9e-7], size=K)
+        log_w[rng.random(K) < 0.2] = -np.inf
+        fragile = rng.random(K) < 0.4
+        want = [k for k in _weight_order(log_w, 1e-6) if fragile[k]]
+        assert _fragile_order(log_w, fragile, 1e-6).tolist() == want
 
 
 def test_equal_weights_cannot_be_pruned():

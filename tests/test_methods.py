@@ -325,7 +325,9 @@ def test_the_simple_methods_take_the_exact_pruned_path():
         np.testing.assert_allclose(r.axis, full.paper_s_opt, rtol=0, atol=1e-12)
         assert r.details["kept"] < cases.K / 10
     r = robust_method(B, d)
-    np.testing.assert_allclose(r.axis, ftjam.combine(B, d, method="full", **chunk).s_opt, atol=1e-12)
+    np.testing.assert_allclose(
+        r.axis, ftjam.combine(B, d, method="full", **chunk).s_opt, atol=1e-12
+    )
     assert r.details["kept"] < cases.K / 10
     best = best_single_method(B, d)
     full_log_w = ftjam.log_weights(B, d, **chunk)
