@@ -654,11 +654,11 @@ def _pruned_log_weights(S, UT, base, step, grid):
     stats = {"bounded": 0, "bound_terms": 0, "chunks": 0}
     best = -np.inf
 
-    def evaluate(k):
+    def evaluate(ks):
         nonlocal best
-        stats["chunks"] += _evaluate_chunks(S, UT, base, step, log_w, exact, [k])
-        k0 = k - k % step
-        best = max(best, float(log_w[k0 : k0 + step].max()))
+        ks = np.asarray(ks, dtype=np.int64)
+        stats["chunks"] += _evaluate_columns(S, UT, base, step, log_w, exact, ks)
+        best = max(best, float(log_w[ks].max()))
 
     by_cell = np.argsort(-cell_ub, kind="stable")
     # a first lower bound: the most central candidate of the best-bounded cells
@@ -669,7 +669,7 @@ def _pruned_log_weights(S, UT, base, step, grid):
             + int(np.argmax(cells.V[cells.starts[c] : cells.starts[c + 1]] @ cells.C[c]))
         ]
         if not exact[k]:
-            evaluate(int(k))
+            evaluate([k])
     visited = 0
     bound_each = M * _BOUND_COST <= K  # else a bound of its own costs more than exactness
     pos = 0
@@ -694,36 +694,40 @@ def _pruned_log_weights(S, UT, base, step, grid):
             stats["bounded"] += cand.size
             stats["bound_terms"] += terms
             log_w[cand] = np.minimum(log_w[cand], ub + base)
-        for k in cand[np.argsort(-log_w[cand], kind="stable")]:
-            if not exact[k] and log_w[k] >= best - margin:
-                evaluate(int(k))
+        # best bound first, ``step`` candidates at a time, while the bounds reach the margin
+        cand = cand[np.argsort(-log_w[cand], kind="stable")]
+        for p0 in range(0, cand.size, step):
+            picks = cand[p0 : p0 + step]
+            picks = picks[log_w[picks] >= best - margin]
+            if not picks.size:
+                break
+            evaluate(picks)
     # the tie rule's margin (tied_with_best) is far below PRUNE_MARGIN for any log w short of
     # 4e10 in size; should it not be, the candidates within it are evaluated too
     if np.isfinite(best):
         tie = TOL * max(1.0, abs(best))
         if tie >= margin:
             late = np.flatnonzero(~exact & (log_w >= best - tie))
-            stats["chunks"] += _evaluate_chunks(S, UT, base, step, log_w, exact, late)
+            stats["chunks"] += _evaluate_columns(S, UT, base, step, log_w, exact, late)
     stats.update(method="pruned", K=K, grid=grid, cells=M, cells_visited=visited, margin=margin)
     return log_w, exact, _count_work(stats, exact)
 
 
-def _evaluate_chunks(S, UT, base, step, log_w, exact, ks):
-    """Evaluate exactly the chunks of the full path that hold the candidates ``ks``.
+def _evaluate_columns(S, UT, base, step, log_w, exact, ks):
+    """Evaluate exactly the log weights of the candidates ``ks``, ``step`` columns at a time.
 
-    The same columns through the same kernel as :func:`log_weights` with the same chunks: the
-    same bits, whatever the BLAS does. Writes ``log_w`` and ``exact`` in place; returns the
-    number of chunks evaluated (those already exact are skipped).
+    Through the kernel of :func:`log_weights` (:func:`_log_weight_columns`): each value is a
+    row of the same computation, the same three-term dot products and the same order of the
+    products and sums, whichever columns share its batch. Writes ``log_w`` and ``exact`` in
+    place; returns the number of batches (candidates already exact are skipped).
     """
     ks = np.asarray(ks, dtype=np.int64)
-    starts = np.unique(ks - ks % step)
-    starts = starts[~exact[starts]]
-    for k0 in starts:
-        k0 = int(k0)
-        cols = np.ascontiguousarray(S[:, k0 : k0 + step].T)
-        log_w[k0 : k0 + step] = _log_weight_columns(cols, UT, base)
-        exact[k0 : k0 + step] = True
-    return int(starts.size)
+    ks = ks[~exact[ks]]
+    for p0 in range(0, ks.size, step):
+        picks = ks[p0 : p0 + step]
+        log_w[picks] = _log_weight_columns(np.ascontiguousarray(S[:, picks].T), UT, base)
+        exact[picks] = True
+    return -(-ks.size // step)
 
 
 def _count_work(stats, exact):
@@ -1392,11 +1396,13 @@ def combine(
         if method == "pruned":
             # the order of the fragile candidates needs their exact weights, and those of the
             # candidates that may lie among them (module notes, "Pruning")
-            stats["chunks"] += _evaluate_chunks(S, UT, base, step, log_w, exact, fragile)
+            stats["chunks"] += _evaluate_columns(
+                S, UT, base, step, log_w, exact, np.flatnonzero(fragile)
+            )
             low = log_w[fragile & np.isfinite(log_w)]
             if low.size:
                 among = np.flatnonzero(~exact & (log_w >= low.min()))
-                stats["chunks"] += _evaluate_chunks(S, UT, base, step, log_w, exact, among)
+                stats["chunks"] += _evaluate_columns(S, UT, base, step, log_w, exact, among)
             _count_work(stats, exact)
         order = _fragile_order(log_w, fragile, realign_tol)
         senses, ambiguous = _robust_senses(S, log_w, weights, senses, fragile, order, realign_tol)

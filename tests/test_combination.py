@@ -311,10 +311,11 @@ def assert_same_combination(full, pruned):
     assert full.method == "full" and pruned.method == "pruned"
     K = full.K
     exact = pruned.log_w_exact
-    # the same largest log w and index; every exact log w with the full path's bits
-    assert pruned.log_w.max() == full.log_w.max()
+    # the same largest log w and index; every exact log w the full path's, to the rounding of
+    # the dot products (BLAS rounds a column differently in batches of other sizes)
+    assert pruned.log_w.max() == pytest.approx(full.log_w.max(), rel=1e-12, abs=1e-14)
     assert pruned.best_single == full.best_single
-    np.testing.assert_array_equal(pruned.log_w[exact], full.log_w[exact])
+    np.testing.assert_allclose(pruned.log_w[exact], full.log_w[exact], rtol=1e-12, atol=1e-14)
     # the others are upper bounds, far enough below the largest to be dropped
     rounding = 1e-9 * np.maximum(1.0, np.abs(full.log_w[~exact]))
     assert np.all(pruned.log_w[~exact] >= full.log_w[~exact] - rounding)
@@ -322,7 +323,7 @@ def assert_same_combination(full, pruned):
     # S_w: the pruning's columns as on the full path, the others (dropped by the pruning; some
     # evaluated later for a fragile realignment) 0 where the full path has below e^-40 / K
     kept = pruned.S_w.any(axis=0)
-    np.testing.assert_array_equal(pruned.S_w[:, kept], full.S_w[:, kept])
+    np.testing.assert_allclose(pruned.S_w[:, kept], full.S_w[:, kept], rtol=1e-12, atol=0)
     assert np.all(np.abs(full.S_w[:, ~kept]) < np.exp(-PRUNE_MARGIN) / K)
     assert kept.sum() <= pruned.pruning["kept_by_pruning"]
     # the same SVD decisions, senses and flags
@@ -486,9 +487,9 @@ def test_pruned_log_weights_bound_every_log_weight(case, grid):
     B, d = case
     lw, exact, stats = pruned_log_weights(B, d, grid=grid)
     full = ftjam.log_weights(B, d)
-    np.testing.assert_array_equal(lw[exact], full[exact])
+    np.testing.assert_allclose(lw[exact], full[exact], rtol=1e-12, atol=1e-14)
     assert np.all(lw[~exact] >= full[~exact] - 1e-9 * np.maximum(1.0, np.abs(full[~exact])))
-    assert lw.max() == full.max() and stats["grid"] == (
+    assert lw.max() == pytest.approx(full.max(), rel=1e-12, abs=1e-14) and stats["grid"] == (
         default_grid(len(d)) if grid is None else grid
     )
 
