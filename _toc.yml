@@ -31,6 +31,7 @@ parts:
     numbered: true
     chapters:
       - file: notebooks/study
+      - file: book/cost
       - file: notebooks/own_manipulator
   - caption: For the classroom
     numbered: true

@@ -22,18 +22,33 @@ entry), the full ``K x K`` path (measured up to :data:`FULL_MEASURED_K` cases, b
 extrapolated from :data:`FULL_SAMPLE_COLUMNS` columns of ``G``) and the exact pruned path
 (measured, with its peak memory in a fresh process), how far they agree and how much the
 pruning evaluated. The cases beyond ``2 c_t`` are turned copies of the sampled ones
-(:func:`scaled_cases`). Finally it runs ``python -m ftjam study --poses 10000 --locations A
---json`` in a fresh process and reports its wall time and peak resident memory.
+(:func:`scaled_cases`). It then runs ``python -m ftjam study --poses 10000 --locations A
+--json`` in a fresh process and reports its wall time and peak resident memory, and the two
+studies at scale of :data:`SCALE_STUDIES` (:func:`scale_studies`): the Gough-Stewart platform
+at ``10**5`` poses and location ``base_out``, and the paper's example at ``10**5`` poses and
+all its locations, inverse kinematics included.
 
 ``python -m ftjam bench --compare --output notebooks/data/study_benchmark.json`` also runs
 the method comparison of :mod:`ftjam.methods` at ``c_t = 1, 10, 100, 1000, 10000`` and
-stores everything in that file (the study notebook plots it).
+stores everything in that file (the study notebook plots it); ``--output
+book/data/cost_benchmark.json`` stores the figures that the book's chapter on the cost shows.
 
-Targets (on a 2-core machine; :data:`TARGETS`): study within 20 s and 1 GB; the identity path
-at least 1000x faster than the literal one; the two agree to ``1e-9`` relative; ``combine`` on
-``10**6`` cases within 60 s and 1 GB (the peak resident memory of a fresh process that loads
-the cases and combines them), the pruned path agreeing with the full one to ``1e-12``. The
-figures depend on the machine and its load; no test asserts a time.
+Targets (on a 2-core machine; :data:`TARGETS`), and what each bounds:
+
+* the Gough-Stewart study at ``10**5`` poses within 60 s and 2 GB, the example's at ``10**5``
+  poses and all locations within 120 s: the wall time of the whole ``python -m ftjam study``
+  process (start-up, sampling and inverse kinematics, Jacobians, failure cases, combination,
+  output) and its peak resident memory (``VmHWM``);
+* the study at ``10**4`` poses within 20 s and 1 GB (the same measures);
+* ``combine`` on ``10**6`` cases within 60 s and 1 GB: the pruned path's wall time in this
+  process, with the cases in memory, and the peak resident memory of a fresh process that
+  loads the cases and combines them (interpreter and numpy included);
+* the identity path at least 1000x faster than the literal one (the literal time is
+  extrapolated from a subsample of entries), the two agreeing to ``1e-9`` relative;
+* the pruned path agreeing with the full one to ``1e-12`` (``s_opt`` absolute; ``f_opt``,
+  ``log w_opt`` and the largest ``log w`` relative) with the same decisions.
+
+The figures depend on the machine and its load; no test asserts a time.
 """
 
 from __future__ import annotations
@@ -70,6 +85,9 @@ __all__ = [
     "combine_scaling",
     "ik_timing",
     "run_study_process",
+    "SCALE_POSES",
+    "SCALE_STUDIES",
+    "scale_studies",
     "default_location",
     "model_study_figures",
     "run_comparison",
@@ -78,6 +96,9 @@ __all__ = [
 
 #: The issue's targets, checked (not asserted) in the report.
 TARGETS = {
+    "scale_study_seconds": 60.0,
+    "scale_study_peak_memory_mb": 2048.0,
+    "example_scale_study_seconds": 120.0,
     "study_seconds": 20.0,
     "model_study_seconds": 30.0,
     "study_peak_memory_mb": 1024.0,
@@ -89,6 +110,17 @@ TARGETS = {
     "ik_seconds": 5.0,
     "cost_per_case_vs_example": 2.0,
 }
+
+#: Poses of the two studies at scale (:func:`scale_studies`).
+SCALE_POSES = 100_000
+
+#: The studies at scale: (model, locations or ``None`` for all, the target's key in
+#: :data:`TARGETS`). The Gough-Stewart platform at the one location where every case is
+#: restorable, and the paper's example at all its candidate locations.
+SCALE_STUDIES = (
+    ("gough-stewart", ("base_out",), "scale_study_seconds"),
+    ("paper-3rrrs", None, "example_scale_study_seconds"),
+)
 
 #: The c_t of the method comparison.
 COMPARISON_CT = (1, 10, 100, 1000, 10000)
@@ -599,6 +631,39 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
     }
 
 
+def scale_studies(c_t=SCALE_POSES, seed=0):
+    """The two studies at scale of :data:`SCALE_STUDIES`, each in a fresh process.
+
+    Each is ``python -m ftjam study --model M --poses c_t [--locations ...] --json``: pose
+    sampling and inverse kinematics, every branch, the failure cases and their combination,
+    timed by :func:`run_study_process` (wall time of the process, start-up included, and its
+    peak resident memory).
+
+    Parameters
+    ----------
+    c_t : int, optional
+        Poses of each study (:data:`SCALE_POSES`).
+    seed : int, optional
+        Seed of the pose sampling.
+
+    Returns
+    -------
+    list of dict
+        One row per study: the figures of :func:`run_study_process` and ``target`` (the key
+        of its time target in :data:`TARGETS`).
+    """
+    from .description import builtin_manipulator
+
+    rows = []
+    for name, locations, target in SCALE_STUDIES:
+        if locations is None:
+            locations = tuple(loc.name for loc in builtin_manipulator(name).backup_locations)
+        row = run_study_process(c_t, seed, locations, model=name)
+        row["target"] = target
+        rows.append(row)
+    return rows
+
+
 def default_location(model, c_t=20, seed=0):
     """The backup location the benchmark uses on a model: A if every case there is restorable.
 
@@ -835,6 +900,13 @@ def targets_met(fig):
     if "cost_per_case_vs_example" in fig:
         met["cost_per_case_vs_example"] = (
             fig["cost_per_case_vs_example"] <= TARGETS["cost_per_case_vs_example"]
+        )
+    for row in fig.get("scale_studies") or []:
+        ok = row["study_seconds"] <= TARGETS[row["target"]]
+        met[row["target"]] = met.get(row["target"], True) and ok
+        memory_ok = row["study_peak_memory_mb"] <= TARGETS["scale_study_peak_memory_mb"]
+        met["scale_study_peak_memory_mb"] = (
+            met.get("scale_study_peak_memory_mb", True) and memory_ok
         )
     rows = fig.get("scaling") or []
     big = [r for r in rows if r["K"] >= COMBINE_TARGET_K]

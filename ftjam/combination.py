@@ -108,13 +108,14 @@ need far less. Write ``log w_k = sum_g log|cos(u_g, s_k)| + sum_g log(|B_g| / d_
 The pruned path (:func:`pruned_log_weights`) bounds every cell, visits the cells best bound
 first, bounds their candidates one by one, and evaluates exactly, best bound first, each
 candidate whose bound is within the margin of the largest exact ``log w`` found so far; the
-rest are dropped. An exact evaluation is the chunk of the full path that holds the candidate,
-through the same kernel: every exact ``log w_k`` has the bits of the full path, so the largest
-``log w``, its index and every column of ``S_w`` that is not 0 are the full path's, the SVD sees
-the same matrix up to columns below half an ulp, and ``u1``, the singular values, the tie and
-fragility decisions, the senses (the paper's and the robust ones), the paper's and the
-returned ``s_opt``, the alternatives, the guarantee's fallback, ``f_opt``, ``log w_opt`` and
-the reasons are the same. The zero rule is the same (it
+rest are dropped. An exact evaluation goes through the full path's kernel, a few candidates
+at a time: every exact ``log w_k`` is the full path's up to the rounding of the BLAS's
+three-term dot products (a few ulps of a cosine, which every decision's tolerance dwarfs), so
+the largest ``log w``, its index and every column of ``S_w`` that is not 0 are the full path's,
+the SVD sees the same matrix up to columns below half an ulp and that rounding, and ``u1``,
+the singular values, the tie and fragility decisions, the senses (the paper's and the robust
+ones), the paper's and the returned ``s_opt``, the alternatives, the guarantee's fallback,
+``f_opt``, ``log w_opt`` and the reasons are the same. The zero rule is the same (it
 is part of the kernel): a candidate with a zero ratio is exactly ``-inf`` when evaluated, and
 never dropped for being ``-inf`` otherwise (a dropped candidate's ``log_w`` is its finite
 bound even when its weight is 0). When many candidates have nearly equal weights nothing can be
@@ -368,24 +369,40 @@ def _chunk_columns(K, chunk_entries):
     return max(1, int(chunk_entries) // K)
 
 
+#: Entries ``(candidate, case)`` of one block of :func:`_log_weight_columns`: the cosines of
+#: a block (512 kB) stay in the processor cache through the kernel's passes (measured: about
+#: 1 ns per entry at ``K = 10**5``, against 11 ns for one block of all the cases). Speed only.
+_BLOCK_ENTRIES = 1 << 16
+
+
 def _log_weight_columns(cols, UT, base):
     """``log w`` of the candidates ``cols`` (rows, ``(m, 3)``): the one kernel of eq. (16).
 
     ``sum_g log|cos(s_g, s)| + base``, one ``log`` per product of :data:`_GROUP` cosines, a
-    column with ``|cos| <= TOL`` somewhere set to ``-inf``. Both paths of :func:`combine` call
-    it, so a candidate evaluated on the pruned path gets the bits of the full path.
+    column with ``|cos| <= TOL`` somewhere set to ``-inf``, over blocks of cases of about
+    :data:`_BLOCK_ENTRIES` entries. Both paths of :func:`combine` call it: a candidate's value
+    is the same computation whichever path, batch or block size asks for it, up to the
+    rounding of the three-term dot products by the BLAS.
     """
     K = UT.shape[1]
-    KG = K - K % _GROUP
-    cos = cols @ UT  # (m, K)
-    m = cos.shape[0]
-    np.abs(cos, out=cos)
-    zero = cos.min(axis=1) <= TOL
-    prod = np.multiply.reduce(cos[:, :KG].reshape(m, _GROUP, KG // _GROUP), axis=1)
+    m = cols.shape[0]
+    block = max(64 * _GROUP, _BLOCK_ENTRIES // max(m, 1) // _GROUP * _GROUP)
+    total = np.zeros(m)
+    zero = np.zeros(m, dtype=bool)
     with np.errstate(divide="ignore"):
-        col = np.log(prod).sum(axis=1) + np.log(cos[:, KG:]).sum(axis=1) + base
-    col[zero] = -np.inf
-    return col
+        for b0 in range(0, K, block):
+            cos = cols @ UT[:, b0 : b0 + block]  # (m, block): columns of G, row-wise
+            np.abs(cos, out=cos)
+            zero |= cos.min(axis=1) <= TOL
+            n = cos.shape[1]
+            nG = n - n % _GROUP
+            prod = np.multiply.reduce(cos[:, :nG].reshape(m, _GROUP, nG // _GROUP), axis=1)
+            total += np.log(prod).sum(axis=1)
+            if nG < n:
+                total += np.log(cos[:, nG:]).sum(axis=1)
+    total += base
+    total[zero] = -np.inf
+    return total
 
 
 # ------------------------------------------------------------------------------------------
@@ -754,7 +771,7 @@ def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
 
     Every candidate gets an upper bound from its pruning cell, the candidates of the cells
     that are not dropped a bound of their own, and those not dropped then the exact value,
-    best bound first, by the kernel of :func:`log_weights` (the same bits). See the module
+    best bound first, by the kernel of :func:`log_weights`. See the module
     notes ("Pruning") for the bounds and why the result of :func:`combine` is exact.
 
     Parameters
@@ -764,8 +781,7 @@ def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
     d : array_like, shape (K,)
         The positive ``d_g = |N^T c_j|`` of the cases (the denominators of eq. 12).
     chunk_entries : int, optional
-        Entries of ``G`` per chunk of the full path; with the same value a candidate's exact
-        ``log w_k`` has the bits of :func:`log_weights`.
+        Entries of ``G`` evaluated at once (``chunk_entries // K`` candidates per batch).
     grid : int, optional
         Divisions per cube face of the pruning cells, 2 to :data:`PRUNE_GRID_MAX`
         (:func:`default_grid` if omitted). Changes the speed and the bounds, not the exact
@@ -1362,7 +1378,10 @@ def combine(
         log_w, exact, stats = _pruned_log_weights(S, UT, base, step, grid)
         stats["kept_by_pruning"] = stats["kept"]
         S_w = weighted_axis_set(S, np.where(exact, log_w, -np.inf))
-    u1, determined = principal_direction(S_w, tol)
+    # the SVD of S_w is that of its nonzero columns (on the pruned path, a few of K)
+    live = S_w.any(axis=0)
+    S_w_live = S_w[:, live] if live.any() and not live.all() else S_w
+    u1, determined = principal_direction(S_w_live, tol)
     S_aligned, tied = realign_axes(S, u1, determined, tol)
     reasons = []
     if np.all(log_w == -np.inf):
@@ -1385,7 +1404,7 @@ def combine(
         reasons.append("the realigned axes sum to zero; s_opt fell back to u1 or the best axis")
 
     # -- fragility of the paper's realignment, and the robust realignment ------------------
-    sv = np.linalg.svd(S_w, compute_uv=False)
+    sv = np.linalg.svd(S_w_live, compute_uv=False)
     sv = np.concatenate([sv, np.zeros(3 - sv.size)])
     gap_fragile = not determined or sv[0] - sv[1] <= realign_tol * sv[0]
     fragile = np.ones(S.shape[1], dtype=bool) if gap_fragile else np.abs(u1 @ S) <= realign_tol

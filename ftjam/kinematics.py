@@ -320,7 +320,7 @@ def sample_reachable(model, low, high, n, seed=0):
         If fewer than one pose in :data:`DRAWS_PER_REACHABLE` of the box is reachable.
     """
     rng = np.random.default_rng(seed)
-    kept, n_kept, drawn = [], 0, 0
+    kept, solved, n_kept, drawn = [], [], 0, 0
     while n_kept < n:
         allowed = DRAWS_PER_REACHABLE * (n_kept + 1) - drawn
         if allowed <= 0:
@@ -335,9 +335,19 @@ def sample_reachable(model, low, high, n, seed=0):
         poses = rng.uniform(low, high, size=(batch, 6))
         drawn += batch
         ok = model.reachable(poses)
+        theta = model._solve(poses)[0]  # the solution reachable() found (cached)
         kept.append(poses[ok])
+        solved.append(theta[ok])
         n_kept += int(ok.sum())
-    return np.concatenate(kept)[:n]
+    poses = np.concatenate(kept)[:n]
+    # the solutions of the kept poses, remembered for the study's Jacobians: the inverse
+    # kinematics of a pose runs once (it is most of a large study's time)
+    model._remember(
+        poses,
+        np.concatenate(solved)[:n],
+        np.zeros(poses.shape[:1] + theta.shape[1:2], dtype=np.int8),
+    )
+    return poses
 
 
 # ------------------------------------------------------------------------------------------
@@ -741,12 +751,16 @@ class ParallelManipulator:
             sub = status[ok]
             sub[singular] = 2
             status[ok] = sub
+        self._remember(poses, theta, status)
+        return theta, status
+
+    def _remember(self, poses, theta, status):
+        """Keep the solution ``(theta, status)`` of the batch ``poses`` (read-only) for reuse."""
         theta.setflags(write=False)
         status.setflags(write=False)
-        self._cache[key] = (theta, status)
+        self._cache[poses.tobytes()] = (theta, status)
         if len(self._cache) > _CACHE_SIZE:
             self._cache.popitem(last=False)
-        return theta, status
 
     def _continuation(self, poses, scale):
         """Newton's method along the path of poses from home, steps ``scale`` times the default."""

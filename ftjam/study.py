@@ -14,7 +14,10 @@ represented by a large number of poses". This module runs it at that scale:
    eqs. (7)-(10), which the single-case functions of :mod:`ftjam.failure` call on a batch of
    one. Backups on a moving link use ``R_r`` of eq. (9).
 3. **Combination.** The ``K = n_ia * c_t`` cases of each branch and location go through
-   :func:`ftjam.combination.combine` (eqs. 13-20, log weights, ``G`` one column at a time).
+   :func:`ftjam.combination.combine` (eqs. 13-20, log weights; above
+   :data:`~ftjam.combination.PRUNE_FROM_K` cases on its exact pruned path, which evaluates only
+   the columns of ``G`` within reach of the largest weight: no ``K x K`` array, memory linear in
+   the poses).
 4. **Ranking.** Per branch, the locations are ranked by ``log w_opt`` (eq. 20): the larger,
    the better the backup at that location serves every failure case.
 

@@ -7,6 +7,7 @@ import ftjam
 import ftjam.cli.bench as bench_cli
 from ftjam.bench import (
     FULL_MEASURED_K,
+    TARGETS,
     combine_scaling,
     default_location,
     identity_log_weights,
@@ -16,6 +17,7 @@ from ftjam.bench import (
     run_bench,
     run_comparison,
     run_study_process,
+    scale_studies,
     scaled_cases,
     targets_met,
 )
@@ -125,6 +127,32 @@ def test_the_combination_targets_apply_at_a_million_cases():
     assert not targets_met({"speedup_vs_literal": 1e4, "max_disagreement": 0.0, "scaling": [row]})[
         "pruned_max_disagreement"
     ]
+
+
+def test_the_studies_at_scale_run_every_model_and_location_and_have_targets(monkeypatch):
+    calls = []
+
+    def fake(c_t, seed, locations, model=None):
+        calls.append((c_t, seed, locations, model))
+        return {"study_seconds": 10.0 * len(calls), "study_peak_memory_mb": 500.0}
+
+    monkeypatch.setattr(ftjam.bench, "run_study_process", fake)
+    rows = scale_studies(c_t=30, seed=2)
+    example = ftjam.example_manipulator()
+    assert calls == [
+        (30, 2, ("base_out",), "gough-stewart"),
+        (30, 2, tuple(loc.name for loc in example.backup_locations), "paper-3rrrs"),
+    ]
+    assert [r["target"] for r in rows] == ["scale_study_seconds", "example_scale_study_seconds"]
+    base = {"speedup_vs_literal": 1e4, "max_disagreement": 0.0}
+    met = targets_met({**base, "scale_studies": rows})
+    assert met["scale_study_seconds"] and met["example_scale_study_seconds"]
+    assert met["scale_study_peak_memory_mb"]
+    rows[0]["study_seconds"] = TARGETS["scale_study_seconds"] + 1.0
+    rows[1]["study_peak_memory_mb"] = TARGETS["scale_study_peak_memory_mb"] + 1.0
+    met = targets_met({**base, "scale_studies": rows})
+    assert not met["scale_study_seconds"] and met["example_scale_study_seconds"]
+    assert not met["scale_study_peak_memory_mb"]
 
 
 def test_cli_json_keys(capsys, tmp_path):

@@ -323,7 +323,7 @@ def assert_same_combination(full, pruned):
     # S_w: the pruning's columns as on the full path, the others (dropped by the pruning; some
     # evaluated later for a fragile realignment) 0 where the full path has below e^-40 / K
     kept = pruned.S_w.any(axis=0)
-    np.testing.assert_allclose(pruned.S_w[:, kept], full.S_w[:, kept], rtol=1e-12, atol=0)
+    np.testing.assert_allclose(pruned.S_w[:, kept], full.S_w[:, kept], rtol=1e-12, atol=1e-14)
     assert np.all(np.abs(full.S_w[:, ~kept]) < np.exp(-PRUNE_MARGIN) / K)
     assert kept.sum() <= pruned.pruning["kept_by_pruning"]
     # the same SVD decisions, senses and flags

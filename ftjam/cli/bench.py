@@ -10,6 +10,7 @@ import sys
 import numpy as np
 
 from ..bench import (
+    SCALE_POSES,
     SCALING_K,
     TARGETS,
     default_location,
@@ -18,6 +19,7 @@ from ..bench import (
     run_bench,
     run_comparison,
     run_study_process,
+    scale_studies,
     targets_met,
 )
 from ._args import DEFAULT_MODEL, manipulator, output_file, positive_int, seed
@@ -77,7 +79,15 @@ def add_arguments(p):
         "location of the model where every failure case is restorable)",
     )
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
-    p.add_argument("--no-study", action="store_true", help="skip the full-study run")
+    p.add_argument("--no-study", action="store_true", help="skip the study runs")
+    p.add_argument(
+        "--study-poses",
+        type=positive_int,
+        default=SCALE_POSES,
+        metavar="N",
+        help=f"poses of the two studies at scale (default {SCALE_POSES})",
+    )
+    p.add_argument("--no-scale-studies", action="store_true", help="skip the two studies at scale")
     p.add_argument(
         "--scaling",
         type=positive_int,
@@ -139,6 +149,8 @@ def run_command(args, parser=None):
             fig.update(run_study_process(args.poses, args.seed, (name,)))
         else:
             fig.update(model_study_figures(args.model, args.poses, args.seed, name))
+    if not args.no_study and not args.no_scale_studies:
+        fig["scale_studies"] = scale_studies(args.study_poses, args.seed)
     if not args.no_study or scaling is not None:
         fig["targets"] = TARGETS
         fig["targets_met"] = targets_met(fig)
@@ -196,6 +208,14 @@ def run_command(args, parser=None):
                 f"{fig['cost_per_case_vs_example']:.2f}x the example's "
                 f"({fig['cpu_cost_per_case_vs_example']:.2f}x in processor time)"
             )
+    for row in fig.get("scale_studies") or []:
+        print(
+            f"study at scale, {row['study_model']}, c_t = {row['study_c_t']} (inverse "
+            f"kinematics included), location(s) {', '.join(row['study_locations'])}: "
+            f"{row['study_seconds']:.1f} s wall (target {TARGETS[row['target']]:.0f} s), peak "
+            f"memory {row['study_peak_memory_mb']:.0f} MB (target "
+            f"{TARGETS['scale_study_peak_memory_mb']:.0f} MB), {row['study_cases']} cases"
+        )
     if "targets_met" in fig:
         missed = [k for k, ok in fig["targets_met"].items() if not ok]
         print("targets: " + ("all met" if not missed else "missed: " + ", ".join(missed)))
