@@ -1053,7 +1053,7 @@ class CombineResult:
     log_w : numpy.ndarray, shape (K,)
         Log weights (eq. 16); ``-inf`` for a zero weight. On the pruned path, exact where
         ``log_w_exact`` and an upper bound elsewhere (more than ``PRUNE_MARGIN + log K`` below
-        the largest), so that ``log_w >= `` the true log weights everywhere.
+        the largest), so that ``log_w`` is at least the true log weight everywhere.
     S_w : numpy.ndarray, shape (3, K)
         Weighted axes (eq. 17), scaled so the largest weight is 1; on the pruned path the
         columns of the pruned candidates are 0 (their weights are below ``exp(-PRUNE_MARGIN) /
