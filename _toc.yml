@@ -32,6 +32,7 @@ parts:
     chapters:
       - file: notebooks/study
       - file: book/where_and_what_kind
+      - file: book/cost
       - file: notebooks/own_manipulator
       - file: book/after_the_jam
   - caption: For the classroom

@@ -120,6 +120,11 @@ class IKStatus(enum.IntEnum):
     OTHER_MODE = 3
 
 
+#: Poses solved together by the inverse kinematics: a block's arrays stay in the processor
+#: cache (measured on the Gough-Stewart platform: a third faster than one block of 16,384
+#: poses). Speed only.
+_IK_BLOCK = 1024
+
 #: The text of each status code of a branch at a pose but :attr:`IKStatus.OK`.
 REASONS = {
     IKStatus.UNREACHABLE: "unreachable: Newton's method finds no configuration of the branch "
@@ -347,7 +352,7 @@ def sample_reachable(model, low, high, n, seed=0):
         If fewer than one pose in :data:`DRAWS_PER_REACHABLE` of the box is reachable.
     """
     rng = np.random.default_rng(seed)
-    kept, n_kept, drawn = [], 0, 0
+    kept, solved, n_kept, drawn = [], [], 0, 0
     while n_kept < n:
         allowed = DRAWS_PER_REACHABLE * (n_kept + 1) - drawn
         if allowed <= 0:
@@ -362,9 +367,19 @@ def sample_reachable(model, low, high, n, seed=0):
         poses = rng.uniform(low, high, size=(batch, 6))
         drawn += batch
         ok = model.reachable(poses)
+        theta = model._solve(poses)[0]  # the solution reachable() found (cached)
         kept.append(poses[ok])
+        solved.append(theta[ok])
         n_kept += int(ok.sum())
-    return np.concatenate(kept)[:n]
+    poses = np.concatenate(kept)[:n]
+    # the solutions of the kept poses, remembered for the study's Jacobians: the inverse
+    # kinematics of a pose runs once (it is most of a large study's time)
+    model._remember(
+        poses,
+        np.concatenate(solved)[:n],
+        np.zeros(poses.shape[:1] + theta.shape[1:2], dtype=np.int8),
+    )
+    return poses
 
 
 def products_of_exponentials(theta, axes, points, prismatic, M_R, M_p, base_points=None):
@@ -846,6 +861,22 @@ class ParallelManipulator:
         if key in self._cache:
             self._cache.move_to_end(key)
             return self._cache[key]
+        parts = [
+            self._solve_block(poses[m0 : m0 + _IK_BLOCK]) for m0 in range(0, len(poses), _IK_BLOCK)
+        ]
+        theta = (
+            np.concatenate([t for t, _ in parts]) if parts else np.zeros((0, self.n_branches, 6))
+        )
+        status = (
+            np.concatenate([s for _, s in parts])
+            if parts
+            else np.zeros((0, self.n_branches), dtype=np.int8)
+        )
+        self._remember(poses, theta, status)
+        return theta, status
+
+    def _solve_block(self, poses):
+        """:meth:`_solve` on one block of poses, uncached."""
         theta, status, J = self._continuation(poses, 1.0)
         # a branch that fails on the path may only have taken too long a step: retry it with
         # steps four times shorter (each failure is reported if the retry fails too)
@@ -870,12 +901,15 @@ class ParallelManipulator:
             sub = status[ok]
             sub[singular] = IKStatus.SINGULAR
             status[ok] = sub
+        return theta, status
+
+    def _remember(self, poses, theta, status):
+        """Keep the solution ``(theta, status)`` of the batch ``poses`` (read-only) for reuse."""
         theta.setflags(write=False)
         status.setflags(write=False)
-        self._cache[key] = (theta, status)
+        self._cache[poses.tobytes()] = (theta, status)
         if len(self._cache) > _CACHE_SIZE:
             self._cache.popitem(last=False)
-        return theta, status
 
     def _continuation(self, poses, scale):
         """Newton's method along the path of poses from home, steps ``scale`` times the default."""
