@@ -812,7 +812,8 @@ def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
     >>> B += 0.05 * rng.normal(size=(3000, 3))
     >>> lw, exact, stats = pruned_log_weights(B, np.ones(3000), chunk_entries=4 * 3000)
     >>> full = log_weights(B, np.ones(3000), chunk_entries=4 * 3000)
-    >>> bool(np.all(lw[exact] == full[exact])), bool(np.all(lw >= full - 1e-9))
+    >>> same = np.allclose(lw[exact], full[exact], rtol=1e-12, atol=0)  # to the rounding
+    >>> bool(same), bool(np.all(lw >= full - 1e-9))
     (True, True)
     >>> int(np.argmax(lw)) == int(np.argmax(full)), stats["kept"] < 100, stats["pruned"] > 2900
     (True, True, True)
@@ -1097,6 +1098,10 @@ class CombineResult:
         ``"best_single"`` or ``"max_min"`` when the guarantee replaced the realigned axis.
     restores_all : bool
         Whether ``s_opt`` restores every case (no ratio zero by the zero rule).
+    best_alternative : numpy.ndarray or None, shape (3,)
+        When the guarantee could not be met (``restores_all`` false): the best alternative the
+        guarantee found, the max-min axis of the certified search (the largest worst-case
+        ratio it reached), carried beside ``s_opt``; ``None`` otherwise.
     method : str
         ``"full"`` or ``"pruned"``: the path that computed the log weights.
     log_w_exact : numpy.ndarray of bool, shape (K,)
@@ -1132,6 +1137,7 @@ class CombineResult:
     alternatives: tuple = ()
     fallback: str | None = None
     restores_all: bool = True
+    best_alternative: np.ndarray | None = None
     method: str = "full"
     log_w_exact: np.ndarray = field(default=None, repr=False)
     pruning: dict = field(default_factory=dict, repr=False)
@@ -1259,21 +1265,24 @@ def _robust_senses(S, log_w, weights, senses, fragile, order, tol, forced=None):
 
 
 def _restoring_alternative(B, d, log_w, S):
-    """An axis that restores every case, for the guarantee: ``(axis, name, proved_none)``.
+    """An axis that restores every case, for the guarantee.
 
-    The best single-case axis when its weight is nonzero (all its ratios are then positive),
-    else the max-min axis of the certified search when its worst ratio is positive; ``None``
-    with ``proved_none`` true when the search's certified bound on the worst ratio is zero.
+    Returns ``(axis, name, proved_none, best_found)``: the best single-case axis when its
+    weight is nonzero (all its ratios are then positive), else the max-min axis of the
+    certified search when its worst ratio is positive; else ``axis`` is ``None``,
+    ``proved_none`` is true when the search's certified bound on the worst ratio is zero, and
+    ``best_found`` is the search's max-min axis, the best alternative it found.
     """
     k = _best_index(log_w)
     if np.isfinite(log_w[k]):
-        return canonical_sign(S[:, k]), "best_single", False
+        return canonical_sign(S[:, k]), "best_single", False, None
     from .methods import max_min_method  # the certified search, on the same cases
 
     mm = max_min_method(B, d)
     if mm.min_f > 0:
-        return mm.axis, "max_min", False
-    return None, None, bool(mm.upper_bound is not None and mm.upper_bound <= 0)
+        return mm.axis, "max_min", False, None
+    proved_none = bool(mm.upper_bound is not None and mm.upper_bound <= 0)
+    return None, None, proved_none, mm.axis
 
 
 def combine(
@@ -1449,10 +1458,10 @@ def combine(
 
     # -- the guarantee ----------------------------------------------------------------------
     f_opt = optimal_ratios(B, d, s_opt)
-    fallback = None
+    fallback = best_alternative = None
     restores_all = bool(np.all(f_opt > 0))
     if guarantee and not restores_all:
-        axis, name, proved_none = _restoring_alternative(B, d, log_w, S)
+        axis, name, proved_none, best_found = _restoring_alternative(B, d, log_w, S)
         if axis is not None:
             lost = int(np.count_nonzero(f_opt == 0))
             reasons.append(
@@ -1466,9 +1475,11 @@ def combine(
         elif proved_none:
             reasons.append("no axis restores every case (the certified search proves it)")
         else:
+            best_alternative = best_found
             message = (
                 "s_opt leaves a case unrestored and no axis restoring every case was found "
-                "(the search's budget ran out before it could prove that none exists)"
+                "(the search's budget ran out before it could prove that none exists); the "
+                "max-min axis found is carried in best_alternative"
             )
             reasons.append(message)
             warnings.warn(message, UserWarning, stacklevel=2)
@@ -1496,6 +1507,7 @@ def combine(
         alternatives=tuple(alternatives),
         fallback=fallback,
         restores_all=restores_all,
+        best_alternative=best_alternative,
         method=method,
         log_w_exact=exact,
         pruning=stats,

@@ -394,6 +394,27 @@ def test_the_guarantee_checks_can_fail():
     _assert_guarantee(B, d, guarded, False)
 
 
+def test_an_unmet_guarantee_warns_and_carries_the_best_alternative():
+    """When no restoring axis is found and none is proved impossible (the search's budget ran
+    out), combine warns, says so, and carries the search's max-min axis beside s_opt."""
+    from types import SimpleNamespace
+
+    B = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    d = np.ones(3)
+    found = np.array([0.6, 0.8, 0.0])
+    budget_ran_out = SimpleNamespace(axis=found, min_f=0.0, upper_bound=None)
+    with (
+        mock.patch.object(ftjam.combination, "_robust_senses", _paper_senses),
+        mock.patch("ftjam.methods.max_min_method", return_value=budget_ran_out),
+    ):
+        r, warned = _combine_and_record(B, d)
+    assert warned and not r.restores_all and r.fallback is None
+    np.testing.assert_array_equal(r.best_alternative, found)
+    assert "carried in best_alternative" in r.reasons[-1]
+    # met guarantees carry none
+    assert ftjam.combine(B, d).best_alternative is None
+
+
 def test_the_example_mirror_pair_cancels_in_the_paper_path_and_not_in_combine():
     """Two poses theta_x = +-0.5 degrees about the example pose: the paper's senses cancel the
     two joint-1 candidates, its s_opt restores no jam of joint 1; combine restores all four."""
