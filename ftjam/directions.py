@@ -4,11 +4,12 @@ A backup axis is a line: ``s`` and ``-s`` are the same revolute joint. Two conve
 written once here, turn a line into one vector and one point of a flat map; every axis the
 package returns and every hemisphere map or widget uses them.
 
-* **The sense rule** (:func:`canonical_sign`, :func:`canonical_axis`, from
-  :mod:`ftjam.checks`): the sense whose first non-negligible component is positive.
+* **The sense rule** (:func:`~ftjam.checks.canonical_sign`,
+  :func:`~ftjam.checks.canonical_axis`, from :mod:`ftjam.checks`): the sense whose first
+  non-negligible component is positive.
 * **The upper representative** (:func:`fold_to_upper`): the sense with ``s_z > 0``; on the
   equator (``|s_z| <= TOL``) the sense rule's. So the axis ``(-1, 1, 0)/sqrt(2)`` is
-  ``(0.707, -0.707, 0)`` here and for :func:`canonical_axis` alike.
+  ``(0.707, -0.707, 0)`` here and for :func:`~ftjam.checks.canonical_axis` alike.
 * **Lambert's azimuthal equal-area projection** about the pole ``+z`` (:func:`lambert_project`
   and its inverse :func:`lambert_unproject`),
 
@@ -95,7 +96,7 @@ def fold_to_upper(s, name="s"):
     -------
     numpy.ndarray, shape (M, 3)
         Unit vectors with ``z > 0``, or on the equator (``|z| <= TOL``) with the first
-        non-negligible of ``x, y`` positive (the sense rule, :func:`canonical_sign`).
+        non-negligible of ``x, y`` positive (the sense rule, :func:`~ftjam.checks.canonical_sign`).
 
     Raises
     ------
