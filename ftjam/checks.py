@@ -42,6 +42,7 @@ __all__ = [
     "check_number",
     "check_case",
     "check_cases",
+    "zero_rows",
     "canonical_sign",
     "canonical_axis",
     "tied_with_best",
@@ -447,12 +448,35 @@ def check_cases(B, d, allow_zero_rows=False):
             f"d[{g}] = {d[g]:.3g}: the ratio of eq. (12) is undefined (singular branch or J_a)"
         )
     if not allow_zero_rows:
-        norms = np.linalg.norm(B, axis=1)
-        zero = np.flatnonzero(norms <= TOL * max(1.0, float(norms.max())))
+        zero = np.flatnonzero(zero_rows(B))
         if zero.size:
             g = int(zero[0])
             raise ValueError(f"B[{g}] is zero: no backup axis at this location restores case {g}")
     return B, d
+
+
+def zero_rows(B):
+    """The rows of ``B`` that count as zero: a case no backup axis at the location restores.
+
+    A row is zero when its length is at most ``TOL`` times the largest row's length (or
+    ``TOL``, when every row is shorter than 1): the one zero-row rule of the cases ``(B, d)``.
+
+    Parameters
+    ----------
+    B : numpy.ndarray, shape (K, 3)
+        Rows ``B_g`` of eq. (10), already validated.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (K,)
+
+    Examples
+    --------
+    >>> zero_rows(np.array([[1.0, 0.0, 0.0], [1e-12, 0.0, 0.0]])).tolist()
+    [False, True]
+    """
+    norms = np.linalg.norm(B, axis=1)
+    return norms <= TOL * max(1.0, float(norms.max()))
 
 
 def canonical_sign(v, tol=TOL):

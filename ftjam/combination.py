@@ -138,7 +138,15 @@ from functools import cached_property
 
 import numpy as np
 
-from .checks import REALIGN_TOL, TOL, canonical_sign, check_array, choose_axis, tied_with_best
+from .checks import (  # check_cases: re-exported, ftjam.combination.check_cases keeps working
+    REALIGN_TOL,
+    TOL,
+    canonical_sign,
+    check_array,
+    check_cases,
+    choose_axis,
+    tied_with_best,
+)
 
 __all__ = [
     "PRUNE_MARGIN",
@@ -168,50 +176,6 @@ __all__ = [
 
 #: Entries of one chunk of G held in memory at once by :func:`log_weights`.
 CHUNK_ENTRIES = 1 << 22
-
-
-def check_cases(B, d):
-    """Validate the failure cases ``(B, d)``: ``B`` shape (K, 3), ``d`` shape (K,), ``K >= 1``.
-
-    Parameters
-    ----------
-    B : array_like, shape (K, 3)
-        The rows ``B_g`` of the failure cases (eq. 10), one per case.
-    d : array_like, shape (K,)
-        The positive ``d_g = |N^T c_j|`` of the cases (the denominators of eq. 12).
-
-    Raises
-    ------
-    ValueError
-        On wrong shapes, non-finite entries, ``K = 0``, a zero row of ``B`` (no backup axis helps
-        in that case) or ``d[g] <= 0`` (a singular branch or ``J_a``).
-
-    Examples
-    --------
-    >>> check_cases([[0, 1, 0]], [0.0])
-    Traceback (most recent call last):
-    ...
-    ValueError: d[0] = 0: the ratio of eq. (12) is undefined (singular branch or J_a)
-    """
-    B = check_array(B, "B", ndim=2)
-    if B.shape[1] != 3:
-        raise ValueError(f"B must have shape (K, 3), got {B.shape}")
-    K = B.shape[0]
-    if K == 0:
-        raise ValueError("B must hold at least one failure case (K = 0)")
-    d = check_array(d, "d", shape=(K,))
-    bad = np.flatnonzero(d <= 0)
-    if bad.size:
-        g = int(bad[0])
-        raise ValueError(
-            f"d[{g}] = {d[g]:.3g}: the ratio of eq. (12) is undefined (singular branch or J_a)"
-        )
-    norms = np.linalg.norm(B, axis=1)
-    zero = np.flatnonzero(norms <= TOL * max(1.0, float(norms.max())))
-    if zero.size:
-        g = int(zero[0])
-        raise ValueError(f"B[{g}] is zero: no backup axis at this location restores case {g}")
-    return B, d
 
 
 def axis_set(B):

@@ -47,6 +47,7 @@ from .checks import (
     check_index,
     lexicographic_first,
     tied_with_best,
+    zero_rows,
 )
 from .combination import combine
 from .failure import batched_constraint_wrenches, ratio_unit
@@ -357,8 +358,7 @@ def best_axis_at(cases, x):
         ``None`` when a row is zero at ``x`` (a case no axis restores there).
     """
     B = cases.rows(check_array(x, "x", shape=(3,)))
-    norms = np.linalg.norm(B, axis=1)
-    if np.any(norms <= TOL * max(1.0, float(norms.max()))):
+    if np.any(zero_rows(B)):
         return None
     return global_max_method(B, cases.d)
 
@@ -378,8 +378,7 @@ def paper_score_at(cases, x):
     s_opt : numpy.ndarray, shape (3,) or None
     """
     B = cases.rows(check_array(x, "x", shape=(3,)))
-    norms = np.linalg.norm(B, axis=1)
-    if np.any(norms <= TOL * max(1.0, float(norms.max()))):
+    if np.any(zero_rows(B)):
         return -np.inf, None
     with warnings.catch_warnings():  # a location that restores nothing scores -inf
         warnings.simplefilter("ignore", UserWarning)

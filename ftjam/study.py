@@ -43,13 +43,13 @@ from pathlib import Path
 import numpy as np
 
 from .checks import (
-    TOL,
     check_array,
     check_count,
     check_index,
     check_number,
     check_seed,
     rank_by_score,
+    zero_rows,
 )
 from .combination import CombineResult, combine
 from .failure import (  # the batched core lives in ftjam.failure; two names stay importable here
@@ -874,8 +874,7 @@ def study_location(model, poses, branch, location=LOCATION_A, J=None, design_pos
     """
     t0 = time.perf_counter()
     cases = failure_cases(model, poses, branch, location, design_pose, J)
-    norms = np.linalg.norm(cases.B, axis=1)
-    restorable = norms > TOL * max(1.0, float(norms.max()))
+    restorable = ~zero_rows(cases.B)
     combined = None
     if restorable.any():
         B, d = cases.B[restorable], cases.d[restorable]
