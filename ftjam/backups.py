@@ -227,6 +227,51 @@ class BackupLocation:
             return np.broadcast_to(np.eye(3), R_c.shape).copy()
         return R_c @ R_c0.T
 
+    def p_r_and_R_r(self, model, poses, design_pose=None, branch=0):
+        """:meth:`p_r` and :meth:`R_r` at a batch of poses, from one evaluation of the link frame.
+
+        The same numbers as the two methods (the same operations), with the frame of the
+        location's link computed once per pose instead of twice: what the study uses.
+
+        Parameters
+        ----------
+        model : ParallelManipulator
+        poses : array_like, shape (M, 6)
+        design_pose : array_like, shape (6,), optional
+            The design pose ``c_0`` of eq. (9) (the model's home pose if omitted).
+        branch : int, optional
+
+        Returns
+        -------
+        p_r : numpy.ndarray, shape (M, 3)
+        R_r : numpy.ndarray, shape (M, 3, 3) or None
+            None for a backup on the base, where ``R_r`` is the identity.
+
+        Examples
+        --------
+        >>> from ftjam.model import EXAMPLE_POSE, example_manipulator
+        >>> m, loc = example_manipulator(), BackupLocation("mid", "link1", (0.0, 0.0, 0.2))
+        >>> p, R = loc.p_r_and_R_r(m, [EXAMPLE_POSE] * 2)
+        >>> bool(np.array_equal(p, loc.p_r(m, [EXAMPLE_POSE] * 2)))
+        True
+        >>> bool(np.array_equal(R, loc.R_r(m, [EXAMPLE_POSE] * 2)))
+        True
+        """
+        poses = np.asarray(poses, dtype=float)
+        if self.on_base(model):
+            # the base does not move: the backup's point is the same at every pose (one pose
+            # of forward kinematics instead of all of them)
+            return model.platform_point(poses) - self.position(model, poses[:1], branch), None
+        origin, R_link = model.link_frame(poses, self.link, branch)
+        position = origin + np.einsum("...ij,j->...i", R_link, self.local_point(branch))
+        p = model.platform_point(poses) - position
+        R_c = R_link @ np.array(self.axis_frame)
+        design_pose = model.home_pose if design_pose is None else design_pose
+        R_c0 = self.rotation(model, design_pose, branch)
+        if np.ndim(R_c0) != 2:
+            raise ValueError("design_pose must be one pose, shape (6,)")
+        return p, R_c @ R_c0.T
+
     def axis_in_frame(self, model, axis, design_pose=None, branch=0):
         """A world axis at the design pose expressed in the backup's own frame, shape (3,).
 

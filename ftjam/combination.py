@@ -333,37 +333,72 @@ def _chunk_columns(K, chunk_entries):
     return max(1, int(chunk_entries) // K)
 
 
-#: Entries ``(candidate, case)`` of one block of :func:`_log_weight_columns`: the cosines of
-#: a block (512 kB) stay in the processor cache through the kernel's passes (measured: about
-#: 1 ns per entry at ``K = 10**5``, against 11 ns for one block of all the cases). Speed only.
-_BLOCK_ENTRIES = 1 << 16
+#: Cases per block of :func:`_log_weight_columns` (a multiple of :data:`_GROUP`). Fixed, so
+#: that a candidate's ``log w`` is the same sequence of operations whichever batch, block or
+#: path asks for it: its sum runs over the same blocks in the same order.
+_BLOCK_CASES = 4096
+
+#: Candidates per block of :func:`_log_weight_columns`: ``16 x 4096`` cosines (512 kB) stay in
+#: the processor cache through the kernel's passes. Speed only (rows do not interact).
+_BLOCK_CANDIDATES = 16
+
+#: A group product ``|prod|`` at or below this may hide a zero ratio (``|cos| <= TOL``); only
+#: the blocks of a candidate with such a product are searched for one. Every ``|cos|`` is at
+#: most ``1 + 4e-16``, so a group holding a ``|cos| <= TOL`` has ``|prod| <= TOL (1 + 1e-14)``;
+#: the factor 2 leaves room for any rounding. Speed only: the search decides.
+_ZERO_SUSPECT = 2.0 * TOL
+
+
+def _log_weight_rows(cols, UT, out, zero):
+    """``sum_g log|cos(s_g, s)|`` of the candidates ``cols`` (``(m, 3)``) into ``out``/``zero``.
+
+    Blocks of :data:`_BLOCK_CANDIDATES` candidates by :data:`_BLOCK_CASES` cases: the cosines
+    (a matrix product), their products by groups of :data:`_GROUP` (signed: ``|prod|`` is the
+    product of the ``|cos|`` to the last bit), one ``log`` per group and a sum per block; the
+    blocks of a candidate are added in order. A candidate with a group product at or below
+    :data:`_ZERO_SUSPECT` in a block has that block searched for a ``|cos| <= TOL``.
+    """
+    K = UT.shape[1]
+    m = cols.shape[0]
+    buf = np.empty((_BLOCK_CANDIDATES, _BLOCK_CASES))
+    with np.errstate(divide="ignore"):
+        for r0 in range(0, m, _BLOCK_CANDIDATES):
+            c = cols[r0 : r0 + _BLOCK_CANDIDATES]
+            r = c.shape[0]
+            total = out[r0 : r0 + r]
+            has_zero = zero[r0 : r0 + r]
+            for b0 in range(0, K, _BLOCK_CASES):
+                n = min(_BLOCK_CASES, K - b0)
+                cos = buf[:r, :n]
+                np.matmul(c, UT[:, b0 : b0 + n], out=cos)
+                nG = n - n % _GROUP
+                prod = np.multiply.reduce(cos[:, :nG].reshape(r, _GROUP, nG // _GROUP), axis=1)
+                np.abs(prod, out=prod)
+                suspect = (prod <= _ZERO_SUSPECT).any(axis=1)
+                if nG < n:
+                    rest = np.abs(cos[:, nG:])
+                    suspect |= rest.min(axis=1) <= _ZERO_SUSPECT
+                if suspect.any():
+                    rows = np.flatnonzero(suspect)
+                    has_zero[rows] |= np.abs(cos[rows]).min(axis=1) <= TOL
+                total += np.log(prod).sum(axis=1)
+                if nG < n:
+                    total += np.log(rest).sum(axis=1)
 
 
 def _log_weight_columns(cols, UT, base):
     """``log w`` of the candidates ``cols`` (rows, ``(m, 3)``): the one kernel of eq. (16).
 
     ``sum_g log|cos(s_g, s)| + base``, one ``log`` per product of :data:`_GROUP` cosines, a
-    column with ``|cos| <= TOL`` somewhere set to ``-inf``, over blocks of cases of about
-    :data:`_BLOCK_ENTRIES` entries. Both paths of :func:`combine` call it: a candidate's value
-    is the same computation whichever path, batch or block size asks for it, up to the
-    rounding of the three-term dot products by the BLAS.
+    candidate with ``|cos| <= TOL`` somewhere set to ``-inf``, over blocks of
+    :data:`_BLOCK_CASES` cases (:func:`_log_weight_rows`). Both paths of :func:`combine` call
+    it: a candidate's value is the same computation whichever path, batch or block of
+    candidates asks for it, up to the rounding of the three-term dot products by the BLAS.
     """
-    K = UT.shape[1]
     m = cols.shape[0]
-    block = max(64 * _GROUP, _BLOCK_ENTRIES // max(m, 1) // _GROUP * _GROUP)
     total = np.zeros(m)
     zero = np.zeros(m, dtype=bool)
-    with np.errstate(divide="ignore"):
-        for b0 in range(0, K, block):
-            cos = cols @ UT[:, b0 : b0 + block]  # (m, block): columns of G, row-wise
-            np.abs(cos, out=cos)
-            zero |= cos.min(axis=1) <= TOL
-            n = cos.shape[1]
-            nG = n - n % _GROUP
-            prod = np.multiply.reduce(cos[:, :nG].reshape(m, _GROUP, nG // _GROUP), axis=1)
-            total += np.log(prod).sum(axis=1)
-            if nG < n:
-                total += np.log(cos[:, nG:]).sum(axis=1)
+    _log_weight_rows(cols, UT, total, zero)
     total += base
     total[zero] = -np.inf
     return total

@@ -33,9 +33,12 @@ from __future__ import annotations
 
 import csv
 import math
+import multiprocessing
 import os
 import sys
 import time
+import warnings
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -85,6 +88,8 @@ __all__ = [
     "location_table",
     "study_location",
     "run_study",
+    "PARALLEL_FROM",
+    "usable_cpus",
     "STUDY_BYTES_PER_POSE",
     "STUDY_BYTES_PER_POSE_AND_PAIR",
     "study_memory",
@@ -93,10 +98,12 @@ __all__ = [
 #: Column names of a pose, in order (angles in degrees, lengths in metres).
 POSE_COLUMNS = ("theta_x", "theta_y", "theta_z", "p_x", "p_y", "p_z")
 
-#: Columns of ``G`` (eq. 15) that the log weights evaluate at once: a few columns keep the
-#: working set in the processor cache (the fastest chunking measured by
-#: ``python -m ftjam bench`` at ``K = 20,000``; one large chunk is several times slower).
-CHUNK_COLUMNS = 4
+#: Columns of ``G`` (eq. 15) that the study's combination hands to the kernel of the log
+#: weights at once. The kernel works in blocks of 16 candidates by 4096 cases whatever the
+#: chunk (its memory does not grow with it); 64 columns fill its blocks and leave the pruned
+#: path re-checking its margin often (measured at ``K = 10**5``: 4 columns take twice as long
+#: as 16 to 128, which are within 10 % of each other). Speed only.
+CHUNK_COLUMNS = 64
 
 #: Largest condition number (2-norm, of each studied branch Jacobian ``iJ`` and of the parallel
 #: Jacobian ``J_a``, in radians and metres) of a pose that the study uses by default; poses above
@@ -461,30 +468,34 @@ def failure_cases(model, poses, branch, location=LOCATION_A, design_pose=None, J
         raise ValueError(
             f"J must have shape ({poses.shape[0]}, {model.n_branches}, 6, 6), got {J.shape}"
         )
-    if location.on_base(model):
-        # the base does not move: the backup's point is the same at every pose (one pose of
-        # forward kinematics instead of all of them)
-        p = poses[:, 3:] - location.position(model, poses[:1], branch)
-        R = None
-    else:
-        p = location.p_r(model, poses, branch)
-        R = location.R_r(model, poses, design_pose, branch)
+    p, R = location.p_r_and_R_r(model, poses, design_pose, branch)
+    B, d = _branch_cases(J[:, branch], model.active[branch], p, R, location.type)
+    return _failure_cases_of(model, branch, location, B, d, poses.shape[0])
+
+
+def _failure_cases_of(model, branch, location, B, d, c_t):
+    """:class:`FailureCases` of ``B``, ``d`` (ordered pose by pose) of ``c_t`` poses."""
     active = model.active[branch]
-    B = np.empty((poses.shape[0], len(active), 3))
-    d = np.empty((poses.shape[0], len(active)))
-    for a, j in enumerate(active):
-        B[:, a], d[:, a] = batched_failure_cases(J[:, branch], j, p, R, location.type)
-    c_t = poses.shape[0]
     types = np.array([model.joint_types[branch][j] for j in active])
     return FailureCases(
-        B=B.reshape(-1, 3),
-        d=d.reshape(-1),
+        B=B,
+        d=d,
         pose_index=np.repeat(np.arange(c_t), len(active)),
         joint=np.tile(np.array(active), c_t),
         branch=branch,
         location=location,
         jammed_type=np.tile(types, c_t),
     )
+
+
+def _branch_cases(Jb, active, p, R, backup_type):
+    """``B`` ``(c_t * n_ia, 3)`` and ``d`` of a branch's Jacobians ``Jb`` ``(c_t, 6, 6)``."""
+    c_t = Jb.shape[0]
+    B = np.empty((c_t, len(active), 3))
+    d = np.empty((c_t, len(active)))
+    for a, j in enumerate(active):
+        B[:, a], d[:, a] = batched_failure_cases(Jb, j, p, R, backup_type)
+    return B.reshape(-1, 3), d.reshape(-1)
 
 
 # ------------------------------------------------------------------------------------------
@@ -874,12 +885,66 @@ def study_location(model, poses, branch, location=LOCATION_A, J=None, design_pos
     """
     t0 = time.perf_counter()
     cases = failure_cases(model, poses, branch, location, design_pose, J)
-    restorable = ~zero_rows(cases.B)
+    restorable, combined = _combine_cases(cases.B, cases.d)
+    return LocationResult(branch, location, cases, combined, restorable, time.perf_counter() - t0)
+
+
+def _combine_cases(B, d):
+    """The restorable cases (a mask, by the zero-row rule) and their combination (or None)."""
+    restorable = ~zero_rows(B)
     combined = None
     if restorable.any():
-        B, d = cases.B[restorable], cases.d[restorable]
-        combined = combine(B, d, chunk_entries=CHUNK_COLUMNS * B.shape[0])
-    return LocationResult(branch, location, cases, combined, restorable, time.perf_counter() - t0)
+        Br, dr = B[restorable], d[restorable]
+        combined = combine(Br, dr, chunk_entries=CHUNK_COLUMNS * Br.shape[0])
+    return restorable, combined
+
+
+def _own_peak_kb():
+    """This process's peak resident memory (``VmHWM``) in kB, NaN where ``/proc`` is missing."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            return float(next(line.split()[1] for line in fh if line.startswith("VmHWM:")))
+    except (OSError, StopIteration, ValueError):
+        return float("nan")
+
+
+def _pair_worker(Jb, active, p, R, backup_type):
+    """One (branch, location) pair in a worker process: its cases and their combination.
+
+    Returns ``B``, ``d``, the restorable mask, the :class:`CombineResult` (or None), the
+    warnings raised (re-raised by the caller), the seconds spent, the process id and its peak
+    memory in kB.
+    """
+    t0 = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        B, d = _branch_cases(Jb, active, p, R, backup_type)
+        restorable, combined = _combine_cases(B, d)
+    raised = [(w.category, str(w.message)) for w in caught]
+    return B, d, restorable, combined, raised, time.perf_counter() - t0, os.getpid(), _own_peak_kb()
+
+
+#: Poses times (branch, location) pairs from which :func:`run_study` spreads the pairs over
+#: worker processes by default (below it, starting the workers costs more than they save).
+PARALLEL_FROM = 200_000
+
+
+def usable_cpus():
+    """The processors this process may run on (at least 1)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - platforms without sched_getaffinity
+        return max(1, os.cpu_count() or 1)
+
+
+def _check_workers(workers, c_t, n_pairs):
+    if workers is None:
+        if c_t * n_pairs < PARALLEL_FROM:
+            return 1
+        return max(1, min(usable_cpus(), n_pairs))
+    if isinstance(workers, bool) or not isinstance(workers, int | np.integer) or workers < 1:
+        raise ValueError(f"workers must be a positive integer or None, got {workers!r}")
+    return int(min(workers, n_pairs))
 
 
 def run_study(
@@ -891,6 +956,7 @@ def run_study(
     progress=False,
     keep_near_singular=False,
     cond_max=COND_MAX,
+    workers=None,
 ):
     """The design study over poses, branches and backup locations.
 
@@ -918,6 +984,13 @@ def run_study(
         Study the nearly singular poses too (they are still counted).
     cond_max : float, optional
         The threshold of the condition number (:data:`COND_MAX`).
+    workers : int, optional
+        Processes that build and combine the failure cases of the (branch, location) pairs
+        at once. By default one per usable processor (:func:`usable_cpus`) when the poses
+        times the pairs reach :data:`PARALLEL_FROM`, else 1 (this process only). The result
+        does not depend on it beyond the last bit: each pair is computed by the same
+        functions whichever process runs it, and the decisions (senses, ties, restored cases,
+        ranking) are the same (tested); warnings raised in a worker are raised again here.
 
     Returns
     -------
@@ -984,12 +1057,19 @@ def run_study(
         poses, J = poses[keep], J[keep]
     t1 = time.perf_counter()
     pairs = [(b, loc) for b in branches for loc in locations]
-    results = {}
-    bar = _progress(pairs, progress and poses.shape[0] * len(pairs) >= 20_000)
-    for b, loc in bar:
-        results[b, loc.name] = study_location(model, poses, b, loc, J, design_pose)
+    workers = _check_workers(workers, poses.shape[0], len(pairs))
+    show = progress and poses.shape[0] * len(pairs) >= 20_000
+    if workers == 1:
+        results = {}
+        for b, loc in _progress(pairs, show):
+            results[b, loc.name] = study_location(model, poses, b, loc, J, design_pose)
+        peaks = {}
+    else:
+        results, peaks = _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show)
     t2 = time.perf_counter()
     timing = {"jacobians": t1 - t0, "cases_and_combine": t2 - t1, "total": t2 - t0}
+    timing["workers"] = workers
+    timing["worker_peak_mb"] = sum(peaks.values()) / 1024.0
     return StudyResult(
         poses=poses,
         results=results,
@@ -999,6 +1079,37 @@ def run_study(
         cond_max=cond_max,
         model_name=model.name,
     )
+
+
+def _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show):
+    """The pairs of :func:`run_study` over ``workers`` spawned processes, in order.
+
+    This process computes each pair's backup geometry (``p_r``, ``R_r``: forward kinematics,
+    which needs the model's inverse kinematics of the poses) and sends it with the branch's
+    Jacobians; a worker builds the cases and combines them (:func:`_pair_worker`). Returns the
+    results and each worker's peak memory in kB.
+    """
+    context = multiprocessing.get_context("spawn")
+    results, peaks, jobs = {}, {}, []
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        for b, loc in pairs:
+            g0 = time.perf_counter()
+            p, R = loc.p_r_and_R_r(model, poses, design_pose, b)
+            geometry = time.perf_counter() - g0
+            args = (J[:, b], model.active[b], p, R, loc.type)
+            jobs.append((b, loc, geometry, pool.submit(_pair_worker, *args)))
+        for b, loc, geometry, job in _progress(jobs, show):
+            B, d, restorable, combined, raised, seconds, pid, peak = job.result()
+            for category, message in raised:
+                warnings.warn(message, category, stacklevel=3)
+            peaks[pid] = (
+                max(peaks.get(pid, 0.0), peak) if np.isfinite(peak) else peaks.get(pid, 0.0)
+            )
+            cases = _failure_cases_of(model, b, loc, B, d, poses.shape[0])
+            results[b, loc.name] = LocationResult(
+                b, loc, cases, combined, restorable, geometry + seconds
+            )
+    return results, peaks
 
 
 #: Bytes per task pose the study holds at its peak, beyond the interpreter: a part for the

@@ -37,3 +37,22 @@ def test_a_description_builds_its_locations_here():
     model = builtin_manipulator("gough-stewart")
     assert all(isinstance(loc, BackupLocation) for loc in model.backup_locations)
     assert isinstance(LOCATION_A, BackupLocation)
+
+
+@pytest.mark.parametrize("name", ["paper-3rrrs", "gough-stewart"])
+def test_p_r_and_r_r_of_a_batch_are_the_two_methods_exactly(name):
+    """One evaluation of the link frame gives the same ``p_r`` and ``R_r`` as the two methods,
+    bit for bit, on the base (``R_r`` None: the identity) and on every moving link."""
+    model = builtin_manipulator(name)
+    poses = model.sample_poses(4, seed=7)
+    for loc in model.backup_locations:
+        for branch in (0, model.n_branches - 1):
+            p, R = loc.p_r_and_R_r(model, poses, branch=branch)
+            np.testing.assert_array_equal(p, loc.p_r(model, poses, branch))
+            if loc.on_base(model):
+                assert R is None
+                np.testing.assert_array_equal(
+                    loc.R_r(model, poses, branch=branch), np.tile(np.eye(3), (4, 1, 1))
+                )
+            else:
+                np.testing.assert_array_equal(R, loc.R_r(model, poses, branch=branch))

@@ -1,5 +1,7 @@
 import json
 import tracemalloc
+import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -723,3 +725,66 @@ def test_a_nearly_singular_pose_shifts_every_log_weight_alike_and_steers_nothing
     with_pose = max_min_method(cases.B, cases.d)
     without_pose = max_min_method(cases.B[~at_bad], cases.d[~at_bad])
     assert with_pose.min_f == pytest.approx(without_pose.min_f, rel=1e-5)
+
+
+# -- the pairs in worker processes ----------------------------------------------------------
+
+
+def _result_arrays(res):
+    """Every number of a study's results, pair by pair, for exact comparison."""
+    out = {}
+    for key, r in res.results.items():
+        c = r.combined
+        out[key] = (r.cases.B, r.cases.d, r.cases.pose_index, r.cases.joint, r.restorable) + (
+            () if c is None else (c.s_opt, c.f_opt, np.array(c.log_w_opt), c.paper_s_opt)
+        )
+    return out
+
+
+def test_the_pairs_in_worker_processes_give_the_serial_study():
+    """``workers=2`` (spawned processes) and ``workers=1`` give the same numbers to the
+    rounding (a copy of an array in another process may be aligned differently, and the SIMD
+    loops then round a last bit differently), the same decisions, ranking and order of
+    results, on every kind of location (base, moving links, one that restores no case)."""
+    poses = sample_poses(8, seed=5)
+    serial = run_study(poses, branches=[0, 2], locations=LOCATIONS, workers=1)
+    parallel = run_study(poses, branches=[0, 2], locations=LOCATIONS, workers=2)
+    assert list(parallel.results) == list(serial.results)
+    a, b = _result_arrays(serial), _result_arrays(parallel)
+    for key in a:
+        assert len(a[key]) == len(b[key])
+        for x, y in zip(a[key], b[key], strict=True):
+            if x.dtype.kind in "biu":
+                np.testing.assert_array_equal(x, y)
+            else:
+                np.testing.assert_allclose(x, y, rtol=1e-13, atol=1e-15)
+    assert parallel.ranking(0) == serial.ranking(0) and parallel.ranking(2) == serial.ranking(2)
+    assert serial.timing["workers"] == 1 and parallel.timing["workers"] == 2
+    assert parallel.timing["worker_peak_mb"] > 0 or not Path("/proc/self/status").exists()
+
+
+def test_workers_default_to_one_for_a_small_study_and_are_checked(poses):
+    assert run_study(poses, branches=[0], locations=[LOCATION_A]).timing["workers"] == 1
+    for bad in (0, -1, 1.5, True, "2"):
+        with pytest.raises(ValueError, match="workers must be a positive integer"):
+            run_study(poses, branches=[0], locations=[LOCATION_A], workers=bad)
+
+
+def test_a_worker_returns_the_warnings_of_its_combination(monkeypatch):
+    """A warning raised while a worker combines its cases travels back with the result (the
+    caller raises it again): a study in worker processes warns as the serial one does."""
+
+    def warning_combine(B, d, **options):
+        warnings.warn("no axis found", UserWarning, stacklevel=2)
+        return ftjam.combine(B, d, **options)
+
+    monkeypatch.setattr(ftjam.study, "combine", warning_combine)
+    poses = sample_poses(3, seed=1)
+    J = MODEL.branch_jacobians(poses)
+    p, R = LOCATION_A.p_r_and_R_r(MODEL, poses, branch=0)
+    out = ftjam.study._pair_worker(J[:, 0], MODEL.active[0], p, R, LOCATION_A.type)
+    assert out[4] == [(UserWarning, "no axis found")]
+    with pytest.warns(UserWarning, match="no axis found"):
+        serial = study_location(MODEL, poses, 0, LOCATION_A, J)
+    np.testing.assert_array_equal(out[0], serial.cases.B)
+    np.testing.assert_array_equal(out[3].s_opt, serial.combined.s_opt)

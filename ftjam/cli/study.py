@@ -122,8 +122,27 @@ def add_arguments(p):
         help="characteristic length of the unit-free scores: platform (default), workspace, "
         "size or a positive number of metres",
     )
+    p.add_argument(
+        "--workers",
+        type=_workers,
+        default=None,
+        metavar="N",
+        help="processes that build and combine the (branch, location) pairs at once (default: "
+        "one per processor for a large study, else 1); the results do not depend on it",
+    )
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+
+
+def _workers(text):
+    """``--workers``: a positive integer."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
 
 
 def _length(text):
@@ -257,6 +276,7 @@ def study_from_args(args, parser):
         locations,
         progress=not getattr(args, "no_progress", False),
         keep_near_singular=getattr(args, "keep_near_singular", False),
+        workers=getattr(args, "workers", None),
     )
     result.timing["poses"] = t1 - t0
     result.timing["total"] += t1 - t0
