@@ -38,7 +38,8 @@ Targets (on a 2-core machine; :data:`TARGETS`), and what each bounds:
 * the Gough-Stewart study at ``10**5`` poses within 60 s and 2 GB, the example's at ``10**5``
   poses and all locations within 120 s: the wall time of the whole ``python -m ftjam study``
   process (start-up, sampling and inverse kinematics, Jacobians, failure cases, combination,
-  output) and its peak resident memory (``VmHWM``);
+  output; the pairs spread over one worker process per processor) and its peak resident
+  memory (``VmHWM``) plus the sum of its workers' peaks;
 * the study at ``10**4`` poses within 20 s and 1 GB (the same measures);
 * ``combine`` on ``10**6`` cases within 60 s and 1 GB: the pruned path's wall time in this
   process, with the cases in memory, and the peak resident memory of a fresh process that
@@ -586,7 +587,9 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
         ``study_seconds`` (wall time of the process, start-up included),
         ``study_peak_memory_mb`` (its peak resident memory: ``VmHWM``, which the process
         reports itself, or ``ru_maxrss`` of ``os.wait4`` where ``/proc`` is missing, which
-        includes the parent's size at the fork; NaN on a platform without either),
+        includes the parent's size at the fork; NaN on a platform without either; plus the
+        sum of the peaks of the study's worker processes, an upper bound of what they held
+        at once), ``study_workers`` (the worker processes, 1 for none),
         ``study_cases`` (failure cases built and combined: poses studied
         times active joints, over the branches and locations), ``study_seconds_per_case`` and
         the study's own ``timing``.
@@ -629,7 +632,8 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
         "study_cpu_seconds": cpu,
         "study_seconds_per_case": wall / cases,
         "study_cpu_seconds_per_case": cpu / cases,
-        "study_peak_memory_mb": kb / 1024.0,
+        "study_peak_memory_mb": kb / 1024.0 + float(out["timing"].get("worker_peak_mb", 0.0)),
+        "study_workers": int(out["timing"].get("workers", 1)),
         "study_timing": out["timing"],
     }
 

@@ -1,19 +1,15 @@
+"""The check_* validators of ftjam.checks.validators."""
+
 import numpy as np
 import pytest
 
 from ftjam.checks import (
-    TOL,
-    canonical_sign,
     check_array,
     check_axis,
     check_index,
     check_indices,
     check_rotation,
 )
-
-
-def test_tol_is_one_small_positive_number():
-    assert 0 < TOL < 1e-6
 
 
 @pytest.mark.parametrize(
@@ -61,29 +57,6 @@ def test_check_indices():
         check_indices([1, 1], 6)
     with pytest.raises(ValueError, match="at least one"):
         check_indices([], 6)
-
-
-def test_canonical_sign_is_sign_invariant_and_ignores_noise():
-    rng = np.random.default_rng(0)
-    for _ in range(50):
-        v = rng.normal(size=6)
-        v[rng.integers(6)] = 0.0
-        np.testing.assert_array_equal(canonical_sign(v), canonical_sign(-v))
-    # a component at rounding level does not decide the sign
-    assert canonical_sign([1e-17, -0.5, 0.1])[1] > 0
-
-
-def test_canonical_sign_signs_each_row_of_a_batch_on_its_own():
-    rng = np.random.default_rng(1)
-    V = rng.normal(size=(40, 6))
-    V[::3, 0] = 1e-15  # negligible leading entries must be skipped
-    V[5] = 0.0
-    signed = canonical_sign(V)
-    for v, s in zip(V, signed, strict=True):
-        nonzero = np.flatnonzero(np.abs(v) > TOL * np.abs(v).max()) if v.any() else []
-        expected = v if not len(nonzero) or v[nonzero[0]] > 0 else -v
-        np.testing.assert_array_equal(s, expected + 0.0)
-    assert canonical_sign(np.zeros((2, 0))).shape == (2, 0)
 
 
 def test_dimension_errors_read_as_sentences():
