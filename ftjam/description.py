@@ -77,18 +77,26 @@ _MOVED_TO_CATALOGUE = (
 
 
 def __getattr__(name):
-    """The loaders' old import path, ``ftjam.description.load_manipulator`` and the like.
+    """Say where the loaders went: ``ftjam.description.load_manipulator`` and the like.
+
+    A description is data and this module imports nothing that builds models; the loaders
+    live in :mod:`ftjam.catalogue` (and at the top of the package, ``ftjam.load_manipulator``).
 
     Parameters
     ----------
     name : str
-        An attribute of the module; one of the loaders of :mod:`ftjam.catalogue` is looked up
-        there when it is first asked for (this module does not import the models' modules).
+        An attribute of the module.
+
+    Raises
+    ------
+    AttributeError
+        Always; for one of the loaders the message names its new place.
     """
     if name in _MOVED_TO_CATALOGUE:
-        from . import catalogue  # deferred: catalogue comes after description in the data flow
-
-        return getattr(catalogue, name)
+        raise AttributeError(
+            f"ftjam.description.{name} moved to ftjam.catalogue.{name} (a description is data; "
+            f"the catalogue builds the models): use ftjam.catalogue.{name} or ftjam.{name}"
+        )
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

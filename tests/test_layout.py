@@ -17,9 +17,6 @@ PACKAGE = Path(__file__).resolve().parents[1] / "ftjam"
 
 #: Deferred imports that close a cycle, each with its reason. Shrink this list; never grow it.
 ALLOWED_DEFERRED = {
-    # The loaders' old import path (``ftjam.description.load_manipulator``), kept by the
-    # module's ``__getattr__``: a description is data and does not import the models.
-    ("ftjam.description", "ftjam.catalogue"): "old import path of the loaders",
     # The combination's comparison runs the certified max-min search of ftjam.methods, which
     # itself combines cases: left for the re-layout of those two modules.
     ("ftjam.combination", "ftjam.methods"): "combination <-> methods, not yet separated",
@@ -130,7 +127,9 @@ def test_the_old_import_paths_still_work():
 
     assert ftjam.model.BackupLocation is ftjam.backups.BackupLocation
     assert ftjam.BackupLocation is ftjam.backups.BackupLocation
-    assert ftjam.description.load_manipulator is ftjam.catalogue.load_manipulator
-    assert ftjam.description.builtin_manipulator is ftjam.catalogue.builtin_manipulator
+    assert ftjam.load_manipulator is ftjam.catalogue.load_manipulator
+    # the loaders' old place says where they went (a description imports no model)
+    with pytest.raises(AttributeError, match=r"moved to ftjam\.catalogue\.load_manipulator"):
+        _ = ftjam.description.load_manipulator
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         _ = ftjam.description.nothing
