@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import multiprocessing
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -86,12 +88,15 @@ def test_lagrange_reports_a_timeout():
 
 
 @pytest.mark.skipif(
-    S_lagrange._START_METHOD != "fork", reason="the patch reaches the worker only by fork"
+    "fork" not in multiprocessing.get_all_start_methods(),
+    reason="the patch reaches the worker only by fork",
 )
 def test_lagrange_reports_a_failed_solve(monkeypatch):
     def give_up(equations, unknowns):
         raise NotImplementedError("only zero-dimensional systems supported")
 
+    # the worker is spawned (a fresh interpreter, which would not see the patch): forked here
+    monkeypatch.setattr(S_lagrange, "_WORKER_CONTEXT", multiprocessing.get_context("fork"))
     monkeypatch.setattr(S_lagrange, "solve_lagrange_conditions", give_up)
     res = S.lagrange_backup_axis([[0, 1, 0]], [1.0], timeout=60)
     assert res.status == "failed" and res.axis is None

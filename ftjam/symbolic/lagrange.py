@@ -9,8 +9,10 @@ conditions and their exact solution by a Groebner basis, in a worker process wit
 from __future__ import annotations
 
 import multiprocessing
-import queue
 import time
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import TimeoutError as FutureTimeoutError
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 
 import numpy as np
@@ -298,9 +300,13 @@ class LagrangeResult:
         return iter((self.axis, self.status, self.seconds))
 
 
-def _lagrange_worker(B, d, digits, out):
-    """Run in a child process: solve and put ``(status, payload)`` on the queue ``out``."""
-    out.put(("started", None))
+def _worker_ready():
+    """Run first in the worker process: returns once the worker has imported this module."""
+    return True
+
+
+def _lagrange_worker(B, d, digits):
+    """Run in the worker process: solve and return ``(status, payload)``."""
     try:
         t0 = time.perf_counter()
         F, a = lagrange_objective(B, d, digits)
@@ -312,11 +318,22 @@ def _lagrange_worker(B, d, digits, out):
             vals = [complex(sp.N(v, 30)) for v in sol[:3]]
             if max(abs(v.imag) for v in vals) <= TOL:
                 points.append([v.real for v in vals])
-        out.put(("ok", {"seconds": seconds, "n_candidates": len(sols), "points": points}))
+        return "ok", {"seconds": seconds, "n_candidates": len(sols), "points": points}
     except NotImplementedError as exc:  # SymPy's "only zero-dimensional systems supported"
-        out.put(("failed", {"message": f"SymPy could not solve the system: {exc}"}))
+        return "failed", {"message": f"SymPy could not solve the system: {exc}"}
     except Exception as exc:  # noqa: BLE001 - report any SymPy failure as a failed solve
-        out.put(("failed", {"message": f"{type(exc).__name__}: {exc}"}))
+        return "failed", {"message": f"{type(exc).__name__}: {exc}"}
+
+
+def _stop_workers(pool):
+    """Kill the pool's worker process: a running SymPy call cannot be cancelled otherwise."""
+    kill = getattr(pool, "kill_workers", None)  # Python >= 3.14
+    if kill is not None:
+        kill()
+        return
+    for proc in list((pool._processes or {}).values()):  # no public way before Python 3.14
+        if proc.is_alive():
+            proc.kill()
 
 
 def lagrange_backup_axis(B, d, timeout=60.0, digits=6):
@@ -329,6 +346,10 @@ def lagrange_backup_axis(B, d, timeout=60.0, digits=6):
     up or the worker cannot start). Of the real stationary points the one with the largest
     ``F`` is the maximizer: since every stationary point of ``F`` on the sphere with ``F != 0``
     is found, it is the global maximum of ``w(a) = sqrt(F)`` (of the rounded cases).
+
+    The worker is a fresh interpreter (the ``spawn`` start method), which imports the caller's
+    main module: a script that calls this function needs the ``if __name__ == "__main__":``
+    guard.
 
     Parameters
     ----------
@@ -360,27 +381,27 @@ def lagrange_backup_axis(B, d, timeout=60.0, digits=6):
     if not np.isfinite(timeout) or timeout <= 0:
         raise ValueError(f"timeout must be a positive number of seconds, got {timeout!r}")
     rational_cases(B, d, digits)  # validate digits before starting a process
-    ctx = multiprocessing.get_context(_START_METHOD)
-    out = ctx.Queue()
-    proc = ctx.Process(target=_lagrange_worker, args=(B, d, digits, out), daemon=True)
-    proc.start()
+    pool = ProcessPoolExecutor(max_workers=1, mp_context=_WORKER_CONTEXT)
     t0 = time.perf_counter()
+    done = False
     try:
         try:
-            out.get(timeout=_START_ALLOWANCE)  # the worker is running
-        except queue.Empty:
+            pool.submit(_worker_ready).result(timeout=_START_ALLOWANCE)  # the worker is running
+        except (FutureTimeoutError, BrokenProcessPool):
             status, payload = "failed", {"message": "the worker process did not start"}
         else:
             t0 = time.perf_counter()
             try:
-                status, payload = out.get(timeout=timeout)
-            except queue.Empty:
+                status, payload = pool.submit(_lagrange_worker, B, d, digits).result(timeout)
+                done = True
+            except FutureTimeoutError:
                 status, payload = "timeout", {}
+            except BrokenProcessPool:
+                status, payload = "failed", {"message": "the worker process stopped unexpectedly"}
     finally:
-        if proc.is_alive():
-            proc.kill()
-        proc.join()
-        out.close()
+        if not done:
+            _stop_workers(pool)
+        pool.shutdown(wait=True, cancel_futures=True)
     wall = time.perf_counter() - t0
     if status == "ok" and payload["seconds"] > timeout:
         status, payload = "timeout", {}
@@ -412,7 +433,8 @@ def lagrange_backup_axis(B, d, timeout=60.0, digits=6):
 #: Seconds allowed, beyond ``timeout``, for the worker process to start.
 _START_ALLOWANCE = 30.0
 
-#: How the worker process starts: ``fork`` where the platform has it (no re-import of the
-#: caller's main module, so it also works from a script without a ``__main__`` guard), else
-#: ``spawn``.
-_START_METHOD = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+#: How the worker process starts: ``spawn``, a fresh interpreter that imports the worker's
+#: functions by their module path (nothing of the caller's state is copied; a script that calls
+#: :func:`lagrange_backup_axis` needs the ``if __name__ == "__main__":`` guard, since the worker
+#: imports the caller's main module).
+_WORKER_CONTEXT = multiprocessing.get_context("spawn")
