@@ -147,6 +147,7 @@ from .checks import (  # check_cases: re-exported, ftjam.combination.check_cases
     choose_axis,
     tied_with_best,
 )
+from .maxmin import max_min_method  # the certified search of the guarantee, a module below
 
 __all__ = [
     "PRUNE_MARGIN",
@@ -1240,8 +1241,6 @@ def _restoring_alternative(B, d, log_w, S):
     k = _best_index(log_w)
     if np.isfinite(log_w[k]):
         return canonical_sign(S[:, k]), "best_single", False, None
-    from .methods import max_min_method  # the certified search, on the same cases
-
     mm = max_min_method(B, d)
     if mm.min_f > 0:
         return mm.axis, "max_min", False, None

@@ -405,7 +405,7 @@ def test_an_unmet_guarantee_warns_and_carries_the_best_alternative():
     budget_ran_out = SimpleNamespace(axis=found, min_f=0.0, upper_bound=None)
     with (
         mock.patch.object(ftjam.combination, "_robust_senses", _paper_senses),
-        mock.patch("ftjam.methods.max_min_method", return_value=budget_ran_out),
+        mock.patch("ftjam.combination.max_min_method", return_value=budget_ran_out),
     ):
         r, warned = _combine_and_record(B, d)
     assert warned and not r.restores_all and r.fallback is None

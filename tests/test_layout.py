@@ -20,9 +20,6 @@ ALLOWED_DEFERRED = {
     # The loaders' old import path (``ftjam.description.load_manipulator``), kept by the
     # module's ``__getattr__``: a description is data and does not import the models.
     ("ftjam.description", "ftjam.catalogue"): "old import path of the loaders",
-    # The combination's comparison runs the certified max-min search of ftjam.methods, which
-    # itself combines cases: left for the re-layout of those two modules.
-    ("ftjam.combination", "ftjam.methods"): "combination <-> methods, not yet separated",
 }
 
 
