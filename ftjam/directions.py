@@ -19,6 +19,9 @@ package returns and every hemisphere map or widget uses them.
 
   maps the upper hemisphere onto the unit disk (the pole to the centre, the equator to the rim)
   and keeps areas: equal areas of the disk are equal solid angles of directions.
+* **Longitude and latitude** (:func:`direction_angles` and its inverse
+  :func:`sphere_directions`): azimuth about ``z`` from ``+x`` towards ``+y`` and elevation, in
+  degrees, the coordinates of the flat ratio maps (:func:`ftjam.plotting.sphere.plot_ratio_map`).
 
 Examples
 --------
@@ -41,6 +44,8 @@ __all__ = [
     "fold_to_upper",
     "lambert_project",
     "lambert_unproject",
+    "direction_angles",
+    "sphere_directions",
 ]
 
 
@@ -189,3 +194,55 @@ def lambert_unproject(X, Y, name="X, Y"):
     z = 1.0 - np.minimum(rho2, 1.0)
     k = np.sqrt(1.0 + z)
     return np.stack([k * X, k * Y, z], axis=-1)
+
+
+def direction_angles(a):
+    """Longitude and latitude, in degrees, of unit directions (azimuth about z, elevation).
+
+    Parameters
+    ----------
+    a : array_like, shape (3,) or (n, 3)
+
+    Returns
+    -------
+    lon, lat : float or numpy.ndarray
+        ``lon`` in ``(-180, 180]``, ``lat`` in ``[-90, 90]``.
+
+    Examples
+    --------
+    >>> [round(float(x), 6) for x in direction_angles([0.0, 1.0, 1.0])]
+    [90.0, 45.0]
+    """
+    a = np.asarray(a, dtype=float)
+    single = a.ndim == 1
+    a = check_array(np.atleast_2d(a), "a", shape=(None, 3))
+    norms = np.linalg.norm(a, axis=1)
+    if np.any(norms <= TOL):
+        raise ValueError("a must hold nonzero directions")
+    a = a / norms[:, None]
+    lon = np.degrees(np.arctan2(a[:, 1], a[:, 0]))
+    # arctan2, not arcsin: arcsin loses half the digits near the poles
+    lat = np.degrees(np.arctan2(a[:, 2], np.hypot(a[:, 0], a[:, 1])))
+    return (lon[0], lat[0]) if single else (lon, lat)
+
+
+def sphere_directions(lon, lat):
+    """Unit directions from longitude and latitude in degrees (the inverse of
+    :func:`direction_angles`), broadcast over the inputs; last axis of the result has length 3.
+
+    Parameters
+    ----------
+    lon : float or array_like
+        Longitude in degrees, measured from ``+x`` towards ``+y``.
+    lat : float or array_like
+        Latitude in degrees, from ``-90`` (``-z``) to ``90`` (``+z``).
+
+    Examples
+    --------
+    >>> np.round(sphere_directions(90.0, 0.0), 12)
+    array([0., 1., 0.])
+    """
+    lon, lat = np.radians(np.asarray(lon, float)), np.radians(np.asarray(lat, float))
+    return np.stack(
+        [np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat) + 0.0 * lon], axis=-1
+    )

@@ -1,4 +1,5 @@
-"""Screws: revolute twist columns, the matrix C, and changes of reference point and frame.
+"""Screws: revolute twist columns, the matrix C, changes of reference point and frame, and the
+line of a revolute twist (:func:`twist_axis`).
 
 Conventions (see the book's chapter on screws): a twist is ``[omega; v]`` with ``v`` the velocity
 of the platform point P; a wrench ``N`` acts on a twist by the plain dot product ``N . [omega; v]``,
@@ -21,6 +22,7 @@ __all__ = [
     "moment_matrix",
     "twist_transform",
     "wrench_transform",
+    "twist_axis",
 ]
 
 
@@ -288,3 +290,64 @@ def wrench_transform(R=None, t=None):
     """
     T = twist_transform(R, t)
     return check_matrix(np.linalg.inv(T).T, "T", 6, 6)
+
+
+def twist_axis(column, P=None, tol=TOL):
+    r"""The line of a revolute (zero-pitch) twist column: its unit direction and nearest point.
+
+    A revolute joint with unit axis ``a`` through ``A`` has the column ``c = [a; a x (P - A)]``
+    (eq. 5): the angular part is the direction and the moment part ``v`` is the velocity of the
+    platform point ``P``. Of all points on the axis, the one nearest to ``P`` is
+
+    .. math::
+
+        A_0 = P + \frac{\boldsymbol{\omega}\times\mathbf{v}}{\|\boldsymbol{\omega}\|^2},
+        \qquad \mathbf{c} = \begin{bmatrix}\boldsymbol{\omega}\\ \mathbf{v}\end{bmatrix}
+
+    because ``v = omega x (P - A) = (A - P) x omega`` and, for ``A - P`` perpendicular to
+    ``omega``, ``omega x v = |omega|^2 (A - P)``.
+
+    Parameters
+    ----------
+    column : array_like, shape (6,)
+        Twist ``[omega; v]``, ``v`` the velocity of ``P``.
+    P : array_like, shape (3,), optional
+        The platform reference point in world coordinates (the origin if omitted).
+    tol : float, optional
+        Relative tolerance on the pitch test ``omega . v = 0``.
+
+    Returns
+    -------
+    a : numpy.ndarray, shape (3,)
+        Unit direction ``omega / |omega|``.
+    A0 : numpy.ndarray, shape (3,)
+        The point of the axis nearest to ``P``.
+
+    Raises
+    ------
+    ValueError
+        If ``omega = 0`` (a prismatic or zero twist has no axis line), or ``omega . v != 0``
+        (a screw of nonzero pitch, not a revolute column).
+
+    Examples
+    --------
+    >>> from ftjam import revolute_column
+    >>> a, A0 = twist_axis(revolute_column([0, 0, 2], [1.0, 0, 0]), P=[1.0, 0, 0])
+    >>> a, A0
+    (array([0., 0., 1.]), array([0., 0., 0.]))
+    """
+    c = check_vector(column, "column", 6)
+    P = np.zeros(3) if P is None else check_vector(P, "P")
+    omega, v = c[:3], c[3:]
+    w2 = float(omega @ omega)
+    if np.sqrt(w2) <= tol * max(1.0, float(np.linalg.norm(v))):
+        raise ValueError(
+            "column has a zero angular part: a prismatic or zero twist has no axis line"
+        )
+    pitch_scale = max(1.0, np.sqrt(w2) * float(np.linalg.norm(v)))
+    if abs(float(omega @ v)) > 1e3 * tol * pitch_scale:
+        raise ValueError(
+            f"column is not a revolute twist: omega . v = {float(omega @ v):.3g} != 0 (nonzero "
+            "pitch)"
+        )
+    return omega / np.sqrt(w2), P + np.cross(omega, v) / w2 + 0.0

@@ -12,9 +12,16 @@ import pytest
 from hypothesis import given
 
 import ftjam
-from conftest import unit_rows
+from conftest import unit_rows, unit_vectors
 from ftjam.checks import TOL, canonical_axis, canonical_sign
-from ftjam.directions import fold_to_upper, lambert_project, lambert_unproject, unit_directions
+from ftjam.directions import (
+    direction_angles,
+    fold_to_upper,
+    lambert_project,
+    lambert_unproject,
+    sphere_directions,
+    unit_directions,
+)
 from ftjam.plotting import hemisphere_direction, hemisphere_point
 
 #: Lines where a sense or fold rule can differ: on the equator (mirror pairs, a zero or
@@ -143,3 +150,18 @@ def test_projection_keeps_areas():
 def test_bad_input_raises_value_error_naming_the_argument(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+# ------------------------------------------------------------------ longitude and latitude
+
+
+@given(unit_vectors())
+def test_direction_angles_and_sphere_directions_are_inverse(a):
+    lon, lat = direction_angles(a)
+    assert -180.0 <= lon <= 180.0 and -90.0 <= lat <= 90.0
+    np.testing.assert_allclose(sphere_directions(lon, lat), a, atol=1e-12)
+
+
+def test_direction_angles_rejects_zero_direction():
+    with pytest.raises(ValueError, match="nonzero"):
+        direction_angles([0.0, 0.0, 0.0])

@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 
 import ftjam
 from conftest import arrays, rotations, unit_vectors
-from ftjam.screws import skew
+from ftjam.screws import skew, twist_axis
 
 
 @given(unit_vectors(), arrays(3, -2.0, 2.0))
@@ -82,3 +82,11 @@ def test_planar_revolute_column_is_the_spatial_column_in_the_plane(p, sense):
 def test_planar_prismatic_column_is_the_spatial_column_in_the_plane():
     spatial = ftjam.prismatic_column([3.0, 4.0, 0.0])
     np.testing.assert_allclose(ftjam.planar_prismatic_column([3.0, 4.0]), spatial[[2, 3, 4]])
+
+
+@given(unit_vectors(), arrays(3, -2.0, 2.0), arrays(3, -2.0, 2.0))
+def test_twist_axis_recovers_the_joint_axis_line(a, A, P):
+    direction, A0 = twist_axis(ftjam.revolute_column(3.0 * a, P - A), P)
+    np.testing.assert_allclose(direction, a, atol=1e-12)
+    np.testing.assert_allclose(np.cross(A0 - A, a), 0.0, atol=1e-9)  # A0 is on the axis
+    assert abs((A0 - P) @ a) <= 1e-9  # ... and it is the point nearest to P
