@@ -2,8 +2,7 @@
 
 Every import of every module of ``ftjam/`` is read from its source (``ast``), at the top of the
 module and deferred inside functions alike. The graph of imports between ftjam modules has no
-cycle, once the few deferred imports listed in :data:`ALLOWED_DEFERRED` are left out; each of
-those is still deferred (inside a function) and still there (so that the list stays true).
+cycle, deferred imports included.
 """
 
 from __future__ import annotations
@@ -14,13 +13,6 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "ftjam"
-
-#: Deferred imports that close a cycle, each with its reason. Shrink this list; never grow it.
-ALLOWED_DEFERRED = {
-    # The combination's comparison runs the certified max-min search of ftjam.methods, which
-    # itself combines cases: left for the re-layout of those two modules.
-    ("ftjam.combination", "ftjam.methods"): "combination <-> methods, not yet separated",
-}
 
 
 def _module_name(path):
@@ -104,18 +96,9 @@ def test_no_import_cycle_at_the_top_of_the_modules():
     assert _cycle(edges) is None
 
 
-def test_no_import_cycle_but_the_listed_deferred_imports():
-    edges = {a: {b for b in t if (a, b) not in ALLOWED_DEFERRED} for a, t in GRAPH.items()}
-    assert _cycle(edges) is None
-
-
-@pytest.mark.parametrize("edge", sorted(ALLOWED_DEFERRED))
-def test_each_allowed_import_is_deferred_and_still_closes_a_cycle(edge):
-    importer, imported = edge
-    assert GRAPH[importer].get(imported) is True, f"{importer} no longer defers {imported}"
-    rest = set(ALLOWED_DEFERRED) - {edge}
-    edges = {a: {b for b in t if (a, b) not in rest} for a, t in GRAPH.items()}
-    assert _cycle(edges) is not None, f"{importer} -> {imported} closes no cycle: unlist it"
+def test_no_import_cycle_even_through_deferred_imports():
+    """Imports inside functions count too: no module reaches back up the flow, even lazily."""
+    assert _cycle({a: set(t) for a, t in GRAPH.items()}) is None
 
 
 def test_the_old_import_paths_still_work():
