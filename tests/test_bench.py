@@ -138,7 +138,7 @@ def test_the_studies_at_scale_run_every_model_and_location_and_have_targets(monk
         calls.append((c_t, seed, locations, model))
         return {"study_seconds": 10.0 * len(calls), "study_peak_memory_mb": 500.0}
 
-    monkeypatch.setattr(ftjam.bench.studies, "run_study_process", fake)
+    monkeypatch.setattr(ftjam.bench._studies, "run_study_process", fake)
     rows = scale_studies(c_t=30, seed=2)
     example = ftjam.example_manipulator()
     assert calls == [

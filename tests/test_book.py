@@ -116,12 +116,17 @@ def test_chapters_cite_every_equation():
 def test_api_page_documents_every_public_module():
     api = "".join(p.read_text() for p in sorted((BOOK / "api").glob("*.md")))
     documented = set(re.findall(r"automodule:: (ftjam[\w.]*)", api))
-    modules = {
-        "ftjam." + ".".join(p.relative_to(ROOT / "ftjam").with_suffix("").parts)
-        for p in (ROOT / "ftjam").rglob("*.py")
-        if not p.name.startswith("_")
-    }
-    modules |= {"ftjam", "ftjam.plotting"}
+    # every public module and package (a package's private submodules, ``_name.py``, are
+    # documented through the package that re-exports them)
+    modules = set()
+    for p in (ROOT / "ftjam").rglob("*.py"):
+        parts = list(p.relative_to(ROOT).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts.pop()
+        if not any(part.startswith("_") for part in parts):
+            modules.add(".".join(parts))
+    modules.discard("ftjam.manipulators")  # package data: the catalogue's descriptions
+    assert {"ftjam", "ftjam.plotting", "ftjam.checks", "ftjam.combination"} <= modules
     assert modules - documented == set(), "modules without an API section"
 
 

@@ -1,4 +1,4 @@
-"""The sense rule of ftjam.checks.rules (the tie rule is tested with its users)."""
+"""The sense rule of ftjam.checks._rules (the tie rule is tested with its users)."""
 
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""The tolerances of ftjam.checks.tolerances."""
+"""The tolerances of ftjam.checks._tolerances."""
 
 from ftjam.checks import TOL
 

@@ -1,4 +1,4 @@
-"""The check_* validators of ftjam.checks.validators."""
+"""The check_* validators of ftjam.checks._validators."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Tests of ftjam.symbolic.chain: the branch chain, differentiated, matches the model and screws."""
+"""Tests of ftjam.symbolic._chain: the branch chain, differentiated, matches model and screws."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import sympy as sp
 import ftjam
 from ftjam import symbolic as S
 from ftjam.model import EXAMPLE_POSE, Geometry, example_manipulator
-from ftjam.symbolic import chain as S_chain
+from ftjam.symbolic import _chain as S_chain
 
 
 def test_branch_jacobian_proof_holds():

@@ -1,4 +1,4 @@
-"""Tests of ftjam.symbolic.lagrange: eqs. (10)-(11) and Ref. [4]'s Lagrange baseline."""
+"""Tests of ftjam.symbolic._lagrange: eqs. (10)-(11) and Ref. [4]'s Lagrange baseline."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import sympy as sp
 
 import ftjam
 from ftjam import symbolic as S
-from ftjam.symbolic import lagrange as S_lagrange
+from ftjam.symbolic import _lagrange as S_lagrange
 
 # -- eqs. (10)-(11) ------------------------------------------------------------------------
 

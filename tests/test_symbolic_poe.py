@@ -1,4 +1,4 @@
-"""Tests of ftjam.symbolic.poe: the chain of any description by products of exponentials."""
+"""Tests of ftjam.symbolic._poe: the chain of any description by products of exponentials."""
 
 from __future__ import annotations
 

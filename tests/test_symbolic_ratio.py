@@ -1,4 +1,4 @@
-"""Tests of ftjam.symbolic.ratio: eq. (12) by Cramer's rule, on the stack, and exactly."""
+"""Tests of ftjam.symbolic._ratio: eq. (12) by Cramer's rule, on the stack, and exactly."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of ftjam.symbolic.screws: eqs. (5), (8) derived, wrong inputs detected."""
+"""Tests of ftjam.symbolic._screws: eqs. (5), (8) derived, wrong inputs detected."""
 
 from __future__ import annotations
 

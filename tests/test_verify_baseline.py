@@ -1,4 +1,4 @@
-"""Tests of ftjam.verify.baseline: the Ref. [4] baseline, its command and its stored run."""
+"""Tests of ftjam.verify._baseline: the Ref. [4] baseline, its command and its stored run."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of ftjam.verify.cases: the seeded poses and cases, and the sampler's cap."""
+"""Tests of ftjam.verify._cases: the seeded poses and cases, and the sampler's cap."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ftjam import verify as V
-from ftjam.verify import cases as VC
+from ftjam.verify import _cases as VC
 
 
 def test_baseline_poses_are_nested_and_reachable():

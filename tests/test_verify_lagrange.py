@@ -1,8 +1,8 @@
-"""Tests of ftjam.verify.lagrange: the Lagrange checks catch a wrong maximizer."""
+"""Tests of ftjam.verify._lagrange: the Lagrange checks catch a wrong maximizer."""
 
 from __future__ import annotations
 
-from ftjam.verify import lagrange as VL
+from ftjam.verify import _lagrange as VL
 
 
 def test_the_lagrange_numeric_check_catches_a_wrong_maximizer(monkeypatch):

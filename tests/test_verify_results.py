@@ -1,8 +1,8 @@
-"""Tests of ftjam.verify.results: a numeric or symbolic check fails when it should."""
+"""Tests of ftjam.verify._results: a numeric or symbolic check fails when it should."""
 
 from __future__ import annotations
 
-from ftjam.verify import results as VR
+from ftjam.verify import _results as VR
 
 
 def test_numeric_check_fails_above_its_tolerance():

@@ -1,4 +1,4 @@
-"""Tests of ftjam.verify.suite: every check passes, a failing check fails, the command's output."""
+"""Tests of ftjam.verify._suite: every check passes, a failing check fails, the command's output."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import pytest
 import ftjam.cli.verify as verify_cli
 from ftjam import verify as V
 from ftjam.cli import main as cli_main
-from ftjam.verify import results as VR
+from ftjam.verify import _results as VR
 
 
 @pytest.fixture(scope="module")

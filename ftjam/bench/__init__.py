@@ -54,17 +54,17 @@ The figures depend on the machine and its load; no test asserts a time.
 
 from __future__ import annotations
 
-from .scaling import (
+from ._scaling import (
     combine_scaling,
     scaled_cases,
 )
-from .studies import (
+from ._studies import (
     default_location,
     model_study_figures,
     run_study_process,
     scale_studies,
 )
-from .targets import (
+from ._targets import (
     COMBINE_TARGET_K,
     FULL_MEASURED_K,
     FULL_SAMPLE_COLUMNS,
@@ -75,12 +75,12 @@ from .targets import (
     TILE_DEGREES,
     targets_met,
 )
-from .timings import (
+from ._timings import (
     ik_timing,
     run_comparison,
     simulate_timing,
 )
-from .weights import (
+from ._weights import (
     identity_log_weights,
     literal_ratios,
     plain_log_weights,

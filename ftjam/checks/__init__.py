@@ -25,7 +25,7 @@ that noise could flip deterministic:
 
 from __future__ import annotations
 
-from .rules import (
+from ._rules import (
     canonical_axis,
     canonical_sign,
     choose_axis,
@@ -34,8 +34,8 @@ from .rules import (
     rank_by_score,
     tied_with_best,
 )
-from .tolerances import REALIGN_TOL, TOL
-from .validators import (
+from ._tolerances import REALIGN_TOL, TOL
+from ._validators import (
     TWIST_DIMS,
     check_array,
     check_axis,

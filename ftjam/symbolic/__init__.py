@@ -35,7 +35,7 @@ sparse polynomial ring, where differentiation with respect to ``q_k`` is the der
 
 from __future__ import annotations
 
-from .chain import (
+from ._chain import (
     BranchChainExpr,
     BranchJacobianProof,  # noqa: F401 (a result class, documented with its function)
     BranchSymbols,
@@ -46,7 +46,7 @@ from .chain import (
     geometry_values,
     prove_branch_jacobian,
 )
-from .lagrange import (
+from ._lagrange import (
     LagrangeResult,
     SingleCaseLagrange,  # noqa: F401 (a result class, documented with its function)
     lagrange_backup_axis,
@@ -56,9 +56,9 @@ from .lagrange import (
     rational_cases,
     solve_lagrange_conditions,
 )
-from .planar import PlanarProof, planar_column_expr, planar_identity
-from .poe import PoeChainExpr, poe_branch_jacobian_by_differentiation, poe_chain_expr
-from .ratio import (
+from ._planar import PlanarProof, planar_column_expr, planar_identity
+from ._poe import PoeChainExpr, poe_branch_jacobian_by_differentiation, poe_chain_expr
+from ._ratio import (
     CramerProof,  # noqa: F401 (a result class, documented with its function)
     ExactInstance,  # noqa: F401 (a result class, documented with its function)
     StackProof,  # noqa: F401 (a result class, documented with its function)
@@ -66,7 +66,7 @@ from .ratio import (
     exact_ratio_instance,
     stacked_rows_identity,
 )
-from .screws import (
+from ._screws import (
     ColumnDerivation,  # noqa: F401 (a result class, documented with its function)
     derive_moment_matrix,
     moment_matrix_expr,

@@ -21,10 +21,10 @@ from __future__ import annotations
 
 # The names of ``__all__``, and (marked F401) the constants and each check, importable from here
 # as before: the notebooks call checks one by one; the command runs CHECKS and CATALOGUE_CHECKS.
-from . import suite as _suite
-from .baseline import BaselineRow, format_baseline, read_baseline, run_baseline
-from .cases import MAX_DRAWS_PER_POSE, baseline_cases, baseline_poses  # noqa: F401
-from .chain import (
+from . import _suite
+from ._baseline import BaselineRow, format_baseline, read_baseline, run_baseline
+from ._cases import MAX_DRAWS_PER_POSE, baseline_cases, baseline_poses  # noqa: F401
+from ._chain import (
     check_branch_jacobian_numeric,  # noqa: F401
     check_branch_jacobian_symbolic,  # noqa: F401
     check_column_identity,  # noqa: F401
@@ -32,12 +32,12 @@ from .chain import (
     check_forward_kinematics,  # noqa: F401
     check_poe_jacobian_numeric,  # noqa: F401
 )
-from .lagrange import (
+from ._lagrange import (
     check_lagrange_one_pose,  # noqa: F401
     check_lagrange_single,  # noqa: F401
     check_lagrange_single_numeric,  # noqa: F401
 )
-from .ratio import (
+from ._ratio import (
     check_cramer,  # noqa: F401
     check_exact_instances,  # noqa: F401
     check_planar_identity,  # noqa: F401
@@ -45,8 +45,8 @@ from .ratio import (
     check_ratio_numeric,  # noqa: F401
     check_stacked_rows,  # noqa: F401
 )
-from .results import SEED, CheckResult  # noqa: F401
-from .suite import CATALOGUE_CHECKS, format_table, run_checks  # noqa: F401
+from ._results import SEED, CheckResult  # noqa: F401
+from ._suite import CATALOGUE_CHECKS, format_table, run_checks  # noqa: F401
 
 # Bound here, with its comment, so that the book (``automodule:: ftjam.verify``) documents it;
 # the command reads it from here at run time (a caller may replace it).

@@ -14,7 +14,7 @@ import numpy as np
 import sympy as sp
 
 from ..model import _chain_lists, _ListAlgebra
-from .screws import revolute_column_expr
+from ._screws import revolute_column_expr
 
 __all__ = [
     "BranchSymbols",

@@ -21,7 +21,7 @@ import sympy as sp
 from ..checks import TOL, choose_axis
 from ..combination import check_cases
 from ..failure import log_weight
-from .screws import _column3, vector_symbols
+from ._screws import _column3, vector_symbols
 
 __all__ = [
     "lagrange_single_case",

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from .. import symbolic as sym
 from ..combination import combine
 from ..model import example_manipulator
-from .cases import baseline_cases, baseline_poses
-from .results import SEED
+from ._cases import baseline_cases, baseline_poses
+from ._results import SEED
 
 __all__ = [
     "BaselineRow",

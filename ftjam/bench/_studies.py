@@ -14,7 +14,7 @@ import numpy as np
 from ..checks import TOL
 from ..model import example_manipulator
 from ..study import failure_cases, sample_poses
-from .targets import SCALE_POSES, SCALE_STUDIES
+from ._targets import SCALE_POSES, SCALE_STUDIES
 
 __all__ = [
     "run_study_process",

@@ -12,7 +12,7 @@ import numpy as np
 from ..checks import check_index
 from ..failure import failure_case
 from ..model import EXAMPLE_POSE, LOCATION_A, example_manipulator
-from .results import SEED
+from ._results import SEED
 
 __all__ = [
     "baseline_poses",

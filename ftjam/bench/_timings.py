@@ -8,8 +8,8 @@ import numpy as np
 
 from ..model import LOCATION_A, example_manipulator
 from ..study import failure_cases, sample_poses
-from .studies import default_location
-from .targets import COMPARISON_CT
+from ._studies import default_location
+from ._targets import COMPARISON_CT
 
 __all__ = [
     "ik_timing",

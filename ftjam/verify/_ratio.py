@@ -18,9 +18,9 @@ from ..failure import constraint_wrench, fault_tolerance_ratio, fault_tolerance_
 from ..jacobians import branch_jacobian
 from ..planar import force_line_distance
 from ..screws import planar_revolute_column
-from .results import SEED, CheckResult, _numeric, _symbolic
+from ._results import SEED, CheckResult, _numeric, _symbolic
 
-# the checks are listed in ftjam.verify.suite.CHECKS and reached from there (none in the API)
+# the checks are listed in ftjam.verify._suite.CHECKS and reached from there (none in the API)
 __all__ = []
 
 

@@ -15,10 +15,10 @@ import sympy as sp
 from .. import symbolic as sym
 from ..checks import TOL, canonical_sign
 from ..failure import backup_row, optimal_backup_axis
-from .cases import baseline_cases, baseline_poses
-from .results import SEED, CheckResult, _numeric, _symbolic
+from ._cases import baseline_cases, baseline_poses
+from ._results import SEED, CheckResult, _numeric, _symbolic
 
-# the checks are listed in ftjam.verify.suite.CHECKS and reached from there (none in the API)
+# the checks are listed in ftjam.verify._suite.CHECKS and reached from there (none in the API)
 __all__ = []
 
 

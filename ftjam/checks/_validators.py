@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .tolerances import TOL
+from ._tolerances import TOL
 
 __all__ = [
     "check_array",

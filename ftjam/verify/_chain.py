@@ -16,10 +16,10 @@ from .. import symbolic as sym
 from ..checks import TOL
 from ..model import Geometry, example_manipulator
 from ..screws import moment_matrix, revolute_column
-from .cases import _sample_poses
-from .results import SEED, _numeric, _symbolic
+from ._cases import _sample_poses
+from ._results import SEED, _numeric, _symbolic
 
-# the checks are listed in ftjam.verify.suite.CHECKS and reached from there (none in the API)
+# the checks are listed in ftjam.verify._suite.CHECKS and reached from there (none in the API)
 __all__ = []
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from .chain import (
+from ._chain import (
     check_branch_jacobian_numeric,
     check_branch_jacobian_symbolic,
     check_column_identity,
@@ -12,8 +12,8 @@ from .chain import (
     check_forward_kinematics,
     check_poe_jacobian_numeric,
 )
-from .lagrange import check_lagrange_one_pose, check_lagrange_single, check_lagrange_single_numeric
-from .ratio import (
+from ._lagrange import check_lagrange_one_pose, check_lagrange_single, check_lagrange_single_numeric
+from ._ratio import (
     check_cramer,
     check_exact_instances,
     check_planar_identity,
@@ -21,7 +21,7 @@ from .ratio import (
     check_ratio_numeric,
     check_stacked_rows,
 )
-from .results import CheckResult
+from ._results import CheckResult
 
 __all__ = [
     "CHECKS",

@@ -12,7 +12,7 @@ from ..failure import fault_tolerance_ratio_det
 from ..model import LOCATION_A, example_manipulator
 from ..screws import revolute_column
 from ..study import CHUNK_COLUMNS, failure_cases, sample_poses
-from .scaling import _best_time, _relative, combine_scaling
+from ._scaling import _best_time, _relative, combine_scaling
 
 __all__ = [
     "literal_ratios",

@@ -14,7 +14,7 @@ import numpy as np
 from ..checks import check_count, check_seed
 from ..combination import check_cases, combine, log_weights
 from ..study import CHUNK_COLUMNS
-from .targets import FULL_MEASURED_K, FULL_SAMPLE_COLUMNS, SCALING_K, TILE_DEGREES
+from ._targets import FULL_MEASURED_K, FULL_SAMPLE_COLUMNS, SCALING_K, TILE_DEGREES
 
 __all__ = [
     "scaled_cases",

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .tolerances import TOL
-from .validators import check_array, check_axis
+from ._tolerances import TOL
+from ._validators import check_array, check_axis
 
 __all__ = [
     "canonical_sign",
