@@ -368,7 +368,7 @@ def test_the_guarantee_alone_restores_every_case_when_the_senses_cancel(case):
     """With the robust realignment taken away, the paper's senses cancel on these sets; the
     guarantee (best single axis or max-min axis) must still return an axis restoring all."""
     B, d = case
-    with mock.patch.object(ftjam.combination, "_robust_senses", _paper_senses):
+    with mock.patch.object(ftjam.combination._combine, "_robust_senses", _paper_senses):
         r, warned = _combine_and_record(B, d)
     _assert_guarantee(B, d, r, warned)
     if np.any(r.paper_f_opt == 0):
@@ -384,7 +384,7 @@ def test_the_guarantee_checks_can_fail():
     r, warned = _combine_and_record(B, d)
     np.testing.assert_array_equal(r.paper_f_opt, [0.0, 0.0, 1.0])  # eq. (18): a - a + b = b
     assert r.fragile and r.restores_all and np.all(r.f_opt > 0) and not warned
-    with mock.patch.object(ftjam.combination, "_robust_senses", _paper_senses):
+    with mock.patch.object(ftjam.combination._combine, "_robust_senses", _paper_senses):
         bare, warned = _combine_and_record(B, d, guarantee=False)
         guarded, _ = _combine_and_record(B, d)
     assert not bare.restores_all and not warned
@@ -404,8 +404,8 @@ def test_an_unmet_guarantee_warns_and_carries_the_best_alternative():
     found = np.array([0.6, 0.8, 0.0])
     budget_ran_out = SimpleNamespace(axis=found, min_f=0.0, upper_bound=None)
     with (
-        mock.patch.object(ftjam.combination, "_robust_senses", _paper_senses),
-        mock.patch("ftjam.combination.max_min_method", return_value=budget_ran_out),
+        mock.patch.object(ftjam.combination._combine, "_robust_senses", _paper_senses),
+        mock.patch("ftjam.combination._combine.max_min_method", return_value=budget_ran_out),
     ):
         r, warned = _combine_and_record(B, d)
     assert warned and not r.restores_all and r.fallback is None

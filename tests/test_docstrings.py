@@ -97,8 +97,14 @@ WITH_PARAMETERS = [(name, obj) for name, obj in CALLABLES if _parameters(obj)]
 def test_the_walk_finds_the_public_api():
     names = dict(CALLABLES)
     assert len(CALLABLES) > 100
-    for expected in ("ftjam.combination.combine", "ftjam.cli.main", "ftjam.study.run_study"):
-        assert expected in names
+    # keyed by the module that defines each object (a package's private room, for a package)
+    import ftjam.cli
+    import ftjam.combination
+    import ftjam.study
+
+    found = {id(obj) for obj in names.values()}
+    for expected in (ftjam.combination.combine, ftjam.cli.main, ftjam.study.run_study):
+        assert id(expected) in found, expected.__qualname__
 
 
 @pytest.mark.parametrize("name, obj", WITH_PARAMETERS, ids=[n for n, _ in WITH_PARAMETERS])

@@ -1,0 +1,247 @@
+"""The log weights of eq. (16): the axis set, the ratios and the one kernel of both paths."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..checks import (  # check_cases: re-exported, ftjam.combination.check_cases keeps working
+    TOL,
+    check_array,
+    check_cases,
+)
+
+__all__ = [
+    "axis_set",
+    "single_case_ratios",
+    "ratio_matrix",
+    "log_weights",
+]
+
+#: Entries of one chunk of G held in memory at once by :func:`log_weights`.
+CHUNK_ENTRIES = 1 << 22
+
+
+def axis_set(B):
+    r"""The single-case optimal axes as columns, eq. (13): ``s_k = B_k / |B_k|``.
+
+    .. math::
+
+        {}^{i}S = \pm\begin{bmatrix} {}^{i}\mathbf{s}_1 & \cdots & {}^{i}\mathbf{s}_k & \cdots &
+        {}^{i}\mathbf{s}_{n_{ia}\times c_t}\end{bmatrix}
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, K)
+
+    Examples
+    --------
+    >>> axis_set([[0, -0.428, 0]])
+    array([[ 0.],
+           [-1.],
+           [ 0.]])
+    """
+    B = check_array(B, "B", shape=(None, 3))
+    norms = np.linalg.norm(B, axis=1)
+    if np.any(norms == 0):
+        raise ValueError(f"B[{int(np.argmin(norms))}] is zero: its optimal axis is undefined")
+    return (B / norms[:, None]).T
+
+
+def single_case_ratios(B, d):
+    r"""Ratio of each case at its own optimum, eq. (14): ``f_k = |B_k| / d_k``.
+
+    .. math::
+
+        {}^{i}\mathbf{f} = \begin{bmatrix}{}^{i}f_1 & \cdots & {}^{i}f_{n_{ia}\times c_t}
+        \end{bmatrix}^T,\qquad {}^{i}f_k = {}^{i}f({}^{i}\mathbf{s}_k)
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+        The rows ``B_g`` of the failure cases (eq. 10), one per case.
+    d : array_like, shape (K,)
+        The positive ``d_g = |N^T c_j|`` of the cases (the denominators of eq. 12).
+
+    Examples
+    --------
+    >>> single_case_ratios([[0, -0.428, 0]], [0.5])
+    array([0.856])
+    """
+    B, d = check_cases(B, d)
+    return np.linalg.norm(B, axis=1) / d
+
+
+def ratio_matrix(B, d, S=None):
+    r"""The matrix ``G`` of eq. (15): ``G[g, k] = |B_g . s_k| / d_g``.
+
+    .. math::
+
+        {}^{i}G = \left[{}^{i}f_{g,k}\right],\qquad
+        {}^{i}f_{g,k} = {}^{i}f_g({}^{i}\mathbf{s}_k) = \frac{|B_g\,\mathbf{s}_k|}{d_g}
+
+    Entries with ``|cos(s_g, s_k)| <= TOL`` are set to exactly zero (see the module notes).
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+    d : array_like, shape (K,)
+    S : array_like, shape (3, M), optional
+        Candidate axes (unit columns); :func:`axis_set` of ``B`` if omitted.
+
+    Returns
+    -------
+    numpy.ndarray, shape (K, M)
+        Row ``g`` is a failure case, column ``k`` a candidate axis; ``diag(G) = f``.
+    """
+    B, d = check_cases(B, d)
+    S = axis_set(B) if S is None else _check_axes(S, "S")
+    Bn = np.linalg.norm(B, axis=1)
+    cos = np.abs((B / Bn[:, None]) @ S)
+    cos[cos <= TOL] = 0.0
+    return cos * (Bn / d)[:, None]
+
+
+def _check_axes(S, name):
+    S = check_array(S, name, shape=(3, None))
+    norms = np.linalg.norm(S, axis=0)
+    if np.any(np.abs(norms - 1.0) > 1e3 * TOL):
+        raise ValueError(f"{name} must hold unit axes as columns")
+    return S
+
+
+def log_weights(B, d, S=None, chunk_entries=CHUNK_ENTRIES):
+    r"""Logarithms of the weights of eq. (16), ``log w_k = sum_g log f_{g,k}``, chunk by chunk.
+
+    .. math::
+
+        {}^{i}w_k = \prod_{g=1}^{n_{ia}\times c_t} {}^{i}f_{g,k}
+
+    Computed as ``sum_g log|cos(s_g, s_k)| + sum_g log f_g`` over chunks of columns of ``G``, so
+    the whole ``K x K`` matrix is never held and the product cannot underflow. A zero ratio gives
+    ``-inf``.
+
+    Parameters
+    ----------
+    B : array_like, shape (K, 3)
+    d : array_like, shape (K,)
+    S : array_like, shape (3, M), optional
+        Candidate axes; :func:`axis_set` of ``B`` if omitted.
+    chunk_entries : int, optional
+        Entries of ``G`` evaluated at once.
+
+    Returns
+    -------
+    numpy.ndarray, shape (M,)
+
+    Examples
+    --------
+    >>> B = np.full((2000, 3), [0.5, 0.0, 0.0])  # 0.5**2000 underflows to 0.0
+    >>> lw = log_weights(B, np.ones(2000))
+    >>> bool(np.allclose(lw, 2000 * np.log(0.5))), float(np.prod(np.exp(lw)))
+    (True, 0.0)
+    """
+    B, d = check_cases(B, d)
+    S = axis_set(B) if S is None else _check_axes(S, "S")
+    UT, base = _kernel_inputs(B, d)
+    K, M = B.shape[0], S.shape[1]
+    step = _chunk_columns(K, chunk_entries)
+    out = np.empty(M)
+    for k0 in range(0, M, step):
+        # column k of G, row-wise
+        out[k0 : k0 + step] = _log_weight_columns(
+            np.ascontiguousarray(S[:, k0 : k0 + step].T), UT, base
+        )
+    return out
+
+
+#: Cosines multiplied together before one ``log`` in :func:`log_weights`. In a column without
+#: a zero ratio every ``|cos| > TOL``, so a product of 16 is above ``TOL**16 = 1e-144``, far
+#: from underflow; a column with a zero ratio is set to ``-inf`` whatever its product.
+_GROUP = 16
+
+
+def _kernel_inputs(B, d):
+    """The unit rows of ``B`` as columns ``(3, K)`` (contiguous) and ``sum_g log f_g``."""
+    Bn = np.linalg.norm(B, axis=1)
+    UT = np.ascontiguousarray((B / Bn[:, None]).T)  # (3, K): a chunk's rows are contiguous
+    return UT, float(np.sum(np.log(Bn / d)))
+
+
+def _chunk_columns(K, chunk_entries):
+    """Columns of ``G`` per chunk for ``chunk_entries`` entries at once (at least 1)."""
+    return max(1, int(chunk_entries) // K)
+
+
+#: Cases per block of :func:`_log_weight_columns` (a multiple of :data:`_GROUP`). Fixed, so
+#: that a candidate's ``log w`` is the same sequence of operations whichever batch, block or
+#: path asks for it: its sum runs over the same blocks in the same order.
+_BLOCK_CASES = 4096
+
+#: Candidates per block of :func:`_log_weight_columns`: ``16 x 4096`` cosines (512 kB) stay in
+#: the processor cache through the kernel's passes. Speed only (rows do not interact).
+_BLOCK_CANDIDATES = 16
+
+#: A group product ``|prod|`` at or below this may hide a zero ratio (``|cos| <= TOL``); only
+#: the blocks of a candidate with such a product are searched for one. Every ``|cos|`` is at
+#: most ``1 + 4e-16``, so a group holding a ``|cos| <= TOL`` has ``|prod| <= TOL (1 + 1e-14)``;
+#: the factor 2 leaves room for any rounding. Speed only: the search decides.
+_ZERO_SUSPECT = 2.0 * TOL
+
+
+def _log_weight_rows(cols, UT, out, zero):
+    """``sum_g log|cos(s_g, s)|`` of the candidates ``cols`` (``(m, 3)``) into ``out``/``zero``.
+
+    Blocks of :data:`_BLOCK_CANDIDATES` candidates by :data:`_BLOCK_CASES` cases: the cosines
+    (a matrix product), their products by groups of :data:`_GROUP` (signed: ``|prod|`` is the
+    product of the ``|cos|`` to the last bit), one ``log`` per group and a sum per block; the
+    blocks of a candidate are added in order. A candidate with a group product at or below
+    :data:`_ZERO_SUSPECT` in a block has that block searched for a ``|cos| <= TOL``.
+    """
+    K = UT.shape[1]
+    m = cols.shape[0]
+    buf = np.empty((_BLOCK_CANDIDATES, _BLOCK_CASES))
+    with np.errstate(divide="ignore"):
+        for r0 in range(0, m, _BLOCK_CANDIDATES):
+            c = cols[r0 : r0 + _BLOCK_CANDIDATES]
+            r = c.shape[0]
+            total = out[r0 : r0 + r]
+            has_zero = zero[r0 : r0 + r]
+            for b0 in range(0, K, _BLOCK_CASES):
+                n = min(_BLOCK_CASES, K - b0)
+                cos = buf[:r, :n]
+                np.matmul(c, UT[:, b0 : b0 + n], out=cos)
+                nG = n - n % _GROUP
+                prod = np.multiply.reduce(cos[:, :nG].reshape(r, _GROUP, nG // _GROUP), axis=1)
+                np.abs(prod, out=prod)
+                suspect = (prod <= _ZERO_SUSPECT).any(axis=1)
+                if nG < n:
+                    rest = np.abs(cos[:, nG:])
+                    suspect |= rest.min(axis=1) <= _ZERO_SUSPECT
+                if suspect.any():
+                    rows = np.flatnonzero(suspect)
+                    has_zero[rows] |= np.abs(cos[rows]).min(axis=1) <= TOL
+                total += np.log(prod).sum(axis=1)
+                if nG < n:
+                    total += np.log(rest).sum(axis=1)
+
+
+def _log_weight_columns(cols, UT, base):
+    """``log w`` of the candidates ``cols`` (rows, ``(m, 3)``): the one kernel of eq. (16).
+
+    ``sum_g log|cos(s_g, s)| + base``, one ``log`` per product of :data:`_GROUP` cosines, a
+    candidate with ``|cos| <= TOL`` somewhere set to ``-inf``, over blocks of
+    :data:`_BLOCK_CASES` cases (:func:`_log_weight_rows`). Both paths of :func:`combine` call
+    it: a candidate's value is the same computation whichever path, batch or block of
+    candidates asks for it, up to the rounding of the three-term dot products by the BLAS.
+    """
+    m = cols.shape[0]
+    total = np.zeros(m)
+    zero = np.zeros(m, dtype=bool)
+    _log_weight_rows(cols, UT, total, zero)
+    total += base
+    total[zero] = -np.inf
+    return total
