@@ -91,6 +91,14 @@ def test_every_equation_label_is_defined_once_in_toc_order():
     assert found == LABELS
 
 
+def _public_module(obj):
+    """The module a reader imports ``obj`` from: its own, or the package whose private room
+    (``_name.py``) defines it (``ftjam.failure._case`` -> ``ftjam.failure``)."""
+    parts = obj.__module__.split(".")
+    cut = next((k for k, part in enumerate(parts) if part.startswith("_")), len(parts))
+    return ".".join(parts[:cut])
+
+
 def test_each_equation_names_exactly_its_registry_functions():
     """After each labelled equation, the '**In ftjam:**' line links the functions of EQUATIONS."""
     for path, text in _chapter_text():
@@ -102,7 +110,7 @@ def test_each_equation_names_exactly_its_registry_functions():
             assert after.startswith("**In ftjam:**"), f"{path.name}: eq. ({n}) names no function"
             paragraph = after.split("\n\n", 1)[0]
             named = set(_FUNC_ROLE.findall(paragraph))
-            expected = {f"{f.__module__}.{f.__name__}" for f in EQUATIONS[n]}
+            expected = {f"{_public_module(f)}.{f.__name__}" for f in EQUATIONS[n]}
             assert named == expected, f"{path.name}: eq. ({n}) names {named}, registry {expected}"
 
 

@@ -1,0 +1,62 @@
+r"""One failure case: constraint wrench, backup row ``B``, optimal axis and the ratio of eq. (12).
+
+Equations (7)-(12). A *failure case* is the jam of one active joint ``j`` of one branch at one
+pose, seen from one backup location. All that the combination of eqs. (13)-(20) needs from it is
+the pair ``(B, d)``:
+
+* ``B = N^T C(p_r) R_r`` (eq. 10), a row in R^3, and
+* ``d = |N^T c_j|``, the projection of the jammed joint's column on the constraint wrench,
+
+because by the branch identity (proved in the book) the ratio of eq. (12) for any unit backup
+axis ``a`` is ``|B a| / d``.
+"""
+
+from __future__ import annotations
+
+from ._batched import (
+    BACKUP_TYPES,
+    batched_backup_rows,
+    batched_constraint_wrenches,
+    batched_failure_cases,
+    batched_jammed_projections,
+)
+from ._case import (
+    backup_row,
+    constraint_wrench,
+    failure_case,
+    jammed_projection,
+    optimal_backup_axis,
+    relative_rotation,
+)
+from ._ratios import (
+    RATIO_UNITS,
+    axis_ratio,
+    axis_ratios,
+    fault_tolerance_ratio,
+    fault_tolerance_ratio_det,
+    leg_force_ratio,
+    log_weight,
+    ratio_unit,
+)
+
+__all__ = [
+    "batched_constraint_wrenches",
+    "batched_jammed_projections",
+    "batched_backup_rows",
+    "batched_failure_cases",
+    "BACKUP_TYPES",
+    "constraint_wrench",
+    "relative_rotation",
+    "backup_row",
+    "optimal_backup_axis",
+    "jammed_projection",
+    "failure_case",
+    "axis_ratio",
+    "axis_ratios",
+    "log_weight",
+    "fault_tolerance_ratio",
+    "fault_tolerance_ratio_det",
+    "RATIO_UNITS",
+    "ratio_unit",
+    "leg_force_ratio",
+]
