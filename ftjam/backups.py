@@ -22,7 +22,7 @@ import numpy as np
 
 from .checks import check_array, check_rotation
 
-__all__ = ["BackupLocation"]
+__all__ = ["BackupLocation", "locations_from_description"]
 
 
 @dataclass(frozen=True)
@@ -250,3 +250,51 @@ class BackupLocation:
         a = check_array(axis, "axis", shape=(3,))
         design_pose = model.home_pose if design_pose is None else design_pose
         return self.rotation(model, design_pose, branch).T @ a
+
+
+def locations_from_description(description):
+    """The candidate backup locations of a description, one per name, tuple of BackupLocation.
+
+    A name's location gathers the point of every branch that lists it (``None`` for a branch
+    that does not), in the order the names first appear branch by branch; it must lie on the
+    same link and have the same type in every branch that lists it.
+
+    Parameters
+    ----------
+    description : ManipulatorDescription
+        The description whose branches list their backup locations
+        (:class:`~ftjam.description.BackupSpec`).
+
+    Returns
+    -------
+    tuple of BackupLocation
+
+    Raises
+    ------
+    ValueError
+        If a name is on different links or has different types in different branches.
+
+    Examples
+    --------
+    >>> from ftjam.model import example_manipulator
+    >>> locs = locations_from_description(example_manipulator().description)
+    >>> [loc.name for loc in locs][:3]
+    ['A', 'base_mid', 'link1_mid']
+    """
+    names = []
+    for b in description.branches:
+        names += [s.name for s in b.backups if s.name not in names]
+    locs = []
+    for name in names:
+        specs = [next((s for s in b.backups if s.name == name), None) for b in description.branches]
+        links = {s.link for s in specs if s is not None}
+        if len(links) != 1:
+            raise ValueError(
+                f"backup location {name!r} is on different links in different branches"
+            )
+        types = {s.type for s in specs if s is not None}
+        if len(types) != 1:
+            raise ValueError(f"backup location {name!r} has different types in different branches")
+        points = tuple(None if s is None else s.point for s in specs)
+        locs.append(BackupLocation(name, links.pop(), branch_points=points, type=types.pop()))
+    return tuple(locs)

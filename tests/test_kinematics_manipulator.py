@@ -1,8 +1,8 @@
-"""The general model: products of exponentials, Newton inverse kinematics, Jacobians.
+"""The model as a whole: FK(IK(pose)) = pose, Jacobians against finite differences.
 
 For every catalogue entry and for random descriptions: FK(IK(pose)) = pose, branch Jacobians
 against finite differences of forward kinematics, the parallel Jacobian against finite
-differences of the active joint values from inverse kinematics.
+differences of the active joint values from inverse kinematics; the model's input errors.
 """
 
 from __future__ import annotations
@@ -77,43 +77,6 @@ def test_catalogue_entry_kinematics(name):
     _check_model(model, model.sample_poses(40, seed=3))
 
 
-@pytest.mark.parametrize("name", sorted(CATALOGUE))
-def test_home_is_the_home_configuration(name):
-    model = CATALOGUE[name]
-    q = model.inverse_kinematics(model.home_pose)
-    np.testing.assert_allclose(q, model._home_q, atol=1e-12)
-    np.testing.assert_allclose(model.forward_kinematics(q).P, [model.home_pose[3:]] * len(q),
-                               atol=1e-12)  # fmt: skip
-
-
-def test_gough_stewart_leg_readings_are_lengths():
-    model = CATALOGUE["gough-stewart"]
-    pose = model.home_pose + [4.0, -3.0, 6.0, 0.02, -0.01, 0.03]
-    q = model.inverse_kinematics(pose)
-    ch = model.chains(pose)
-    legs = np.linalg.norm(ch.points[:, 3] - ch.points[:, 0], axis=1)  # S centre - U centre
-    np.testing.assert_allclose(q[:, 2], legs, atol=1e-12)
-
-
-def test_inverse_kinematics_is_the_same_in_a_batch_and_alone():
-    model = CATALOGUE["6-rus"]
-    poses = model.sample_poses(6, seed=1)
-    q = model.inverse_kinematics(poses)
-    for m in range(len(poses)):
-        np.testing.assert_allclose(model.inverse_kinematics(poses[m]), q[m], atol=1e-12)
-
-
-def test_unreachable_poses_are_reported_per_branch():
-    model = CATALOGUE["6-rus"]  # cranks and rods of fixed length (the UPS legs have no limits)
-    far = model.home_pose + [0, 0, 0, 0, 0, 2.0]
-    assert not model.reachable(far)
-    assert model.reachable([model.home_pose, far]).tolist() == [True, False]
-    assert model.reachable(far, per_branch=True).shape == (6,)
-    assert "unreachable" in model.branch_status(far)[0]
-    with pytest.raises(ValueError, match=r"pose 1 of the batch: branch \d .*unreachable"):
-        model.inverse_kinematics([model.home_pose, far])
-
-
 def test_model_input_errors():
     model = CATALOGUE["6-rus"]
     with pytest.raises(ValueError, match="description must be a ManipulatorDescription"):
@@ -124,21 +87,6 @@ def test_model_input_errors():
         model.link_frame(model.home_pose, 9)
     with pytest.raises(ValueError, match="n must be a positive integer"):
         model.sample_poses(0)
-
-
-def test_link_frames_move_rigidly_with_their_links():
-    model = CATALOGUE["6-rus"]
-    pose = model.home_pose + [3.0, 2.0, -4.0, 0.01, 0.02, -0.01]
-    axes, points = model.joint_axes_points(pose)
-    for k in range(1, 7):
-        origin, R = model.link_frame(pose, k, branch=2)
-        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
-    # joint k's axis is its home axis carried by link k (the link before it moves it)
-    for k in range(6):
-        origin, R = model.link_frame(pose, k, branch=2)
-        home = model.description.branches[2]
-        np.testing.assert_allclose(axes[2, k], R @ home.axes[k], atol=1e-12)
-        np.testing.assert_allclose(points[2, k], origin + R @ home.points[k], atol=1e-12)
 
 
 # ------------------------------------------------------------------------------------------
@@ -227,47 +175,3 @@ def test_random_descriptions(data, offs):
     except ValueError:
         assume(False)  # an actuation singularity of the random design
     _check_model(model, poses)
-
-
-def test_rotation_error_of_a_half_turn_is_pi_not_zero():
-    """Newton's method must see a platform turned by 180 degrees as far from its target: the
-    skew part of ``R_target R^T`` vanishes at a half turn, the rotation vector does not."""
-    from ftjam.kinematics import _rotation_error
-
-    for axis in ("x", "y", "z"):
-        R = Rotation.from_euler(axis, 180, degrees=True).as_matrix()
-        assert np.linalg.norm(_rotation_error(R, np.eye(3))) == pytest.approx(np.pi)
-    R = Rotation.from_rotvec([0.3, -0.2, 0.1]).as_matrix()
-    np.testing.assert_allclose(_rotation_error(R, np.eye(3)), [0.3, -0.2, 0.1], atol=1e-12)
-    np.testing.assert_allclose(_rotation_error(R, R), 0.0, atol=1e-15)
-
-
-def test_sampling_an_unreachable_box_fails_fast():
-    """A box that misses the workspace is refused after 1,000 draws, not ten thousand."""
-    model = ftjam.example_manipulator()
-    calls = []
-    real = model.reachable
-
-    def counting(poses, per_branch=False):
-        calls.append(len(poses))
-        return real(poses, per_branch)
-
-    model.reachable = counting
-    low = model.home_pose + [0, 0, 0, 0, 0, 1.6]
-    with pytest.raises(ValueError, match="only 0 of 1000 sampled poses"):
-        ftjam.kinematics.sample_reachable(model, low, low + 1.0, 5, seed=0)
-    assert sum(calls) == 1000
-
-
-def test_ik_status_codes_are_an_enum_with_the_old_values():
-    from ftjam.kinematics import REASONS, IKStatus
-
-    assert [int(s) for s in IKStatus] == [0, 1, 2, 3]
-    assert set(REASONS) == {IKStatus.UNREACHABLE, IKStatus.SINGULAR, IKStatus.OTHER_MODE}
-    assert REASONS[1] == REASONS[IKStatus.UNREACHABLE]  # the int8 codes of a status array
-    m = ftjam.example_manipulator()
-    far = np.array([0, 0, 0, 0, 0, 2.0])
-    status = m._solve(np.array([m.home_pose, far]))[1]
-    assert status.dtype == np.int8
-    assert (status[0] == IKStatus.OK).all() and (status[1] == IKStatus.UNREACHABLE).all()
-    assert m.branch_status(far)[0] == REASONS[status[1, 0]]

@@ -1,0 +1,312 @@
+r"""The inverse kinematics: Newton's method by continuation from the home pose, batched.
+
+Every branch of every pose is solved at once (:func:`solve`), along the straight path of poses
+from the home pose, retried with shorter steps, and its solutions are kept in a small cache of
+the model (:func:`remember`); a branch that does not reach a pose, is singular there or reaches
+it in another working mode gets an :class:`IKStatus` (the notes of :mod:`ftjam.kinematics`).
+The sampler of reachable poses (:func:`sample_reachable`) keeps the solutions it found.
+
+The functions take the :class:`~ftjam.kinematics.ParallelManipulator` whose branches they
+solve (its forward kinematics ``_fk``, twist columns ``_jacobian_of``, home chain and cache);
+the model's methods call them.
+"""
+
+from __future__ import annotations
+
+import enum
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ..checks import TOL
+from ._forward import _as_poses, platform_rotation
+
+__all__ = [
+    "IK_RESIDUAL",
+    "SINGULAR_RCOND",
+    "IKStatus",
+    "REASONS",
+    "STEP_ANGLE",
+    "STEP_LENGTH",
+    "DRAWS_PER_REACHABLE",
+    "sample_reachable",
+]
+
+#: Newton's method stops when the pose error (radians and metres, largest component) is below.
+IK_RESIDUAL = 1e-11
+#: A branch is singular when ``sigma_min / sigma_max`` of its Jacobian is at most this.
+SINGULAR_RCOND = float(np.sqrt(TOL))
+#: Largest change of a pose angle, degrees, per continuation step of the inverse kinematics.
+STEP_ANGLE = 10.0
+#: Largest move of the platform point per continuation step, as a fraction of the size.
+STEP_LENGTH = 0.1
+
+_MID_RESIDUAL = 1e-7  # intermediate continuation steps
+_MID_ITERATIONS = 10
+_FINAL_ITERATIONS = 30
+_MAX_STEPS = 64
+_CACHE_SIZE = 8
+
+
+class IKStatus(enum.IntEnum):
+    """The status of a branch at a pose after the inverse kinematics (stored as ``int8``).
+
+    Attributes
+    ----------
+    OK
+        Solved: the branch reaches the pose from home, nonsingular, in its working mode.
+    UNREACHABLE
+        Newton's method finds no configuration of the branch on the path from the home pose.
+    SINGULAR
+        The branch Jacobian at the solution has ``sigma_min <= SINGULAR_RCOND sigma_max``.
+    OTHER_MODE
+        The branch Jacobian's determinant changed sign on the path: another working mode.
+    """
+
+    OK = 0
+    UNREACHABLE = 1
+    SINGULAR = 2
+    OTHER_MODE = 3
+
+
+#: Poses solved together by the inverse kinematics: a block's arrays stay in the processor
+#: cache (measured on the Gough-Stewart platform: a third faster than one block of 16,384
+#: poses). Speed only.
+_IK_BLOCK = 1024
+
+#: The text of each status code of a branch at a pose but :attr:`IKStatus.OK`.
+REASONS = {
+    IKStatus.UNREACHABLE: "unreachable: Newton's method finds no configuration of the branch "
+    "on the path of poses from the home pose",
+    IKStatus.SINGULAR: "singular: the branch Jacobian has no inverse "
+    "(sigma_min <= sqrt(TOL) sigma_max)",
+    IKStatus.OTHER_MODE: "another working mode: the branch Jacobian's determinant changed sign "
+    "on the path from the home pose (the branch crossed a singularity)",
+}
+
+
+def _rotation_error(R_target, R):
+    """Rotation vector of ``R_target R^T`` (world frame), (..., 3), for every angle up to pi.
+
+    SciPy's :meth:`~scipy.spatial.transform.Rotation.as_rotvec`: a turn by exactly pi has a
+    rotation vector of length pi (the skew part of ``R_target R^T`` vanishes there, so a formula
+    built on it alone would call the error zero and let Newton's method accept a platform turned
+    by 180 degrees).
+    """
+    E = R_target @ np.swapaxes(R, -1, -2)
+    flat = E.reshape(-1, 3, 3)
+    if flat.shape[0] == 0:
+        return np.zeros(E.shape[:-1])
+    return Rotation.from_matrix(flat).as_rotvec().reshape(E.shape[:-1])
+
+
+def solve(model, poses):
+    """Joint values from home ``theta`` (M, nb, 6) and status (M, nb) of a batch (M, 6)."""
+    key = poses.tobytes()
+    if key in model._cache:
+        model._cache.move_to_end(key)
+        return model._cache[key]
+    parts = [
+        solve_block(model, poses[m0 : m0 + _IK_BLOCK]) for m0 in range(0, len(poses), _IK_BLOCK)
+    ]
+    theta = np.concatenate([t for t, _ in parts]) if parts else np.zeros((0, model.n_branches, 6))
+    status = (
+        np.concatenate([s for _, s in parts])
+        if parts
+        else np.zeros((0, model.n_branches), dtype=np.int8)
+    )
+    remember(model, poses, theta, status)
+    return theta, status
+
+
+def solve_block(model, poses):
+    """:func:`solve` on one block of poses, uncached."""
+    theta, status, J = continuation(model, poses, 1.0)
+    # a branch that fails on the path may only have taken too long a step: retry it with
+    # steps four times shorter (each failure is reported if the retry fails too)
+    again = np.flatnonzero((status != IKStatus.OK).any(axis=1))
+    if again.size:
+        th2, st2, J2 = continuation(model, poses[again], 0.25)
+        better = (status[again] != IKStatus.OK) & (st2 == IKStatus.OK)
+        sub_t, sub_s, sub_J = theta[again], status[again], J[again]
+        sub_t[better], sub_s[better], sub_J[better] = th2[better], IKStatus.OK, J2[better]
+        theta[again], status[again], J[again] = sub_t, sub_s, sub_J
+    ok = status == IKStatus.OK
+    if ok.any():
+        J = J[ok]  # at the solution before its last Newton step: the same to ~1e-11
+        # |det J| = prod sigma <= sigma_min sigma_max^5, so |det J| / |J|_F^6 bounds
+        # sigma_min / sigma_max from below: only the others need their singular values
+        bound = np.abs(np.linalg.det(J)) / np.einsum("nij,nij->n", J, J) ** 3
+        singular = np.zeros(J.shape[0], dtype=bool)
+        check = np.flatnonzero(bound <= SINGULAR_RCOND)
+        if check.size:
+            sv = np.linalg.svd(J[check], compute_uv=False)
+            singular[check] = sv[:, -1] <= SINGULAR_RCOND * sv[:, 0]
+        sub = status[ok]
+        sub[singular] = IKStatus.SINGULAR
+        status[ok] = sub
+    return theta, status
+
+
+def remember(model, poses, theta, status):
+    """Keep the solution ``(theta, status)`` of the batch ``poses`` (read-only) for reuse."""
+    theta.setflags(write=False)
+    status.setflags(write=False)
+    model._cache[poses.tobytes()] = (theta, status)
+    if len(model._cache) > _CACHE_SIZE:
+        model._cache.popitem(last=False)
+
+
+def continuation(model, poses, scale):
+    """Newton's method along the path of poses from home, steps ``scale`` times the default."""
+    M, nb = poses.shape[0], model.n_branches
+    delta = poses - model.home_pose
+    steps = np.maximum(
+        np.abs(delta[:, :3]).max(axis=1) / (scale * STEP_ANGLE),
+        np.linalg.norm(delta[:, 3:], axis=1) / (scale * STEP_LENGTH * model.size),
+    )
+    steps = np.clip(np.ceil(steps - 1e-12), 1, _MAX_STEPS / scale).astype(int)
+    theta = np.zeros((M, nb, 6))
+    status = np.full((M, nb), IKStatus.OK, dtype=np.int8)
+    J = np.zeros((M, nb, 6, 6))  # the Jacobian at the last solution of each problem
+    sign = np.broadcast_to(model._home_sign, (M, nb))
+    for s in range(1, int(steps.max()) + 1):
+        moving = s <= steps
+        frac = np.minimum(s / steps, 1.0)
+        final = s == steps
+        work = moving[:, None] & (status == IKStatus.OK)
+        m_idx, b_idx = np.nonzero(work)
+        if m_idx.size == 0:
+            continue
+        rows = np.flatnonzero(work.any(axis=1))
+        target = model.home_pose + frac[rows, None] * delta[rows]
+        where = np.empty(M, dtype=int)
+        where[rows] = np.arange(rows.size)
+        R_t = platform_rotation(*target[:, :3].T)[where[m_idx]]
+        p_t = target[where[m_idx], 3:]
+        tol = np.where(final[m_idx], IK_RESIDUAL, _MID_RESIDUAL)
+        n_it = _FINAL_ITERATIONS if final[m_idx].any() else _MID_ITERATIONS
+        th, st, det_sign, Jc = newton(model, theta[m_idx, b_idx], b_idx, R_t, p_t, tol, n_it)
+        st[(st == IKStatus.OK) & (det_sign != sign[m_idx, b_idx])] = IKStatus.OTHER_MODE
+        theta[m_idx, b_idx] = th
+        status[m_idx, b_idx] = st
+        J[m_idx, b_idx] = Jc
+    return theta, status, J
+
+
+def newton(model, theta, b_idx, R_t, p_t, tol, n_it):
+    """Newton's method on flat branch problems: theta (n, 6) of branches ``b_idx``."""
+    theta = theta.copy()
+    n = theta.shape[0]
+    status = np.full(n, IKStatus.UNREACHABLE, dtype=np.int8)  # until converged
+    det_sign = np.zeros(n)
+    J_conv = np.zeros((n, 6, 6))
+    todo = np.arange(n)
+    for it in range(n_it + 1):
+        if it == 0 and not theta.any():  # all at home: the home chain is known
+            fk = {k: model._home_fk[k][b_idx] for k in ("axes", "points", "R", "P")}
+        else:
+            fk = model._fk(theta[todo], b_idx[todo], links=False)
+        err = np.concatenate([_rotation_error(R_t[todo], fk["R"]), p_t[todo] - fk["P"]], axis=-1)
+        res = np.abs(err).max(axis=-1)
+        J = model._jacobian_of(fk, b_idx=b_idx[todo])
+        done = res < tol[todo]
+        if done.any():
+            status[todo[done]] = IKStatus.OK
+            det_sign[todo[done]] = np.sign(np.linalg.det(J[done]))
+            J_conv[todo[done]] = J[done]
+        finite = np.isfinite(res)
+        todo, J, err, done = todo[finite], J[finite], err[finite], done[finite]
+        if todo.size == 0:
+            break
+        try:
+            step = np.linalg.solve(J, err[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            step = np.einsum("nij,nj->ni", np.linalg.pinv(J), err)
+        big = np.abs(step).max(axis=-1, keepdims=True)
+        step = step * np.minimum(1.0, 0.5 / np.maximum(big, 1e-300))  # at most 0.5 per step
+        theta[todo] += step  # a converged problem takes one more step: the error squares
+        todo = todo[~done]
+        if todo.size == 0:
+            break
+    return theta, status, det_sign, J_conv
+
+
+def checked(model, pose):
+    """Solve and raise on the first unreachable pose or singular branch."""
+    poses, single = _as_poses(pose)
+    theta, status = solve(model, poses)
+    bad = np.argwhere(status != IKStatus.OK)
+    if bad.size:
+        m, i = (int(x) for x in bad[0])
+        where = "" if single else f"pose {m} of the batch: "
+        raise ValueError(
+            f"{where}branch {i} (1-based: {i + 1}) of {model.name} is "
+            f"{REASONS[status[m, i]]} at pose {np.round(poses[m], 6).tolist()}"
+        )
+    return poses, single, theta
+
+
+#: The sampler gives up when fewer than one drawn pose in this many is reachable.
+DRAWS_PER_REACHABLE = 1000
+
+
+def sample_reachable(model, low, high, n, seed=0):
+    """The first ``n`` reachable poses of a seeded uniform stream over a box, (n, 6).
+
+    Poses are drawn from ``np.random.default_rng(seed).uniform(low, high)`` in batches; a pose
+    is kept when every branch reaches it without a singularity (``model.reachable``). The
+    stream does not depend on the batch sizes, so the poses kept are the same whatever they
+    are, and a smaller ``n`` gives a prefix. The sampler gives up as soon as fewer than one
+    pose in :data:`DRAWS_PER_REACHABLE` has been reachable: after 1,000 unreachable poses when
+    none is, in about a second, not after ten thousand.
+
+    Parameters
+    ----------
+    model : ParallelManipulator
+        The manipulator whose reachability decides.
+    low, high : array_like, shape (6,)
+        Corners of the box (degrees, metres).
+    n : int
+        Number of poses wanted (at least 1).
+    seed : int, optional
+        Seed of the stream.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 6)
+
+    Raises
+    ------
+    ValueError
+        If fewer than one pose in :data:`DRAWS_PER_REACHABLE` of the box is reachable.
+    """
+    rng = np.random.default_rng(seed)
+    kept, solved, n_kept, drawn = [], [], 0, 0
+    while n_kept < n:
+        allowed = DRAWS_PER_REACHABLE * (n_kept + 1) - drawn
+        if allowed <= 0:
+            raise ValueError(
+                f"workspace: only {n_kept} of {drawn} sampled poses of {model.name} are "
+                "reachable; choose a box closer to its home pose"
+            )
+        rate = 1.0 if drawn == 0 else max(n_kept / drawn, 1.0 / DRAWS_PER_REACHABLE)
+        # a batch a little larger than what the acceptance so far says is missing saves
+        # inverse kinematics; never more than the rule above allows before giving up
+        batch = min(max(64, int((n - n_kept) / rate * 9 / 8) + 16), allowed)
+        poses = rng.uniform(low, high, size=(batch, 6))
+        drawn += batch
+        ok = model.reachable(poses)
+        theta = model._solve(poses)[0]  # the solution reachable() found (cached)
+        kept.append(poses[ok])
+        solved.append(theta[ok])
+        n_kept += int(ok.sum())
+    poses = np.concatenate(kept)[:n]
+    # the solutions of the kept poses, remembered for the study's Jacobians: the inverse
+    # kinematics of a pose runs once (it is most of a large study's time)
+    model._remember(
+        poses,
+        np.concatenate(solved)[:n],
+        np.zeros(poses.shape[:1] + theta.shape[1:2], dtype=np.int8),
+    )
+    return poses

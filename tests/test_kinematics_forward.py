@@ -1,0 +1,43 @@
+"""Products of exponentials: the home configuration, the link frames, the chains' points."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ftjam
+
+CATALOGUE = {name: ftjam.builtin_manipulator(name) for name in ftjam.builtin_manipulators()}
+
+
+@pytest.mark.parametrize("name", sorted(CATALOGUE))
+def test_home_is_the_home_configuration(name):
+    model = CATALOGUE[name]
+    q = model.inverse_kinematics(model.home_pose)
+    np.testing.assert_allclose(q, model._home_q, atol=1e-12)
+    np.testing.assert_allclose(model.forward_kinematics(q).P, [model.home_pose[3:]] * len(q),
+                               atol=1e-12)  # fmt: skip
+
+
+def test_gough_stewart_leg_readings_are_lengths():
+    model = CATALOGUE["gough-stewart"]
+    pose = model.home_pose + [4.0, -3.0, 6.0, 0.02, -0.01, 0.03]
+    q = model.inverse_kinematics(pose)
+    ch = model.chains(pose)
+    legs = np.linalg.norm(ch.points[:, 3] - ch.points[:, 0], axis=1)  # S centre - U centre
+    np.testing.assert_allclose(q[:, 2], legs, atol=1e-12)
+
+
+def test_link_frames_move_rigidly_with_their_links():
+    model = CATALOGUE["6-rus"]
+    pose = model.home_pose + [3.0, 2.0, -4.0, 0.01, 0.02, -0.01]
+    axes, points = model.joint_axes_points(pose)
+    for k in range(1, 7):
+        origin, R = model.link_frame(pose, k, branch=2)
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+    # joint k's axis is its home axis carried by link k (the link before it moves it)
+    for k in range(6):
+        origin, R = model.link_frame(pose, k, branch=2)
+        home = model.description.branches[2]
+        np.testing.assert_allclose(axes[2, k], R @ home.axes[k], atol=1e-12)
+        np.testing.assert_allclose(points[2, k], origin + R @ home.points[k], atol=1e-12)
