@@ -31,23 +31,19 @@ NAME_OR_FILE --poses N --seed S [--poses-file F] [--locations L ...] [--json]``.
 
 from __future__ import annotations
 
-import csv
 import math
-import os
 import sys
 import time
 from dataclasses import dataclass, field
 from functools import cached_property
-from pathlib import Path
 
 import numpy as np
 
+from . import poses as _poses
 from .checks import (
     check_array,
     check_count,
     check_index,
-    check_number,
-    check_seed,
     rank_by_score,
     zero_rows,
 )
@@ -58,7 +54,6 @@ from .failure import (  # the batched core lives in ftjam.failure; two names sta
     batched_failure_cases,
     ratio_unit,
 )
-from .kinematics import sample_reachable
 from .model import (
     EXAMPLE_POSE,  # noqa: F401 (the doctests' pose)
     LOCATION_A,
@@ -66,6 +61,7 @@ from .model import (
     ParallelManipulator,
     example_manipulator,
 )
+from .poses import Workspace, read_poses, sample_poses  # noqa: F401 (their home: ftjam.poses)
 
 __all__ = [
     "POSE_COLUMNS",
@@ -91,7 +87,7 @@ __all__ = [
 ]
 
 #: Column names of a pose, in order (angles in degrees, lengths in metres).
-POSE_COLUMNS = ("theta_x", "theta_y", "theta_z", "p_x", "p_y", "p_z")
+POSE_COLUMNS = _poses.POSE_COLUMNS
 
 #: Columns of ``G`` (eq. 15) that the log weights evaluate at once: a few columns keep the
 #: working set in the processor cache (the fastest chunking measured by
@@ -121,201 +117,13 @@ COND_MAX = 1e4
 
 
 # ------------------------------------------------------------------------------------------
-# Poses
+# Poses (defined in ftjam.poses; importable and documented here too)
 # ------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Workspace:
-    """A box of task poses around the example pose, sampled uniformly.
-
-    Parameters
-    ----------
-    angle : float
-        Each of ``theta_x, theta_y, theta_z`` lies in ``[-angle, angle]`` degrees.
-    xy : float
-        ``p_x`` and ``p_y`` lie in ``[-xy, xy]`` metres.
-    z : tuple of float
-        ``p_z`` lies in ``[z[0], z[1]]`` metres.
-
-    Examples
-    --------
-    >>> DEFAULT_WORKSPACE
-    Workspace(angle=15.0, xy=0.1, z=(0.33, 0.5))
-    >>> Workspace(angle=-1.0)
-    Traceback (most recent call last):
-    ...
-    ValueError: angle must be a non-negative number of degrees, got -1.0
-    """
-
-    angle: float = 15.0
-    xy: float = 0.1
-    z: tuple = (0.33, 0.50)
-
-    def __post_init__(self):
-        check_number(self.angle, "angle", "number of degrees", minimum=0)
-        check_number(self.xy, "xy", "length", minimum=0)
-        try:
-            z = tuple(check_number(v, "z", "length") for v in self.z)
-        except (TypeError, ValueError):
-            z = None
-        if z is None or len(z) != 2 or z[0] > z[1]:
-            raise ValueError(f"z must be a pair (low, high) with low <= high, got {self.z!r}")
-        object.__setattr__(self, "z", z)
-
-    @property
-    def low(self):
-        """Lower corner of the box, shape (6,)."""
-        return np.array([-self.angle] * 3 + [-self.xy, -self.xy, self.z[0]])
-
-    @property
-    def high(self):
-        """Upper corner of the box, shape (6,)."""
-        return np.array([self.angle] * 3 + [self.xy, self.xy, self.z[1]])
-
 
 #: The default workspace of the study: rotations up to 15 degrees about each axis, the
 #: platform point within 0.1 m of the central axis and 0.33 m to 0.50 m above the base (the
 #: example pose has ``p_z = 0.416``). Nearly every pose of this box is reachable.
-DEFAULT_WORKSPACE = Workspace()
-
-
-def sample_poses(c_t, seed=0, model=None, workspace=None):
-    """``c_t`` reachable task poses drawn uniformly from a workspace box, reproducibly.
-
-    Poses are drawn in batches from ``np.random.default_rng(seed)``; a pose is kept when every
-    branch reaches it without a singularity (``model.reachable``), until ``c_t`` are kept
-    (:func:`ftjam.kinematics.sample_reachable`, the one sampler of the package).
-
-    Parameters
-    ----------
-    c_t : int
-        Number of task poses (at least 1).
-    seed : int, optional
-        Seed of ``numpy.random.default_rng`` (a non-negative integer); the same seed gives the
-        same poses, and a smaller ``c_t`` a prefix of them.
-    model : ParallelManipulator, optional
-        The example manipulator if omitted.
-    workspace : Workspace or (low, high), optional
-        The box the poses are drawn from, a :class:`Workspace` or two absolute corners of
-        shape (6,). If omitted: :data:`DEFAULT_WORKSPACE` when ``model`` is omitted too, else the
-        workspace of the model's description (``model.workspace``).
-
-    Returns
-    -------
-    numpy.ndarray, shape (c_t, 6)
-
-    Raises
-    ------
-    ValueError
-        If ``c_t < 1``, ``seed`` is not a non-negative integer, or fewer than one pose in a
-        thousand of the box is reachable.
-
-    Examples
-    --------
-    >>> poses = sample_poses(5, seed=1)
-    >>> poses.shape, bool(example_manipulator().reachable(poses).all())
-    ((5, 6), True)
-    """
-    c_t = check_count(c_t, "c_t")
-    seed = check_seed(seed)
-    if workspace is None:
-        workspace = DEFAULT_WORKSPACE if model is None else model.workspace
-    model = example_manipulator() if model is None else model
-    if isinstance(workspace, Workspace):
-        low, high = workspace.low, workspace.high
-    else:
-        try:
-            low, high = workspace
-        except (TypeError, ValueError):
-            raise ValueError(
-                f"workspace must be a Workspace or a pair (low, high), got {workspace!r}"
-            ) from None
-        low = check_array(low, "workspace low", shape=(6,))
-        high = check_array(high, "workspace high", shape=(6,))
-        if np.any(low > high):
-            raise ValueError("workspace: low must not exceed high in any coordinate")
-    return sample_reachable(model, low, high, c_t, seed)
-
-
-def read_poses(path):
-    """Read task poses from a CSV file: one pose per row, six numbers.
-
-    Columns are ``theta_x, theta_y, theta_z`` (degrees) and ``p_x, p_y, p_z`` (metres). An
-    optional first row naming exactly these columns is skipped; blank lines and lines
-    starting with ``#`` are ignored. Fields may be quoted and the file may start with a UTF-8
-    byte-order mark, as spreadsheets write them.
-
-    Parameters
-    ----------
-    path : str or path-like
-        The CSV file (UTF-8 text).
-
-    Returns
-    -------
-    numpy.ndarray, shape (M, 6)
-        One pose per row, in the order of the file.
-
-    Raises
-    ------
-    ValueError
-        If the file does not exist or is a directory, is not UTF-8 text, holds no pose, a row
-        has other than six fields, a field is not a number or not finite, or the header names
-        other columns. The message names the file (and the line).
-    """
-    if not isinstance(path, str | os.PathLike):
-        raise ValueError(f"path must be a file path, got {type(path).__name__}")
-    path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"poses file {str(path)!r} is a directory, not a file")
-    if not path.is_file():
-        raise ValueError(f"poses file {str(path)!r} does not exist")
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise ValueError(
-            f"poses file {str(path)!r} is not UTF-8 text (byte {exc.object[exc.start]:#04x} at "
-            f"offset {exc.start})"
-        ) from exc
-    except OSError as exc:
-        raise ValueError(f"poses file {str(path)!r} cannot be read: {exc.strerror}") from exc
-    rows, first = [], True
-    for lineno, line in enumerate(text.splitlines(), start=1):
-        stripped = line.strip()
-        if not stripped or stripped.startswith("#"):
-            continue
-        fields = [f.strip() for f in next(csv.reader([stripped], skipinitialspace=True))]
-        is_first, first = first, False
-        if is_first and not _is_number(fields[0]):
-            if tuple(fields) != POSE_COLUMNS:
-                raise ValueError(
-                    f"{path.name}, line {lineno}: the header must be "
-                    f"{','.join(POSE_COLUMNS)}, got {stripped!r}"
-                )
-            continue
-        if len(fields) != 6:
-            raise ValueError(
-                f"{path.name}, line {lineno}: a pose needs 6 fields "
-                f"({','.join(POSE_COLUMNS)}), got {len(fields)}"
-            )
-        try:
-            values = [float(f) for f in fields]
-        except ValueError as exc:
-            raise ValueError(f"{path.name}, line {lineno}: not a number in {stripped!r}") from exc
-        if not all(math.isfinite(v) for v in values):
-            raise ValueError(f"{path.name}, line {lineno}: poses must be finite, got {stripped!r}")
-        rows.append(values)
-    if not rows:
-        raise ValueError(f"poses file {path.name!r} holds no pose")
-    return np.array(rows)
-
-
-def _is_number(text):
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
+DEFAULT_WORKSPACE = _poses.DEFAULT_WORKSPACE
 
 
 # ------------------------------------------------------------------------------------------
