@@ -23,7 +23,39 @@ __all__ = [
     "twist_transform",
     "wrench_transform",
     "twist_axis",
+    "point_in_frame",
 ]
+
+
+def point_in_frame(R, t, p):
+    r"""The point ``t + R p``: a point ``p`` of a frame ``(R, t)`` in world coordinates.
+
+    .. math::
+
+        \mathbf{x} = \mathbf{t} + R\,\mathbf{p}
+
+    Batched and written out term by term, so a pose of a batch gets the same rounding as the
+    same pose alone (a matrix product may round a batch differently from one pose).
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+    t : array_like, shape (..., 3)
+    p : array_like, shape (..., 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> point_in_frame(np.eye(3), [1.0, 0.0, 0.0], [0.0, 2.0, 0.0])
+    array([1., 2., 0.])
+    """
+    R, t, p = np.asarray(R, dtype=float), np.asarray(t, dtype=float), np.asarray(p, dtype=float)
+    return (
+        t + R[..., 0] * p[..., None, 0] + R[..., 1] * p[..., None, 1] + R[..., 2] * p[..., None, 2]
+    )
 
 
 def skew(v):

@@ -90,3 +90,16 @@ def test_twist_axis_recovers_the_joint_axis_line(a, A, P):
     np.testing.assert_allclose(direction, a, atol=1e-12)
     np.testing.assert_allclose(np.cross(A0 - A, a), 0.0, atol=1e-9)  # A0 is on the axis
     assert abs((A0 - P) @ a) <= 1e-9  # ... and it is the point nearest to P
+
+
+def test_point_in_frame_rounds_a_batch_as_each_pose_alone():
+    """``t + R p`` of a batch is, row by row and bit for bit, the same as of each row alone
+    (a matrix product may round a batch differently), and equals the matrix product to
+    rounding."""
+    rng = np.random.default_rng(4)
+    for n in (1, 2, 3, 7, 50):
+        R, t, p = rng.normal(size=(n, 3, 3)), rng.normal(size=(n, 3)), rng.normal(size=3)
+        batch = ftjam.screws.point_in_frame(R, t, p)
+        for k in range(n):
+            np.testing.assert_array_equal(batch[k], ftjam.screws.point_in_frame(R[k], t[k], p))
+        np.testing.assert_allclose(batch, t + R @ p, rtol=1e-14, atol=1e-14)
