@@ -700,11 +700,11 @@ def test_a_worker_returns_the_warnings_of_its_combination(monkeypatch):
         warnings.warn("no axis found", UserWarning, stacklevel=2)
         return ftjam.combine(B, d, **options)
 
-    monkeypatch.setattr(ftjam.study, "combine", warning_combine)
+    monkeypatch.setattr(ftjam.study._run, "combine", warning_combine)
     poses = sample_poses(3, seed=1)
     J = MODEL.branch_jacobians(poses)
     p, R = LOCATION_A.p_r_and_R_r(MODEL, poses, branch=0)
-    out = ftjam.study._pair_worker(J[:, 0], MODEL.active[0], p, R, LOCATION_A.type)
+    out = ftjam.study._run._pair_worker(J[:, 0], MODEL.active[0], p, R, LOCATION_A.type)
     assert out[4] == [(UserWarning, "no axis found")]
     with pytest.warns(UserWarning, match="no axis found"):
         serial = study_location(MODEL, poses, 0, LOCATION_A, J)

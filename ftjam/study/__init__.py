@@ -1,0 +1,121 @@
+r"""Workspace-scale design study: every branch, active joint, pose and backup location at once.
+
+The paper's method is meant for a manipulator that must be fault tolerant "in a workspace
+represented by a large number of poses". This module runs it at that scale:
+
+1. **Poses.** ``c_t`` task poses, sampled with a seed from the workspace box of the model's
+   description (:data:`DEFAULT_WORKSPACE` around the example pose for the paper's example;
+   only poses that every branch reaches without a singularity are kept, by the model's
+   reachability mask) or read from a CSV file (:func:`read_poses`). Poses whose branch
+   Jacobians or ``J_a`` are nearly singular (:data:`COND_MAX`) are left out and counted.
+2. **Failure cases, batched.** For branch ``i``, active joint ``j`` and backup location ``r``
+   the pair ``(B, d)`` of eqs. (7)-(10) is built for all poses at once, with no Python loop
+   over poses, by :func:`ftjam.failure.batched_failure_cases`: the one implementation of
+   eqs. (7)-(10), which the single-case functions of :mod:`ftjam.failure` call on a batch of
+   one. Backups on a moving link use ``R_r`` of eq. (9).
+3. **Combination.** The ``K = n_ia * c_t`` cases of each branch and location go through
+   :func:`ftjam.combination.combine` (eqs. 13-20, log weights; above
+   :data:`~ftjam.combination.PRUNE_FROM_K` cases on its exact pruned path, which evaluates only
+   the columns of ``G`` within reach of the largest weight: no ``K x K`` array, memory linear in
+   the poses).
+4. **Ranking.** Per branch, the locations whose ``s_opt`` restores every failure case come
+   first, ranked by ``log w_opt`` (eq. 20): the larger, the better the backup at that location
+   serves every case. The others follow, by the number of cases they restore; the result says
+   when no location restores every case (:meth:`StudyResult.restores_all`).
+
+It runs on any :class:`~ftjam.kinematics.ParallelManipulator` (a catalogue entry or a
+description file); every branch, active joint (revolute or prismatic) and backup location of
+the description. Command line (:mod:`ftjam.cli.study`): ``python -m ftjam study --model
+NAME_OR_FILE --poses N --seed S [--poses-file F] [--locations L ...] [--json]``.
+"""
+
+from __future__ import annotations
+
+from .. import poses as _poses
+from ..failure import batched_backup_rows, batched_constraint_wrenches  # importable here too
+from ..poses import Workspace, read_poses, sample_poses  # their home: ftjam.poses
+from . import _cases
+from . import _run as _run  # the worker processes import ftjam.study._run._pair_worker
+from ._cases import (
+    FailureCases,
+    failure_cases,
+    pose_conditions,
+)
+from ._results import (
+    LocationResult,
+    StudyResult,
+    location_table,
+)
+from ._run import (
+    PARALLEL_FROM,
+    STUDY_BYTES_PER_POSE,
+    STUDY_BYTES_PER_POSE_AND_PAIR,
+    run_study,
+    study_location,
+    study_memory,
+    usable_cpus,
+)
+
+# The constants, bound here with their doc comments (the API page reads the comments from this
+# file; their home is the room named on the right).
+
+#: Column names of a pose, in order (angles in degrees, lengths in metres).
+POSE_COLUMNS = _poses.POSE_COLUMNS
+
+#: The default workspace of the study: rotations up to 15 degrees about each axis, the
+#: platform point within 0.1 m of the central axis and 0.33 m to 0.50 m above the base (the
+#: example pose has ``p_z = 0.416``). Nearly every pose of this box is reachable.
+DEFAULT_WORKSPACE = _poses.DEFAULT_WORKSPACE
+
+#: Columns of ``G`` (eq. 15) that the study's combination hands to the kernel of the log
+#: weights at once. The kernel works in blocks of 16 candidates by 4096 cases whatever the
+#: chunk (its memory does not grow with it); 64 columns fill its blocks and leave the pruned
+#: path re-checking its margin often (measured at ``K = 10**5``: 4 columns take twice as long
+#: as 16 to 128, which are within 10 % of each other). Speed only.
+CHUNK_COLUMNS = _cases.CHUNK_COLUMNS
+
+#: Largest condition number (2-norm, of each studied branch Jacobian ``iJ`` and of the parallel
+#: Jacobian ``J_a``, in radians and metres) of a pose that the study uses by default; poses above
+#: it are *nearly singular*, excluded and counted (``run_study(..., keep_near_singular=True)``
+#: keeps them). What such a pose does: as a branch nears a singularity, ``d = |N^T c_j|`` of a
+#: jammed joint falls like ``1 / kappa`` while ``N`` and ``B`` (of the five healthy columns) stay
+#: regular, so the ratios ``|B a| / d`` of that pose grow without bound for every axis. But
+#: ``d`` is common to every candidate axis and to every backup location of its case: it adds the
+#: same ``-log d`` to every ``log w_k`` of eq. (16) and to every location's ``log w_opt``, so it
+#: cancels in the ratios of the weights, in ``u1``, in the senses, in ``s_opt`` and in the ranking
+#: of the locations that restore every case; and the max-min axis ignores the pose, whose ratios
+#: are never the smallest (the test suite makes a pose of the example singular and checks each
+#: of these). What it does change is the score: ``log w_opt`` and ``log w_opt / K`` grow by the
+#: pose's large ``log f``, which says that the healthy branch is poor there, not that a backup is
+#: good. Near a singularity of ``J_a`` (a parallel singularity: the platform moves with the
+#: actuators locked) the pose is not a usable task pose at all, and the literal two-determinant
+#: path of eq. (12) loses about ``log10 kappa`` digits. ``10^4`` lies far above the branch
+#: Jacobians of the catalogue's manipulators in their documented workspaces and below the inverse
+#: kinematics' singularity cut-off (``1 / sqrt(TOL)``), so it separates the poses that are merely
+#: reachable from the ones that are usable.
+COND_MAX = _cases.COND_MAX
+
+__all__ = [
+    "POSE_COLUMNS",
+    "CHUNK_COLUMNS",
+    "COND_MAX",
+    "pose_conditions",
+    "Workspace",
+    "DEFAULT_WORKSPACE",
+    "sample_poses",
+    "read_poses",
+    "batched_constraint_wrenches",
+    "batched_backup_rows",
+    "FailureCases",
+    "failure_cases",
+    "LocationResult",
+    "StudyResult",
+    "location_table",
+    "study_location",
+    "run_study",
+    "PARALLEL_FROM",
+    "usable_cpus",
+    "STUDY_BYTES_PER_POSE",
+    "STUDY_BYTES_PER_POSE_AND_PAIR",
+    "study_memory",
+]
