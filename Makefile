@@ -70,7 +70,7 @@ PORTABLE_TESTS := ftjam notebooks tests/test_checks*.py tests/test_screws.py \
 	tests/test_jacobians.py tests/test_failure*.py tests/test_combination*.py \
 	tests/test_equations.py tests/test_methods*.py tests/test_planar*.py tests/test_description.py \
 	tests/test_kinematics*.py tests/test_model.py tests/test_study*.py tests/test_reproduction.py \
-	tests/test_symbolic*.py tests/test_verify*.py tests/test_interactive.py
+	tests/test_symbolic*.py tests/test_verify*.py tests/test_interactive.py tests/test_plotting_planar.py
 PORTABLE_VARIANTS := no-top-simd,one-thread
 
 test-portable: venv lab-setup
