@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.optimize import brentq
 
 from ..checks import (
     TOL,
@@ -33,6 +34,15 @@ __all__ = [
     "PlanarLocationResult",
     "best_location",
 ]
+
+# The root of the derivative along an edge, in the edge's parameter t in [0, 1]: an absolute
+# tolerance of 2**-64, the width of [0, 1] halved 64 times (with brentq's default relative
+# tolerance, its smallest: four machine epsilons). At that tolerance Brent's method resolves
+# the derivative down to its rounding noise, which can take as many steps as bisection (up to
+# about 95 on random cases): it may take 200, and its estimate after them, still bracketed, is
+# a candidate like any other (the cell's bound certifies the answer).
+_EDGE_XTOL = 2.0**-64
+_EDGE_MAXITER = 200
 
 
 def check_planar_cases(W, b, d):
@@ -299,7 +309,7 @@ def _cell_maximum(V, W, b, d):
 
     ``F`` is concave on the cell, so its maximum lies in the relative interior of one face: the
     interior (a stationary point, by Newton's method), an edge (the root of the decreasing
-    derivative along it, by bisection; this covers the vertices) or nothing else. Every
+    derivative along it, by Brent's method; this covers the vertices) or nothing else. Every
     candidate is evaluated and the best kept. The bound follows from concavity: for every ``y``
     of the cell ``F(y) <= F(x) + grad F(x) . (y - x) <= F(x) + max_v grad F(x) . (v - x)`` over
     the cell's vertices ``v``.
@@ -346,20 +356,33 @@ def _cell_maximum(V, W, b, d):
     if in_cell(x):
         candidates.append(x.copy())
 
-    # Edges (and, at their ends, the vertices): the derivative along an edge decreases.
+    # Edges (and, at their ends, the vertices): the derivative along an edge decreases, so the
+    # edge's maximum is its root, found by Brent's method on [0, 1]. The ends count as rising
+    # (t = 0) and falling (t = 1): when the derivative keeps one sign along the whole edge, the
+    # root is that end (the maximum is at the vertex), and the ends themselves, which may lie
+    # on a force line, are never evaluated.
+    def edge_slope(t, start, e):
+        if t <= 0.0:
+            return 1.0
+        if t >= 1.0:
+            return -1.0
+        return float(grad(start + t * e) @ e)
+
     for k in range(len(V)):
         e = edges[k]
         g0, g1 = W @ V[k] + b, W @ (V[k] + e) + b
         if np.any((np.abs(g0) <= TOL * scale) & (np.abs(g1) <= TOL * scale)):
             continue  # the edge lies on a force line: F = -inf along it
-        lo, hi = 0.0, 1.0
-        for _ in range(64):
-            mid = (lo + hi) / 2
-            if float(grad(V[k] + mid * e) @ e) > 0:
-                lo = mid
-            else:
-                hi = mid
-        candidates.append(V[k] + (lo + hi) / 2 * e)
+        t = brentq(
+            edge_slope,
+            0.0,
+            1.0,
+            args=(V[k], e),
+            xtol=_EDGE_XTOL,
+            maxiter=_EDGE_MAXITER,
+            disp=False,
+        )
+        candidates.append(V[k] + t * e)
     values = np.array([F(y) for y in candidates])
     tied = np.flatnonzero(tied_with_best(values))
     best = int(tied[lexicographic_first(np.array(candidates)[tied])])
@@ -382,7 +405,8 @@ def best_location(W, b, d, region):
     In each cell of the arrangement of the force lines (:func:`arrangement_cells`) the
     objective is concave and the problem is convex. Its maximum lies in the relative interior
     of one face of the cell: the interior (a stationary point, Newton's method) or an edge (the
-    root of the decreasing derivative along it, bisection; the vertices are the edges' ends).
+    root of the decreasing derivative along it, Brent's method of
+    :func:`scipy.optimize.brentq`; the vertices are the edges' ends).
     Each cell's best candidate ``x`` comes with a certified bound from concavity,
     ``F(y) <= F(x) + max_v grad F(x) . (v - x)`` over the cell's vertices ``v``. The best cell
     gives the optimum; the largest bound certifies it: no location of the region has a larger
