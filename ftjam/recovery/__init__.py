@@ -1,0 +1,118 @@
+r"""After the jam: a joint jams along a path, the backup takes over, and the task goes on.
+
+The paper promises that after a jam "the controller switches the actuation from the jammed
+joint to the backup joint and updates the kinematics of the manipulator accordingly". This
+module simulates that switch along a path of task poses, for any
+:class:`~ftjam.kinematics.ParallelManipulator` (:func:`simulate_jam`) and for the planar 3-RRR
+of :mod:`ftjam.planar` (:func:`simulate_planar_jam`).
+
+**The path.** Poses ``(T, 6)`` at increasing times ``(T,)``. Between the instants the path is
+the cubic spline through the poses (positions: :class:`scipy.interpolate.CubicSpline`;
+rotations: :class:`scipy.spatial.transform.RotationSpline`), and its derivative at each
+instant is the platform's twist ``[omega; v_P]`` (:func:`path_twists`). Before the jam every
+branch follows the path by the model's own inverse kinematics; a path that the healthy
+manipulator cannot follow is refused.
+
+**The jam.** Active joint ``joint`` of branch ``branch`` jams at time ``at``; its reading is
+frozen at its value at ``at`` (the pose at ``at`` is interpolated between its neighbouring
+instants, linearly in the pose coordinates, when ``at`` is not an instant of the path). The
+backup of :class:`~ftjam.backups.BackupLocation` ``location``, a revolute joint on link ``k`` of
+that branch, is released with angle 0. The branch is now a new serial chain
+(:class:`ReconfiguredBranch`): joints ``1..k``, the backup, joints ``k+1..6``, with the jammed
+joint rigid. Its forward kinematics is the product of exponentials of
+:func:`ftjam.kinematics.products_of_exponentials` with the jam configuration as the reference
+(every screw is the joint's screw at the jam, every value ``theta`` is measured from it):
+
+.. math::
+
+    T(\theta) = e^{[\mathcal{S}'_1]\theta_1}\cdots e^{[\mathcal{S}'_6]\theta_6}\,T_{jam},
+
+the six moving joints being the five joints that did not jam and the backup. The backup's axis
+``axis`` is given, like the study's ``s_opt``, in the world frame at the model's home pose (the
+design pose ``c_0`` of eq. 9); at the jam it is ``R_r(c_0, c) axis`` through the location's
+point. By default it is the combined optimum ``s_opt`` of eqs. (13)-(18) of that branch and
+location over the path's poses (:func:`ftjam.study.study_location`, through
+:func:`ftjam.combination.combine`).
+
+**After the jam** the new chain's inverse kinematics is solved at every later instant by
+Newton's method, by continuation from the jam configuration: each instant starts from the
+configuration of the last instant that was followed, along the straight line of poses between
+them, in steps of at most :data:`~ftjam.kinematics.STEP_ANGLE` degrees and
+:data:`~ftjam.kinematics.STEP_LENGTH` times the manipulator's size (four times shorter on a
+second try), to a residual below :data:`~ftjam.kinematics.IK_RESIDUAL` followed by one more
+step, never by restarting from the home pose. An instant that cannot be followed is reported
+with its reason (:class:`RecoveryStatus`): *unreachable* (Newton's method does not converge),
+*singular* (the new chain's Jacobian has ``sigma_min <= SINGULAR_RCOND sigma_max``, the model's
+criterion), *another working mode* (its determinant changed sign since the jam: the chain
+crossed a singularity), *actuation singular* (the stacked rows of ``J_a^{-1}`` of the
+manipulator in service are singular, the criterion of
+:meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`, or their determinant has
+the other sign than at the jam: the path crossed an actuation singularity, where the platform
+can move with every actuator locked, between the jam and that instant). A backup whose column is
+dependent on the other columns at the jam (ratio ``f = 0`` of eq. 12) is a *singular
+reconfiguration*: it is reported at every instant from the jam on, and nothing is solved.
+
+**What is measured.** At every instant: the joint readings, the backup's angle, the rates of
+every joint (``iJ^{-1} xdot`` of each branch) and of the six actuated joints
+(``J_a^{-1} xdot``; after the jam the backup's rate takes the jammed joint's slot), the ratio
+``|det J_a|`` of the manipulator in service over that of the healthy one at the same pose (eq.
+12 along the path: 1 before the jam) and the condition number of ``J_a``. At the jam, with the
+constraint wrench ``N`` of eq. (7), the signed ratio
+
+.. math::
+
+    f_s = \frac{N^T\mathbf{c}_r}{N^T\mathbf{c}_j},\qquad
+    \dot q_r = \frac{\dot q_j}{f_s},\qquad
+    \tau_r = f_s\,\tau_j + \alpha\,\tau_l
+
+says that the backup turns at ``1/f`` of the rate the jammed joint had for the same twist, and
+carries ``f`` times the jammed joint's share of the load (plus, in a branch with a second active
+joint ``l``, a share ``alpha = (iJ^{-1})_l c_r`` of that joint's torque; the chapter "After the
+jam" derives both).
+
+Quantities at an instant that is not followed are undefined: the jammed branch's readings, the
+backup's angle, the rates, ``det_ratio`` and ``condition`` hold NaN there, and ``status`` and
+:meth:`JamSimulation.reason` say why (nothing is silently NaN).
+"""
+
+from __future__ import annotations
+
+# The package's parts, imported one way: _status (the statuses and their criteria), _path (the
+# path's checks, twists and generators) and _chain (the reconfigured branch) <- _result (the
+# simulation's result) <- _simulation (simulate_jam); _planar_jam (the planar 3-RRR) uses
+# _status and _path.
+from . import _chain, _status
+from ._chain import ReconfiguredBranch
+from ._path import circle_path, line_path, path_twists
+from ._planar_jam import PlanarJamSimulation, planar_circle_path, simulate_planar_jam
+from ._result import JamSimulation
+from ._simulation import simulate_jam
+from ._status import RecoveryStatus
+
+# The constants of ftjam.recovery._chain and ._status, with the comments that the API page
+# shows (Sphinx reads a constant's comment from the module that documents it).
+#: Newton iterations allowed per continuation step of the new chain (it usually needs 2-4).
+NEWTON_ITERATIONS = _chain.NEWTON_ITERATIONS
+#: Largest change of a joint value per Newton step (radians or metres), as in the model's IK.
+MAX_NEWTON_STEP = _chain.MAX_NEWTON_STEP
+#: How many times shorter the continuation steps are on the second try of an instant.
+RETRY_FACTOR = _chain.RETRY_FACTOR
+#: The reason of each status, as text.
+REASONS = _status.REASONS
+
+__all__ = [
+    "NEWTON_ITERATIONS",
+    "MAX_NEWTON_STEP",
+    "RETRY_FACTOR",
+    "RecoveryStatus",
+    "REASONS",
+    "path_twists",
+    "line_path",
+    "circle_path",
+    "ReconfiguredBranch",
+    "JamSimulation",
+    "simulate_jam",
+    "PlanarJamSimulation",
+    "simulate_planar_jam",
+    "planar_circle_path",
+]

@@ -1,0 +1,263 @@
+"""The reconfigured branch: the chain after the jam as a product of exponentials from the jam.
+
+The jammed joint is rigid and the backup a new revolute joint on its link; every screw is the
+joint's screw at the jam and every value is measured from it. Its inverse kinematics is
+Newton's method by continuation from the jam configuration (:meth:`ReconfiguredBranch.follow`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ..checks import check_array
+from ..kinematics import (
+    IK_RESIDUAL,
+    STEP_ANGLE,
+    STEP_LENGTH,
+    platform_rotation,
+    pose_from_platform,
+    products_of_exponentials,
+    twist_columns,
+)
+
+__all__ = ["NEWTON_ITERATIONS", "MAX_NEWTON_STEP", "RETRY_FACTOR", "ReconfiguredBranch"]
+
+#: Newton iterations allowed per continuation step of the new chain (it usually needs 2-4).
+NEWTON_ITERATIONS = 30
+#: Largest change of a joint value per Newton step (radians or metres), as in the model's IK.
+MAX_NEWTON_STEP = 0.5
+#: How many times shorter the continuation steps are on the second try of an instant.
+RETRY_FACTOR = 4
+
+
+@dataclass(frozen=True, eq=False)
+class ReconfiguredBranch:
+    r"""A branch after the jam: the jammed joint rigid, the backup a new active revolute joint.
+
+    The chain runs from the base through the joints of the branch in order, with the backup
+    inserted on link ``link`` (after joint ``link``, 1-based) and the jammed joint frozen. Its
+    six moving joints (the five that did not jam and the backup) have the screws they have at
+    the jam; their values ``theta`` are measured from the jam, so that ``theta = 0`` is the jam
+    configuration, and
+
+    .. math::
+
+        T(\theta) = e^{[\mathcal{S}'_1]\theta_1}\cdots e^{[\mathcal{S}'_6]\theta_6}\,T_{jam}
+
+    (:func:`ftjam.kinematics.products_of_exponentials`).
+
+    Attributes
+    ----------
+    branch : int
+        0-based branch.
+    joint : int
+        0-based jammed joint.
+    link : int
+        The link carrying the backup (0: the base).
+    order : tuple of int
+        The moving joints from base to platform: original joint indices, ``-1`` for the backup.
+    axes, points : numpy.ndarray, shape (6, 3)
+        Their axes and points at the jam (world frame).
+    prismatic : numpy.ndarray of bool, shape (6,)
+    jam_R : numpy.ndarray, shape (3, 3)
+        The platform's rotation at the jam.
+    jam_P : numpy.ndarray, shape (3,)
+        The platform point at the jam.
+    q_jam : numpy.ndarray, shape (6,)
+        The branch's joint readings at the jam (the jammed joint keeps its reading).
+    frozen_point : numpy.ndarray, shape (3,)
+        The jammed joint's point at the jam.
+    base_point : numpy.ndarray, shape (3,)
+        The branch's base point.
+    size : float
+        The manipulator's size (the largest extent of its joints), metres.
+    """
+
+    branch: int
+    joint: int
+    link: int
+    order: tuple
+    axes: np.ndarray
+    points: np.ndarray
+    prismatic: np.ndarray
+    jam_R: np.ndarray
+    jam_P: np.ndarray
+    q_jam: np.ndarray
+    frozen_point: np.ndarray
+    base_point: np.ndarray
+    size: float
+
+    @property
+    def backup_position(self):
+        """Index of the backup among the moving joints, int."""
+        return self.order.index(-1)
+
+    def theta(self, backup_angle, joint_values):
+        """The moving joints' values from the jam, in chain order, from readings and angle.
+
+        Parameters
+        ----------
+        backup_angle : array_like, shape (...)
+            The backup's angle (radians, 0 at the jam).
+        joint_values : array_like, shape (..., 6)
+            The branch's joint readings (the jammed joint's entry is ignored: it is frozen).
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 6)
+        """
+        phi = check_array(backup_angle, "backup_angle")
+        q = check_array(joint_values, "joint_values")
+        if q.shape[-1:] != (6,) or q.shape[:-1] != phi.shape:
+            raise ValueError(
+                f"joint_values must have shape (..., 6) matching backup_angle {phi.shape}, got "
+                f"{q.shape}"
+            )
+        idx = [k if k >= 0 else 0 for k in self.order]
+        th = q[..., idx] - self.q_jam[idx]
+        th[..., self.backup_position] = phi
+        return th
+
+    def kinematics(self, theta):
+        """Forward kinematics of the new chain at values ``theta`` from the jam (chain order).
+
+        Parameters
+        ----------
+        theta : array_like, shape (N, 6)
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            That of :func:`ftjam.kinematics.products_of_exponentials` (``axes``, ``points``,
+            ``R``, ``P``, ``link_R``, ``link_t``), with ``J`` (N, 6, 6): the twist columns of
+            the moving joints in chain order, and ``frozen`` (N, 3): the jammed joint's point.
+        """
+        theta = check_array(theta, "theta", shape=(None, 6))
+        n = theta.shape[0]
+        fk = products_of_exponentials(
+            theta,
+            np.broadcast_to(self.axes, (n, 6, 3)),
+            np.broadcast_to(self.points, (n, 6, 3)),
+            np.broadcast_to(self.prismatic, (n, 6)),
+            self.jam_R,
+            self.jam_P,
+            np.broadcast_to(self.base_point, (n, 3)),
+        )
+        prismatic = np.broadcast_to(self.prismatic, (n, 6))
+        fk["J"] = twist_columns(fk["axes"], fk["points"], fk["P"], prismatic)
+        # the frozen joint moves with the link after the moving joints before it (the backup
+        # is before it when it sits on a link up to the jammed joint's)
+        before = sum(1 for k in self.order if 0 <= k < self.joint)
+        before += int(self.link <= self.joint)
+        fk["frozen"] = (
+            np.einsum("nij,j->ni", fk["link_R"][:, before], self.frozen_point)
+            + fk["link_t"][:, before]
+        )
+        return fk
+
+    def pose(self, backup_angle, joint_values):
+        """The platform pose that the new chain reaches at a backup angle and joint readings.
+
+        Parameters
+        ----------
+        backup_angle : array_like, shape () or (M,)
+            Radians, 0 at the jam.
+        joint_values : array_like, shape (6,) or (M, 6)
+            The branch's readings.
+
+        Returns
+        -------
+        numpy.ndarray, shape (6,) or (M, 6)
+            ``[theta_x, theta_y, theta_z, p_x, p_y, p_z]`` (degrees, metres).
+        """
+        th = self.theta(backup_angle, joint_values)
+        single = th.ndim == 1
+        fk = self.kinematics(th.reshape(-1, 6))
+        out = pose_from_platform(fk["R"], fk["P"])
+        return out[0] if single else out
+
+    def jacobian(self, backup_angle, joint_values):
+        """The new chain's branch Jacobian, columns in chain order (``order``).
+
+        Parameters
+        ----------
+        backup_angle : array_like, shape () or (M,)
+        joint_values : array_like, shape (6,) or (M, 6)
+
+        Returns
+        -------
+        numpy.ndarray, shape (6, 6) or (M, 6, 6)
+        """
+        th = self.theta(backup_angle, joint_values)
+        single = th.ndim == 1
+        J = self.kinematics(th.reshape(-1, 6))["J"]
+        return J[0] if single else J
+
+    def _newton(self, theta, R_t, p_t):
+        """Newton's method from ``theta`` to the pose ``(R_t, p_t)``; None if it fails."""
+        theta = theta.copy()
+        for _ in range(NEWTON_ITERATIONS + 1):
+            fk = self.kinematics(theta[None])
+            rot = Rotation.from_matrix(R_t @ fk["R"][0].T).as_rotvec()
+            err = np.concatenate([rot, p_t - fk["P"][0]])
+            res = float(np.abs(err).max())
+            if not math.isfinite(res):
+                return None
+            J = fk["J"][0]
+            try:
+                step = np.linalg.solve(J, err)
+            except np.linalg.LinAlgError:
+                step = np.linalg.lstsq(J, err, rcond=None)[0]
+            big = float(np.abs(step).max())
+            if big > MAX_NEWTON_STEP:
+                step *= MAX_NEWTON_STEP / big
+            theta += step  # a converged solve takes one more step: the error squares
+            if res < IK_RESIDUAL:
+                return theta, J
+        return None
+
+    def follow(self, theta, start_pose, pose):
+        """Continuation of the new chain from ``theta`` at ``start_pose`` to ``pose``.
+
+        Along the straight line of poses between them, in steps of at most
+        :data:`~ftjam.kinematics.STEP_ANGLE` degrees and :data:`~ftjam.kinematics.STEP_LENGTH`
+        times :attr:`size`, each solved by Newton's method; a failure is retried once with
+        steps :data:`RETRY_FACTOR` times shorter.
+
+        Parameters
+        ----------
+        theta : array_like, shape (6,)
+            The new chain's values at ``start_pose``.
+        start_pose, pose : array_like, shape (6,)
+
+        Returns
+        -------
+        tuple of (numpy.ndarray, numpy.ndarray) or None
+            The values ``theta`` (6,) at ``pose`` and the Jacobian (6, 6) there, or None if
+            Newton's method does not converge.
+        """
+        theta = check_array(theta, "theta", shape=(6,))
+        start = check_array(start_pose, "start_pose", shape=(6,))
+        pose = check_array(pose, "pose", shape=(6,))
+        delta = pose - start
+        n = max(
+            float(np.abs(delta[:3]).max()) / STEP_ANGLE,
+            float(np.linalg.norm(delta[3:])) / (STEP_LENGTH * self.size),
+        )
+        n = max(1, math.ceil(n - 1e-12))
+        for steps in (n, RETRY_FACTOR * n):
+            th, out = theta, None
+            for s in range(1, steps + 1):
+                target = start + (s / steps) * delta
+                R_t = platform_rotation(*target[:3])
+                out = self._newton(th, R_t, target[3:])
+                if out is None:
+                    break
+                th = out[0]
+            if out is not None:
+                return out
+        return None

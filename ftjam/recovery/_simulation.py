@@ -1,0 +1,339 @@
+"""The simulation of a jam along a path of a :class:`~ftjam.kinematics.ParallelManipulator`.
+
+:func:`simulate_jam` follows the path with the healthy manipulator up to the jam, builds the
+reconfigured branch there, follows the rest of the path by continuation, and measures the
+rates, ``J_a`` and its ratio and condition at every instant (a :class:`JamSimulation`).
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from ..backups import BackupLocation
+from ..checks import check_axis, check_index
+from ..failure import constraint_wrench, ratio_unit
+from ..kinematics import ParallelManipulator
+from ..screws import revolute_column
+from ._chain import ReconfiguredBranch
+from ._path import (
+    _check_path,
+    _jam_instant,
+    circle_path,  # noqa: F401 (the example of simulate_jam draws its path)
+    path_twists,
+)
+from ._result import JamSimulation
+from ._status import RecoveryStatus, _actuation_singular, _branch_singular
+
+__all__ = ["simulate_jam"]
+
+
+def _stacked_rows(inv, active):
+    """The rows of ``J_a^{-1}`` (eq. 6) from the branch inverses ``inv`` (T, nb, 6, 6)."""
+    return np.concatenate([inv[:, i, list(a), :] for i, a in enumerate(active)], axis=1)
+
+
+def _service_rows(inv_h, inv_n, active, branch, joint, order):
+    """``J_a^{-1}`` in service: the healthy rows, with the jammed branch's from its new chain.
+
+    ``inv_h`` (n, nb, 6, 6) are the healthy branch inverses, ``inv_n`` (n, 6, 6) the new
+    chain's (rows in chain ``order``); the branch's other active joints keep their slots and
+    the backup (``-1`` in ``order``) takes the jammed joint's.
+    """
+    rows = _stacked_rows(inv_h, active)
+    first = sum(len(a) for a in active[:branch])
+    for a_idx, j in enumerate(active[branch]):
+        src = order.index(-1) if j == joint else order.index(j)
+        rows[:, first + a_idx] = inv_n[:, src]
+    return rows
+
+
+def _progress(iterable, show, total, desc):
+    if not show:
+        return iterable
+    from tqdm import tqdm
+
+    return tqdm(iterable, total=total, desc=desc, unit="instant", file=sys.stderr, disable=None)
+
+
+def _resolve_location(model, location, branch):
+    if isinstance(location, str):
+        names = {loc.name: loc for loc in model.backup_locations}
+        if location not in names:
+            raise ValueError(
+                f"location {location!r} is not a backup location of {model.name}; choose from "
+                f"{list(names)}"
+            )
+        location = names[location]
+    if not isinstance(location, BackupLocation):
+        raise ValueError(
+            f"location must be a BackupLocation or a location name, got {type(location).__name__}"
+        )
+    try:
+        location.local_point(branch)
+    except ValueError as exc:
+        raise ValueError(f"location: {exc}") from None
+    return location
+
+
+def _default_axis(model, poses, branch, location):
+    """``s_opt`` of eqs. (13)-(18) over the path's poses (the study's combination)."""
+    from ..study import study_location
+
+    res = study_location(model, poses, branch, location)
+    if res.combined is None:
+        raise ValueError(
+            f"location {location.name!r}: no failure case of branch {branch} along the path is "
+            "restorable there (every row B is zero), so it has no s_opt; give an axis"
+        )
+    return res.combined.s_opt
+
+
+def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None, progress=False):
+    r"""Simulate the jam of an active joint along a path and the backup taking over.
+
+    See the module notes for the model of the jam and the reconfigured chain. At the jam
+    (``jam_index``, when ``at`` is an instant of the path) the ratio of determinants equals
+    eq. (12):
+
+    .. math::
+
+        \frac{|\det {}^{i}_{-j+r}J_a|}{|\det J_a|} = \left|\frac{N^T\mathbf{c}_r}
+        {N^T\mathbf{c}_j}\right| = f, \qquad \dot q_r = \frac{N^T\dot{\mathbf{x}}}
+        {N^T\mathbf{c}_r} = \frac{\dot q_j}{f_s}.
+
+    Parameters
+    ----------
+    model : ParallelManipulator
+        A catalogue entry (:func:`ftjam.builtin_manipulator`) or a description's model.
+    poses : array_like, shape (T, 6)
+        The path: ``[theta_x, theta_y, theta_z, p_x, p_y, p_z]`` (degrees, metres), ``T >= 2``;
+        the healthy manipulator must reach every pose.
+    times : array_like, shape (T,)
+        Strictly increasing, seconds.
+    branch : int
+        0-based branch of the jam.
+    joint : int
+        0-based active joint of that branch that jams.
+    at : float
+        The time of the jam, within ``[times[0], times[-1]]``.
+    location : BackupLocation or str
+        The backup's location (or its name among the model's ``backup_locations``).
+    axis : array_like, shape (3,), optional
+        The backup's axis in the world frame at the model's home pose (the design pose of eq.
+        9; normalized here). Default: ``s_opt`` of eqs. (13)-(18) of the branch and location
+        over the path's poses.
+    progress : bool, optional
+        Show a progress bar (on standard error) over the instants after the jam.
+
+    Returns
+    -------
+    JamSimulation
+
+    Raises
+    ------
+    ValueError
+        On malformed input (shapes, non-finite values, times not increasing, ``at`` outside the
+        path, a branch or joint out of range, a passive ``joint``, an unknown location or one
+        without a point on the branch, a zero axis, a location where no case is restorable
+        when no axis is given), or a path that the healthy manipulator cannot follow (the
+        message names the pose).
+
+    Examples
+    --------
+    >>> from ftjam.model import example_manipulator
+    >>> m = example_manipulator()
+    >>> poses, times = circle_path(m, n=41)
+    >>> sim = simulate_jam(m, poses, times, branch=0, joint=2, at=5.0, location="A")
+    >>> sim.jam_index, bool(sim.followed.all()), round(float(sim.det_ratio[sim.jam_index]), 4)
+    (20, True, 1.2185)
+    """
+    if not isinstance(model, ParallelManipulator):
+        raise ValueError(f"model must be a ParallelManipulator, got {type(model).__name__}")
+    poses, times = _check_path(poses, times)
+    T = poses.shape[0]
+    branch = check_index(branch, model.n_branches, "branch", of="branches")
+    joint = check_index(joint, model.n_joints, "joint")
+    if joint not in model.active[branch]:
+        raise ValueError(
+            f"joint = {joint} is not an active joint of branch {branch} of {model.name} "
+            f"(active: {list(model.active[branch])})"
+        )
+    location = _resolve_location(model, location, branch)
+    k_link = model.link_index(location.link)
+    jam_index, at, jam_pose = _jam_instant(times, poses, at)
+    if axis is not None:
+        axis, source = check_axis(axis, "axis"), "given"
+
+    # -- the healthy manipulator along the path
+    try:
+        q_h = model.inverse_kinematics(poses)
+        J_h = model.branch_jacobians(poses)
+    except ValueError as exc:
+        raise ValueError(f"poses: the healthy manipulator cannot follow the path: {exc}") from None
+    inv_h = np.linalg.inv(J_h)
+    rows_h = _stacked_rows(inv_h, model.active)
+    bad = np.flatnonzero(_actuation_singular(rows_h))
+    if bad.size:
+        raise ValueError(
+            f"poses: pose {int(bad[0])} of the path is an actuation singularity of the healthy "
+            "manipulator (its stacked rows J_a^-1 are singular)"
+        )
+    if axis is None:
+        axis, source = _default_axis(model, poses, branch, location), "s_opt"
+    twists = path_twists(poses, times)
+    rates_h = np.einsum("tbij,tj->tbi", inv_h, twists)
+    active_h = np.einsum("tij,tj->ti", rows_h, twists)
+    Ja_h = np.linalg.inv(rows_h)
+    slot = sum(len(a) for a in model.active[:branch]) + model.active[branch].index(joint)
+
+    # -- the jam and the new chain
+    ch = model.chains(jam_pose)
+    axes_b, points_b = ch.axes[branch], ch.points[branch]
+    q_jam = ch.q[branch].copy()
+    A_w = location.position(model, jam_pose, branch)
+    a_w = location.R_r(model, jam_pose, None, branch) @ axis
+    order = tuple(k for k in range(k_link) if k != joint) + (-1,)
+    order += tuple(k for k in range(k_link, model.n_joints) if k != joint)
+    prismatic_b = np.array([t == "P" for t in model.joint_types[branch]])
+    sel = [k if k >= 0 else 0 for k in order]
+    c_axes = axes_b[sel].copy()
+    c_points = points_b[sel].copy()
+    c_prismatic = prismatic_b[sel].copy()
+    pos_r = order.index(-1)
+    c_axes[pos_r], c_points[pos_r], c_prismatic[pos_r] = a_w, A_w, False
+    chain = ReconfiguredBranch(
+        branch=branch,
+        joint=joint,
+        link=k_link,
+        order=order,
+        axes=c_axes,
+        points=c_points,
+        prismatic=c_prismatic,
+        jam_R=ch.R[branch].copy(),
+        jam_P=ch.P[branch].copy(),
+        q_jam=q_jam,
+        frozen_point=points_b[joint].copy(),
+        base_point=model.base_points[branch].copy(),
+        size=model.size,
+    )
+    J_jam = model.branch_jacobians(jam_pose)[branch]
+    N = constraint_wrench(J_jam, joint)
+    c_r = revolute_column(a_w, jam_pose[3:] - A_w)
+    jam_ratio = float(N @ c_r) / float(N @ J_jam[:, joint])
+
+    # -- continuation after the jam
+    status = np.where(np.arange(T) < jam_index, RecoveryStatus.HEALTHY, 0).astype(np.int8)
+    thetas = np.zeros((T, 6))
+    J0 = chain.kinematics(np.zeros((1, 6)))["J"][0]
+    if _branch_singular(J0):
+        status[jam_index:] = RecoveryStatus.SINGULAR_RECONFIGURATION
+    else:
+        sign0 = np.sign(np.linalg.det(J0))
+        theta, start = np.zeros(6), jam_pose
+        steps = _progress(range(jam_index, T), progress, T - jam_index, "simulate")
+        for k in steps:
+            out = chain.follow(theta, start, poses[k])
+            if out is None:
+                status[k] = RecoveryStatus.UNREACHABLE
+                continue
+            th, J = out
+            if _branch_singular(J):
+                status[k] = RecoveryStatus.SINGULAR
+            elif np.sign(np.linalg.det(J)) != sign0:
+                status[k] = RecoveryStatus.WORKING_MODE
+            else:
+                status[k] = RecoveryStatus.FOLLOWED
+                thetas[k], theta, start = th, th, poses[k]
+
+    # -- everything measured at the followed instants, at once
+    joint_values = q_h.copy()
+    joint_rates = rates_h.copy()
+    backup_angle = np.zeros(T)
+    backup_rate = np.zeros(T)
+    active_rates = active_h.copy()
+    det_ratio = np.ones(T)
+    Ja = Ja_h.copy()
+    condition = np.linalg.cond(rows_h)
+    if location.on_base(model):
+        backup_axes, backup_points = np.tile(a_w, (T, 1)), np.tile(A_w, (T, 1))
+    else:  # on its link, carried by the healthy branch
+        backup_axes = location.R_r(model, poses, None, branch) @ axis
+        backup_points = location.position(model, poses, branch)
+    after = np.arange(T) >= jam_index
+    done = np.flatnonzero(after & (status == RecoveryStatus.FOLLOWED))
+    lost = np.flatnonzero(after & (status != RecoveryStatus.FOLLOWED))
+    if done.size:
+        fk = chain.kinematics(thetas[done])
+        Jn = fk["J"]
+        inv_n = np.linalg.inv(Jn)
+        r_n = np.einsum("tij,tj->ti", inv_n, twists[done])
+        moving = [k for k in order if k >= 0]
+        where = [order.index(k) for k in moving]
+        values = q_jam[moving] + thetas[done][:, where]
+        joint_values[np.ix_(done, [branch], moving)] = values[:, None]
+        joint_values[done, branch, joint] = q_jam[joint]
+        joint_rates[np.ix_(done, [branch], moving)] = r_n[:, None, where]
+        joint_rates[done, branch, joint] = 0.0
+        backup_angle[done] = thetas[done, pos_r]
+        backup_rate[done] = r_n[:, pos_r]
+        backup_axes[done] = fk["axes"][:, pos_r]
+        backup_points[done] = fk["points"][:, pos_r]
+        rows_n = _service_rows(inv_h[done], inv_n, model.active, branch, joint, order)
+        # the sign of det J_a^-1 in service at the jam itself (theta = 0, the pose at `at`)
+        inv_jam = np.linalg.inv(model.branch_jacobians(jam_pose))[None]
+        inv_r = np.linalg.inv(J0)[None]
+        rows_jam = _service_rows(inv_jam, inv_r, model.active, branch, joint, order)
+        crossed = np.sign(np.linalg.det(rows_n)) != np.sign(np.linalg.det(rows_jam[0]))
+        singular = _actuation_singular(rows_n) | crossed
+        status[done[singular]] = RecoveryStatus.ACTUATION_SINGULAR
+        keep = ~singular
+        d_ok = done[keep]
+        rows_ok = rows_n[keep]
+        det_ratio[d_ok] = np.abs(np.linalg.det(rows_h[d_ok]) / np.linalg.det(rows_ok))
+        active_rates[d_ok] = np.einsum("tij,tj->ti", rows_ok, twists[d_ok])
+        Ja[d_ok] = np.linalg.inv(rows_ok)
+        condition[d_ok] = np.linalg.cond(rows_ok)
+        lost = np.concatenate([lost, done[singular]])
+    if lost.size:
+        joint_values[lost, branch] = np.nan
+        joint_rates[lost, branch] = np.nan
+        backup_angle[lost] = backup_rate[lost] = np.nan
+        active_rates[lost] = np.nan
+        det_ratio[lost] = condition[lost] = np.nan
+        Ja[lost] = np.nan
+        backup_axes[lost] = backup_points[lost] = np.nan
+    followed = (status == RecoveryStatus.HEALTHY) | (status == RecoveryStatus.FOLLOWED)
+    return JamSimulation(
+        times=times,
+        poses=poses,
+        twists=twists,
+        joint_values=joint_values,
+        backup_angle=backup_angle,
+        joint_rates=joint_rates,
+        backup_rate=backup_rate,
+        active_rates=active_rates,
+        healthy_active_rates=active_h,
+        det_ratio=det_ratio,
+        condition=condition,
+        followed=followed,
+        status=status,
+        jam_index=jam_index,
+        jam_time=at,
+        jam_pose=jam_pose,
+        branch=branch,
+        joint=joint,
+        slot=slot,
+        location=location,
+        axis=axis,
+        axis_source=source,
+        backup_axes=backup_axes,
+        backup_points=backup_points,
+        jam_ratio=jam_ratio,
+        unit=ratio_unit(model.joint_types[branch][joint]),
+        parallel_jacobians=Ja,
+        healthy_parallel_jacobians=Ja_h,
+        chain=chain,
+        model=model,
+    )

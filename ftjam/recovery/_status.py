@@ -1,0 +1,67 @@
+"""The state of the manipulator at each instant of a jam along a path, and its criteria.
+
+:class:`RecoveryStatus` says whether an instant is followed and, if not, why;
+:data:`REASONS` gives the reason as text. The two tests of singularity that decide it (the
+reconfigured branch's Jacobian and the stacked active rows ``J_a^{-1}`` in service) are here
+too, shared by the spatial and the planar simulations.
+"""
+
+from __future__ import annotations
+
+import enum
+
+import numpy as np
+
+from ..checks import TOL
+from ..kinematics import SINGULAR_RCOND
+
+__all__ = ["RecoveryStatus", "REASONS"]
+
+
+class RecoveryStatus(enum.IntEnum):
+    """The state of the manipulator at one instant of the path."""
+
+    #: Before the jam: the healthy manipulator follows the pose.
+    HEALTHY = 0
+    #: After the jam: the reconfigured branch follows the pose.
+    FOLLOWED = 1
+    #: Newton's method finds no configuration of the new chain from the last one followed.
+    UNREACHABLE = 2
+    #: The new chain's Jacobian is singular at the pose.
+    SINGULAR = 3
+    #: The new chain's Jacobian changed the sign of its determinant since the jam.
+    WORKING_MODE = 4
+    #: The stacked active rows of the manipulator in service are singular, or their determinant
+    #: changed sign since the jam (the path crossed an actuation singularity).
+    ACTUATION_SINGULAR = 5
+    #: The backup's column depends on the other columns at the jam: f = 0 of eq. (12).
+    SINGULAR_RECONFIGURATION = 6
+
+
+#: The reason of each status, as text.
+REASONS = {
+    RecoveryStatus.HEALTHY: "",
+    RecoveryStatus.FOLLOWED: "",
+    RecoveryStatus.UNREACHABLE: "unreachable: Newton's method finds no configuration of the "
+    "reconfigured branch from the last configuration it followed",
+    RecoveryStatus.SINGULAR: "singular: the reconfigured branch's Jacobian has no inverse "
+    "(sigma_min <= SINGULAR_RCOND sigma_max)",
+    RecoveryStatus.WORKING_MODE: "another working mode: the reconfigured branch's Jacobian "
+    "changed the sign of its determinant since the jam (it crossed a singularity)",
+    RecoveryStatus.ACTUATION_SINGULAR: "actuation singular: the stacked active rows J_a^-1 of "
+    "the manipulator in service are singular, or their determinant has the other sign than at "
+    "the jam (the path crossed an actuation singularity, where the platform can move with every "
+    "actuator locked)",
+    RecoveryStatus.SINGULAR_RECONFIGURATION: "singular reconfiguration: at the jam the backup's "
+    "column depends on the other columns of the branch (f = 0 of eq. 12); nothing is solved",
+}
+
+
+def _actuation_singular(rows):
+    s = np.linalg.svd(rows, compute_uv=False)
+    return s[..., -1] <= TOL * np.maximum(s[..., 0], 1.0)
+
+
+def _branch_singular(J):
+    s = np.linalg.svd(J, compute_uv=False)
+    return s[..., -1] <= SINGULAR_RCOND * s[..., 0]

@@ -1,0 +1,257 @@
+"""The simulation of a jam along a path (ftjam.recovery._simulation), checked by cross-checks.
+
+Every check compares the simulation with something it does not compute itself: eq. (12) by the
+branch identity (``fault_tolerance_ratio``, the study's ``(B, d)``), the model's own inverse
+kinematics, and finite differences.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from recovery_helpers import (
+    _M,
+    _POSES,
+    _TIMES,
+    MODELS,
+    PATHS,
+    RESTORABLE,
+    _jam_case,
+    _location,
+    jams,
+)
+
+import ftjam
+from ftjam.recovery import RecoveryStatus, circle_path, line_path, simulate_jam
+from ftjam.study import failure_cases
+
+# --------------------------------------------------------------------------------------
+# Item 2: the checks that can fail
+# --------------------------------------------------------------------------------------
+
+
+@given(jams())
+def test_det_ratio_at_the_jam_is_the_ratio_of_eq_12(jam):
+    name, branch, joint, location, axis, k = jam
+    model = MODELS[name]
+    poses, times = PATHS[name]
+    B, d = _jam_case(model, poses[k], branch, joint, location)
+    f = abs(B @ axis) / d
+    assume(f > 0.05)
+    sim = simulate_jam(
+        model, poses, times, branch=branch, joint=joint, at=times[k], location=location, axis=axis
+    )
+    assert sim.jam_index == k and sim.followed[k]
+    # by two determinants of J_a (the simulation) against the identity |B a| / d (the study)
+    assert sim.det_ratio[k] == pytest.approx(f, rel=1e-9)
+    # and against eq. (12) by the branch identity on the healthy branch Jacobian
+    J = model.branch_jacobians(poses[k])[branch]
+    a_w, A_w = sim.backup_axes[k], sim.backup_points[k]
+    c_r = ftjam.revolute_column(a_w, poses[k, 3:] - A_w)
+    assert sim.det_ratio[k] == pytest.approx(ftjam.fault_tolerance_ratio(J, joint, c_r), rel=1e-9)
+    assert abs(sim.jam_ratio) == pytest.approx(f, rel=1e-9)
+    np.testing.assert_array_equal(sim.det_ratio[:k], 1.0)
+
+
+@given(jams())
+def test_the_backup_turns_at_the_jammed_rate_over_the_signed_ratio(jam):
+    name, branch, joint, location, axis, k = jam
+    model = MODELS[name]
+    poses, times = PATHS[name]
+    B, d = _jam_case(model, poses[k], branch, joint, location)
+    assume(abs(B @ axis) / d > 0.05)
+    sim = simulate_jam(
+        model, poses, times, branch=branch, joint=joint, at=times[k], location=location, axis=axis
+    )
+    jammed = sim.healthy_active_rates[k, sim.slot]
+    scale = np.abs(sim.healthy_active_rates[k]).max()
+    assert sim.backup_rate[k] == pytest.approx(jammed / sim.jam_ratio, abs=1e-9 * scale / 0.05)
+    assert sim.active_rates[k, sim.slot] == sim.backup_rate[k]
+    # the sign: N^T xdot is the same before and after, N^T c_r q_r = N^T c_j q_j
+    J = model.branch_jacobians(poses[k])[branch]
+    N = ftjam.constraint_wrench(J, joint)
+    c_r = ftjam.revolute_column(sim.backup_axes[k], poses[k, 3:] - sim.backup_points[k])
+    assert sim.jam_ratio == pytest.approx((N @ c_r) / (N @ J[:, joint]), rel=1e-9)
+
+
+def test_the_backup_rate_follows_from_the_rate_just_before_the_jam():
+    model = MODELS["gough-stewart"]
+    poses, times = circle_path(model, n=801)
+    k = 300
+    sim = simulate_jam(model, poses, times, branch=1, joint=2, at=times[k], location="base_out")
+    before = sim.active_rates[k - 1, sim.slot]  # the leg's rate one instant before the jam
+    assert sim.status[k - 1] == RecoveryStatus.HEALTHY and sim.status[k] == RecoveryStatus.FOLLOWED
+    dt = times[k] - times[k - 1]
+    accel = np.abs(np.diff(sim.healthy_active_rates[:, sim.slot])).max() / dt
+    tol = 2 * accel * dt / abs(sim.jam_ratio)  # the rate changes by at most accel dt per instant
+    assert sim.backup_rate[k] == pytest.approx(before / sim.jam_ratio, abs=tol)
+    assert sim.unit == "m"  # a leg force carried by a revolute backup: the ratio is a lever arm
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+def test_the_jammed_joint_does_not_move_and_the_others_are_healthy(name):
+    model = MODELS[name]
+    poses, times = line_path(model, n=41)
+    branch, joint = 1, model.active[1][-1]
+    sim = simulate_jam(
+        model, poses, times, branch=branch, joint=joint, at=4.0, location=RESTORABLE[name]
+    )
+    k = sim.jam_index
+    q_healthy = model.inverse_kinematics(poses)
+    frozen = sim.joint_values[k:, branch, joint]
+    assert np.all(frozen == frozen[0])
+    # its value at the jam: the healthy reading at the pose of the time of the jam
+    q_at = model.inverse_kinematics(sim.jam_pose)[branch, joint]
+    assert frozen[0] == pytest.approx(q_at, abs=1e-12)
+    assert np.all(sim.joint_rates[k:, branch, joint] == 0.0)
+    others = [i for i in range(model.n_branches) if i != branch]
+    np.testing.assert_array_equal(sim.joint_values[:, others], q_healthy[:, others])
+    np.testing.assert_array_equal(sim.joint_values[:k], q_healthy[:k])
+    # the jammed branch did move after the jam: its other joints differ from the healthy ones
+    assert np.abs(sim.joint_values[k + 5 :, branch] - q_healthy[k + 5 :, branch]).max() > 1e-4
+
+
+def test_the_jam_between_two_instants_freezes_the_joint_at_the_interpolated_pose():
+    model = MODELS["paper-3rrrs"]
+    poses, times = line_path(model, n=21)
+    at = 0.5 * (times[7] + times[8])
+    sim = simulate_jam(model, poses, times, branch=0, joint=2, at=at, location="A")
+    assert sim.jam_index == 8 and sim.jam_time == at
+    np.testing.assert_allclose(sim.jam_pose, 0.5 * (poses[7] + poses[8]), atol=1e-15)
+    q_at = model.inverse_kinematics(sim.jam_pose)[0, 2]
+    assert np.all(sim.joint_values[8:, 0, 2] == q_at)
+    assert sim.backup_angle[8] != 0.0  # the path has moved on since the jam
+
+
+@pytest.mark.parametrize(
+    ("name", "location", "joint"),
+    [("paper-3rrrs", "A", 0), ("gough-stewart", "base_out", 2), ("6-rus", "crank_mid", 0)],
+)
+def test_rates_agree_with_finite_differences_on_a_fine_path(name, location, joint):
+    model = MODELS[name]
+    poses, times = circle_path(model, n=2001)
+    sim = simulate_jam(model, poses, times, branch=0, joint=joint, at=times[600], location=location)
+    assert sim.followed.all(), sim.failures()[:3]
+    inner = slice(10, -10)  # away from the ends of the splines (their end conditions)
+
+    def fd(x):
+        return np.gradient(x, times, axis=0)[inner]
+
+    scale = np.abs(sim.joint_rates).max()
+    jump = [sim.jam_index - 1, sim.jam_index]  # the rates jump at the switch
+    keep = np.setdiff1d(np.arange(sim.T)[inner], jump) - 10
+    np.testing.assert_allclose(
+        fd(sim.joint_values)[keep], sim.joint_rates[inner][keep], atol=1e-5 * scale
+    )
+    np.testing.assert_allclose(
+        fd(sim.backup_angle)[keep], sim.backup_rate[inner][keep], atol=1e-5 * scale
+    )
+    # the active rates are the actuated joints' rates: the backup in the jammed slot
+    rates = sim.joint_rates.copy()
+    rates[:, 0, joint] = np.where(
+        np.arange(sim.T) >= sim.jam_index, sim.backup_rate, rates[:, 0, joint]
+    )
+    stacked = np.concatenate([rates[:, i, list(a)] for i, a in enumerate(model.active)], axis=1)
+    np.testing.assert_allclose(sim.active_rates, stacked, atol=1e-9 * scale)
+
+
+@pytest.mark.parametrize(("name", "joint"), [("paper-3rrrs", 0), ("paper-3rrrs", 2), ("6-rus", 0)])
+def test_a_backup_on_the_jammed_joints_own_axis_reproduces_the_healthy_motion(name, joint):
+    model = MODELS[name]
+    branch = 0
+    poses, times = circle_path(model, n=41)
+    home = model.chains(model.home_pose)
+    own = ftjam.BackupLocation("own", joint, tuple(home.points[branch, joint]))
+    sim = simulate_jam(
+        model,
+        poses,
+        times,
+        branch=branch,
+        joint=joint,
+        at=times[10],
+        location=own,
+        axis=home.axes[branch, joint],
+    )
+    assert sim.followed.all()
+    k = sim.jam_index
+    assert sim.jam_ratio == pytest.approx(1.0, abs=1e-12)
+    np.testing.assert_allclose(sim.det_ratio, 1.0, atol=1e-9)
+    q = model.inverse_kinematics(poses)
+    others = [j for j in range(6) if j != joint]
+    np.testing.assert_allclose(
+        sim.joint_values[k:, branch, others], q[k:, branch, others], atol=1e-9
+    )
+    np.testing.assert_allclose(
+        sim.backup_angle[k:], q[k:, branch, joint] - q[k, branch, joint], atol=1e-9
+    )
+    np.testing.assert_allclose(
+        sim.backup_rate[k:], sim.healthy_active_rates[k:, sim.slot], atol=1e-9
+    )
+    np.testing.assert_allclose(sim.active_rates, sim.healthy_active_rates, atol=1e-9)
+
+
+# --------------------------------------------------------------------------------------
+# The default axis
+# --------------------------------------------------------------------------------------
+
+
+def test_the_default_axis_is_the_combined_optimum_over_the_path():
+    model = MODELS["paper-3rrrs"]
+    poses, times = circle_path(model, n=15)
+    sim = simulate_jam(model, poses, times, branch=2, joint=0, at=3.0, location="base_mid")
+    cases = failure_cases(model, poses, 2, _location(model, "base_mid"))
+    expected = ftjam.combine(cases.B, cases.d).s_opt
+    np.testing.assert_allclose(sim.axis, expected, atol=1e-12)
+    assert sim.axis_source == "s_opt"
+
+
+# --------------------------------------------------------------------------------------
+# Bad input
+# --------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"poses": _POSES[:, :5]}, r"poses must have shape \(n, 6\)"),
+        ({"poses": _POSES[:1], "times": _TIMES[:1]}, "poses must hold at least 2 instants"),
+        ({"times": _TIMES[:-1]}, "times must give one time per pose"),
+        ({"times": _TIMES[::-1]}, "times must increase strictly"),
+        ({"poses": np.where(_POSES == _POSES[0, 0], np.nan, _POSES)}, "poses must be finite"),
+        ({"at": 11.0}, r"at = 11.0 must lie within the path's times"),
+        ({"at": "5"}, "at must be a time in seconds"),
+        ({"branch": 3}, "branch = 3 is out of range for 3 branches"),
+        ({"joint": 1}, r"joint = 1 is not an active joint of branch 0 .* \(active: \[0, 2\]\)"),
+        ({"joint": 6}, "joint = 6 is out of range"),
+        ({"location": "Z"}, "location 'Z' is not a backup location of paper-3rrrs"),
+        ({"location": 3}, "location must be a BackupLocation or a location name"),
+        ({"axis": [0.0, 0.0, 0.0]}, "axis must be a nonzero axis"),
+        ({"axis": [1.0, 0.0]}, r"axis must have shape \(3,\)"),
+        ({"model": "paper-3rrrs"}, "model must be a ParallelManipulator"),
+    ],
+)
+def test_bad_input_is_refused_with_a_message_naming_the_argument(kwargs, message):
+    args = {
+        "model": _M,
+        "poses": _POSES,
+        "times": _TIMES,
+        "branch": 0,
+        "joint": 0,
+        "at": 5.0,
+        "location": "A",
+    } | kwargs
+    model, poses, times = args.pop("model"), args.pop("poses"), args.pop("times")
+    with pytest.raises(ValueError, match=message):
+        simulate_jam(model, poses, times, **args)
+
+
+def test_a_path_the_healthy_manipulator_cannot_follow_is_refused():
+    poses = _POSES.copy()
+    poses[4, 5] = 2.0
+    with pytest.raises(
+        ValueError,
+        match=r"poses: the healthy manipulator cannot follow the path: "
+        r"pose 4 of the batch",
+    ):
+        simulate_jam(_M, poses, _TIMES, branch=0, joint=0, at=5.0, location="A")
