@@ -116,3 +116,53 @@ def test_the_old_import_paths_still_work():
         _ = ftjam.description.load_manipulator
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         _ = ftjam.description.nothing
+
+
+#: The rooms of the package in the order of the flow (ARCHITECTURE.md), lowest first; rooms of
+#: one group do not import each other's group-mates above them either (the cycle test). A room
+#: imports only from rooms of earlier groups.
+FLOW = (
+    ("checks",),
+    ("screws", "directions", "regions", "maxmin"),
+    ("jacobians", "description", "backups"),
+    ("failure", "kinematics"),
+    ("catalogue", "model"),
+    ("poses", "combination"),
+    ("study", "planar", "interactive", "reproduction"),
+    ("equations", "symbolic"),
+    ("methods",),
+    ("link_cases", "recovery", "verify"),
+    ("design",),
+    ("plotting",),
+    ("widgets", "bench"),
+    ("cli",),
+    ("__main__",),
+)
+
+
+def _room(module):
+    """``ftjam.combination._combine`` -> ``combination``; ``ftjam`` itself -> ``""``."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def test_every_room_is_in_the_flow_once():
+    rooms = [room for group in FLOW for room in group]
+    assert len(rooms) == len(set(rooms))
+    # ``manipulators`` is package data (the catalogue's descriptions), no code
+    assert {_room(m) for m in MODULES} - {"", "manipulators"} == set(rooms)
+
+
+def test_no_room_imports_from_a_room_later_in_the_flow():
+    """Deferred imports included: the data flows one way, description -> model -> poses ->
+    failure cases -> combination -> study -> commands and figures."""
+    rank = {room: k for k, group in enumerate(FLOW) for room in group}
+    rank[""] = len(FLOW)  # the package's __init__ re-exports everything
+    rank["manipulators"] = -1
+    upward = [
+        f"{a} -> {b}"
+        for a, targets in GRAPH.items()
+        for b in targets
+        if _room(a) != _room(b) and rank[_room(b)] >= rank[_room(a)]
+    ]
+    assert not upward, "imports against the flow: " + ", ".join(sorted(upward))
