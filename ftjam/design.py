@@ -47,6 +47,7 @@ from .checks import (
     lexicographic_first,
     tied_with_best,
 )
+from .failure import zero_ratio
 from .link_cases import (
     LinkCases,
     _gradient,
@@ -114,7 +115,8 @@ def _sample_product(cases, points, chunk=8):
         )
         R = np.abs(np.einsum("cgi,cai->cag", B, S))  # (c, axes, K)
         scale = np.maximum(1.0, norms.max(axis=1, keepdims=True))  # (c, 1, 1)
-        zero = (R <= TOL * norms[:, None, :, 0]) | (norms[:, None, :, 0] <= TOL * scale)
+        # the zero rule of a ratio and the zero-row rule (ftjam.failure, ftjam.checks)
+        zero = zero_ratio(R, norms[:, None, :, 0]) | (norms[:, None, :, 0] <= TOL * scale)
         with np.errstate(divide="ignore"):
             V = np.where(zero.any(axis=-1), -np.inf, np.log(np.maximum(R, 1e-300)).sum(-1) - logd)
         best = np.argmax(V, axis=1)

@@ -50,7 +50,7 @@ from .checks import (
     zero_rows,
 )
 from .combination import combine
-from .failure import batched_constraint_wrenches, ratio_unit
+from .failure import batched_constraint_wrenches, ratio_unit, zero_ratio
 from .methods import global_max_method
 from .model import ParallelManipulator
 from .regions import Region
@@ -269,7 +269,7 @@ def _log_terms(B, s, d):
     norms = np.linalg.norm(B, axis=-1)
     ns = float(np.linalg.norm(s))
     scale = max(1.0, float(norms.max()))
-    zero = (norms <= TOL * scale) | (np.abs(r) <= TOL * norms * ns)
+    zero = (norms <= TOL * scale) | zero_ratio(np.abs(r), norms * ns)  # the zero rules
     floor = TOL * ns * np.maximum(norms, TOL * scale)
     return np.log(np.maximum(np.abs(r), floor)) - np.log(d), r, zero
 

@@ -37,7 +37,7 @@ def test_the_check_finds_argparse_where_it_is():
         tree = ast.parse(path.read_text(encoding="utf-8"))
         names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
         assert "argparse" in names
-    assert {p.name for p in _library_modules()} >= {"study.py", "bench.py", "failure.py"}
+    assert {p.name for p in _library_modules()} >= {"design.py", "poses.py", "_combine.py"}
 
 
 def test_every_command_is_registered_in_its_own_module():

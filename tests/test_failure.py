@@ -4,6 +4,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import ftjam
+import ftjam.failure
 from conftest import (
     MAX_COND,
     arrays,
@@ -304,7 +305,8 @@ def test_jammed_leg_ratio_is_the_lever_arm_of_the_leg_force(A_u, dS, dP, axes, A
     J_mm = J.copy()
     J_mm[3:, [0, 1, 3, 4, 5]] *= 1000.0  # revolute columns' velocities are lengths
     f_mm = ftjam.fault_tolerance_ratio(J_mm, 2, ftjam.revolute_column(a, 1000.0 * (P - A_r)))
-    assert f_mm == pytest.approx(1000.0 * f, rel=1e-8, abs=1e-9)
+    # to rounding: an absolute error of about 1e-12 in metres is 1e-9 in millimetres
+    assert f_mm == pytest.approx(1000.0 * f, rel=1e-8, abs=1e-8)
     assert ftjam.ratio_unit("P") == "m" and ftjam.ratio_unit("R") == "1"
 
 
@@ -449,3 +451,27 @@ def test_the_actuator_view_by_hand():
     rates_after = np.linalg.solve(ftjam.replace_column(J, 0, c_r), twist)
     assert rates_after[0] == pytest.approx(rates[0] / 2.0)
     assert abs(N @ c_r) == pytest.approx(2.0 * abs(N @ J[:, 0]))
+
+
+def test_every_room_applies_the_one_zero_rule():
+    """A ratio whose ``|B_g . s|`` lies below ``TOL |B_g|`` is exactly zero wherever it is
+    computed: the ratios and log weight of ``ftjam.failure``, the combination's ratio matrix
+    and ``optimal_ratios``, the certified objectives and bounds of ``ftjam.maxmin``; just above
+    the rule it is positive everywhere."""
+    from ftjam.checks import TOL
+    from ftjam.combination import optimal_ratios, ratio_matrix
+    from ftjam.maxmin import log_weight_bounds, log_weight_of, worst_ratio_bounds, worst_ratio_of
+
+    s = np.array([0.0, 0.0, 1.0])
+    for eps, zero in ((0.5 * TOL, True), (2.0 * TOL, False)):
+        B = np.array([[1.0, 0.0, eps], [0.0, 0.0, 2.0]])  # |B_0 . s| = eps |B_0| to rounding
+        d = np.array([1.0, 0.5])
+        f = ftjam.failure.axis_ratios(B, d, s)
+        assert bool(f[0] == 0.0) == zero and f[1] > 0
+        assert bool(ftjam.failure.log_weight(B, d, s) == -np.inf) == zero
+        assert bool(optimal_ratios(B, d, s)[0] == 0.0) == zero
+        assert bool(ratio_matrix(B, d, s[:, None])[0, 0] == 0.0) == zero
+        assert bool(log_weight_of(B, d, s) == -np.inf) == zero
+        assert bool(worst_ratio_of(B, d, s) == 0.0) == zero
+        assert bool(log_weight_bounds(B, d, s[None], np.zeros(1))[0][0] == -np.inf) == zero
+        assert bool(worst_ratio_bounds(B, d, s[None], np.zeros(1))[0][0] == 0.0) == zero

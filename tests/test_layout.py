@@ -123,10 +123,10 @@ def test_the_old_import_paths_still_work():
 #: imports only from rooms of earlier groups.
 FLOW = (
     ("checks",),
-    ("screws", "directions", "regions", "maxmin"),
+    ("screws", "directions", "regions"),
     ("jacobians", "description", "backups"),
     ("failure", "kinematics"),
-    ("catalogue", "model"),
+    ("catalogue", "model", "maxmin"),
     ("poses", "combination"),
     ("study", "planar", "interactive", "reproduction"),
     ("equations", "symbolic"),

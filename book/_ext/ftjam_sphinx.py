@@ -8,6 +8,12 @@ Two small fixes for building the API pages with ``-n`` (every reference must res
   reference to a public alias is resolved to the documented object it is bound to, and so is a
   short name in a docstring that its module imports (``MethodResult.to_dict`` in a module that
   imports ``MethodResult``). A name that is bound to nothing documented still fails the build.
+* **Doc comments of constants a package re-exports.** A package of private rooms
+  (``ftjam.combination`` re-exports ``PRUNE_MARGIN`` from ``ftjam.combination._pruning``) is
+  documented by its own page; autodoc reads a constant's ``#:`` comment only from the
+  package's ``__init__``. The analyzer of a package also takes the doc comments of the
+  constants it binds from its private rooms, so each constant is documented once, where it
+  is written.
 * **Doc comments of module constants.** Napoleon reads the first line of an attribute's doc
   comment as ``type: description`` when it contains a colon, so ``#: The pose of Section 4:
   ...`` would render with the type "The pose of Section 4". The package's constants carry no
@@ -27,7 +33,9 @@ from __future__ import annotations
 
 import importlib
 import os
+import pkgutil
 
+from sphinx.pycode import ModuleAnalyzer
 from sphinx.transforms import SphinxTransform
 
 __all__ = ["setup"]
@@ -81,6 +89,39 @@ def _resolve_public_alias(app, env, node, contnode):
     )
 
 
+def _take_room_docs(analyzer):
+    """Add to a package's analyzer the doc comments of its re-exported constants' rooms."""
+    name = analyzer.modname
+    if not name.startswith("ftjam"):
+        return
+    try:
+        module = importlib.import_module(name)
+    except ImportError:
+        return
+    path = getattr(module, "__path__", None)
+    if not path:
+        return
+    exported = set(vars(module))  # the names the package binds, re-exports included
+    for info in pkgutil.iter_modules(path):
+        if not info.name.startswith("_"):
+            continue
+        room = ModuleAnalyzer.for_module(f"{name}.{info.name}")
+        room.analyze()
+        for (namespace, attr), lines in room.attr_docs.items():
+            if namespace == "" and attr in exported:
+                analyzer.attr_docs.setdefault(("", attr), lines)
+
+
+_ANALYZE = ModuleAnalyzer.analyze
+
+
+def _analyze(self):
+    done = self._analyzed
+    _ANALYZE(self)
+    if not done:
+        _take_room_docs(self)
+
+
 #: Doc comments of module constants, as written, keyed by the constant's full name.
 _ORIGINAL = {}
 
@@ -128,6 +169,7 @@ KERNEL_ENV_REMOVED = ("MPLBACKEND",)
 
 
 def setup(app):
+    ModuleAnalyzer.analyze = _analyze  # packages read their rooms' doc comments (see above)
     for name in KERNEL_ENV_REMOVED:
         os.environ.pop(name, None)  # the kernels the build starts inherit this environment
     app.add_config_value("ftjam_hide_solutions", False, "env")

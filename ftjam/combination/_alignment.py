@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import (  # check_cases: re-exported, ftjam.combination.check_cases keeps working
+from ..checks import (
     TOL,
     canonical_sign,
     check_array,
     check_cases,
 )
+from ..failure import axis_ratios
 from ._weights import _check_axes
 
 __all__ = [
@@ -197,9 +198,7 @@ def optimal_ratios(B, d, s):
     s = check_array(s, "s", shape=(3,))
     if abs(float(np.linalg.norm(s)) - 1.0) > 1e3 * TOL:
         raise ValueError("s must be a unit axis")
-    proj = np.abs(B @ s)
-    proj[proj <= TOL * np.linalg.norm(B, axis=1)] = 0.0  # the zero rule: not restored
-    return proj / d
+    return axis_ratios(B, d, s)  # the one zero rule (ftjam.failure)
 
 
 def log_weight_opt(f_opt):

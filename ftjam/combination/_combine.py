@@ -8,7 +8,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..checks import (  # check_cases: re-exported, ftjam.combination.check_cases keeps working
+from ..checks import (
     REALIGN_TOL,
     TOL,
     canonical_sign,
@@ -326,7 +326,8 @@ def combine(
         Use the weighted sum ``sum_k w_k s_k`` instead of eq. (18)'s plain sum (a variant for
         comparison; the paper sums the realigned unit vectors).
     tol : float, optional
-        Tie tolerance of the paper's steps for ``u1`` and the sense choice (:data:`TOL`).
+        Tie tolerance of the paper's steps for ``u1`` and the sense choice
+        (:data:`~ftjam.checks.TOL`).
     realign_tol : float, optional
         Below this relative margin a sense choice is fragile
         (:data:`~ftjam.checks.REALIGN_TOL`).

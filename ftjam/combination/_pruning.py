@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import (  # check_cases: re-exported, ftjam.combination.check_cases keeps working
+from ..checks import (
     TOL,
     check_cases,
 )

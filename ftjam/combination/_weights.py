@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import (  # check_cases: re-exported, ftjam.combination.check_cases keeps working
+from ..checks import (
     TOL,
     check_array,
     check_cases,
 )
+from ..failure import zero_ratio
 
 __all__ = [
     "axis_set",
@@ -101,7 +102,7 @@ def ratio_matrix(B, d, S=None):
     S = axis_set(B) if S is None else _check_axes(S, "S")
     Bn = np.linalg.norm(B, axis=1)
     cos = np.abs((B / Bn[:, None]) @ S)
-    cos[cos <= TOL] = 0.0
+    cos[zero_ratio(cos, 1.0)] = 0.0  # the one zero rule, on unit rows
     return cos * (Bn / d)[:, None]
 
 
@@ -223,7 +224,7 @@ def _log_weight_rows(cols, UT, out, zero):
                     suspect |= rest.min(axis=1) <= _ZERO_SUSPECT
                 if suspect.any():
                     rows = np.flatnonzero(suspect)
-                    has_zero[rows] |= np.abs(cos[rows]).min(axis=1) <= TOL
+                    has_zero[rows] |= zero_ratio(np.abs(cos[rows]).min(axis=1), 1.0)
                 total += np.log(prod).sum(axis=1)
                 if nG < n:
                     total += np.log(rest).sum(axis=1)

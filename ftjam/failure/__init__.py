@@ -37,6 +37,7 @@ from ._ratios import (
     leg_force_ratio,
     log_weight,
     ratio_unit,
+    zero_ratio,
 )
 
 __all__ = [
@@ -51,6 +52,7 @@ __all__ = [
     "optimal_backup_axis",
     "jammed_projection",
     "failure_case",
+    "zero_ratio",
     "axis_ratio",
     "axis_ratios",
     "log_weight",

@@ -23,6 +23,7 @@ from ..jacobians import (
 from ._batched import _null_wrenches, _projections
 
 __all__ = [
+    "zero_ratio",
     "axis_ratio",
     "axis_ratios",
     "log_weight",
@@ -60,6 +61,37 @@ def axis_ratio(B, d, a):
     return abs(float(B @ check_axis(a, "a"))) / d
 
 
+def zero_ratio(proj, norms):
+    r"""The zero rule: where ``|B_g . s|`` counts as exactly zero (the case is not restored).
+
+    .. math::
+
+        f_g(\mathbf{s}) = 0 \iff |B_g\,\mathbf{s}| \le \mathrm{TOL}\,\lVert B_g\rVert
+
+    The one statement of the rule; :func:`axis_ratios`, :func:`log_weight`, the certified
+    bounds of :mod:`ftjam.maxmin` and the kernel of :mod:`ftjam.combination` (on unit rows,
+    where ``norms`` is 1) decide by it. Rounding noise in an orthogonal pair then gives a
+    ratio of exactly 0, never a tiny positive one.
+
+    Parameters
+    ----------
+    proj : array_like, shape (..., K)
+        ``|B_g . s|`` (or ``|B_g . s| / d_g`` with ``norms`` divided by ``d_g`` alike).
+    norms : array_like, shape (K,)
+        ``|B_g|`` (or ``|B_g| / d_g``).
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (..., K)
+
+    Examples
+    --------
+    >>> zero_ratio(np.array([1e-12, 0.5]), np.array([1.0, 1.0]))
+    array([ True, False])
+    """
+    return np.asarray(proj) <= TOL * np.asarray(norms)
+
+
 def axis_ratios(B, d, s):
     r"""The ratios of eq. (12) of the cases ``(B_g, d_g)`` at the axes ``s``, the zero rule applied.
 
@@ -95,7 +127,7 @@ def axis_ratios(B, d, s):
     if s.ndim == 0 or s.shape[-1] != 3:
         raise ValueError(f"s must have shape (..., 3), got {s.shape}")
     proj = np.abs(s @ B.T)
-    proj[proj <= TOL * np.linalg.norm(B, axis=1)] = 0.0  # the zero rule: not restored
+    proj[zero_ratio(proj, np.linalg.norm(B, axis=1))] = 0.0  # not restored
     return proj / d
 
 

@@ -56,7 +56,6 @@ from __future__ import annotations
 # exponentials, twist columns, the chains) <- _ik (Newton's method, its cache and the sampler
 # of reachable poses) <- _manipulator (the model's class, which calls both).
 from ..backups import BackupLocation  # noqa: F401 (an old import path: ftjam.kinematics.BackupLocation)
-from . import _ik
 from ._forward import (
     BranchChain,
     platform_rotation,
@@ -64,7 +63,17 @@ from ._forward import (
     products_of_exponentials,
     twist_columns,
 )
-from ._ik import IKStatus, _rotation_error, sample_reachable  # noqa: F401 (_rotation_error: tests)
+from ._ik import (  # noqa: F401 (_rotation_error: tests)
+    DRAWS_PER_REACHABLE,
+    IK_RESIDUAL,
+    REASONS,
+    SINGULAR_RCOND,
+    STEP_ANGLE,
+    STEP_LENGTH,
+    IKStatus,
+    _rotation_error,
+    sample_reachable,
+)
 from ._manipulator import ParallelManipulator
 
 __all__ = [
@@ -83,19 +92,3 @@ __all__ = [
     "BranchChain",
     "ParallelManipulator",
 ]
-
-# The constants of ftjam.kinematics._ik, with the comments that the API page shows (Sphinx reads
-# a constant's comment from the module that documents it).
-
-#: Newton's method stops when the pose error (radians and metres, largest component) is below.
-IK_RESIDUAL = _ik.IK_RESIDUAL
-#: A branch is singular when ``sigma_min / sigma_max`` of its Jacobian is at most this.
-SINGULAR_RCOND = _ik.SINGULAR_RCOND
-#: Largest change of a pose angle, degrees, per continuation step of the inverse kinematics.
-STEP_ANGLE = _ik.STEP_ANGLE
-#: Largest move of the platform point per continuation step, as a fraction of the size.
-STEP_LENGTH = _ik.STEP_LENGTH
-#: The text of each status code of a branch at a pose but :attr:`IKStatus.OK`.
-REASONS = _ik.REASONS
-#: The sampler gives up when fewer than one drawn pose in this many is reachable.
-DRAWS_PER_REACHABLE = _ik.DRAWS_PER_REACHABLE

@@ -14,7 +14,7 @@ import :mod:`ftjam.combination`, whose guarantee calls :func:`max_min_method`.
 Its private rooms, re-exported here:
 
 * ``_objectives``: :func:`log_weight_of`, :func:`worst_ratio_of` and
-  :class:`MethodResult`;
+  :class:`~ftjam.methods.MethodResult`;
 * ``_bounds``: the triangulation, its caps and the certified bounds over a cap;
 * ``_refine``: the exact refinement inside one cell;
 * ``_search``: the branch and bound, :func:`global_max_method` and

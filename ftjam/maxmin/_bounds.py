@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import TOL, check_array, check_cases
+from ..checks import check_array, check_cases
+from ..failure import zero_ratio
 
 __all__ = [
     "hemisphere_triangles",
@@ -203,7 +204,7 @@ def log_weight_bounds(B, d, C, rho):
         bc = c @ BT  # (m, K)
         a = np.abs(bc)
         near = a <= nb * np.sin(r)
-        zero = (a <= TOL * nb).any(axis=1)
+        zero = zero_ratio(a, nb).any(axis=1)  # the one zero rule
         arg = np.where(near, np.minimum(a + nb * (2.0 * np.sin(r / 2.0)), nb), a)
         with np.errstate(divide="ignore"):
             total = np.log(arg).sum(axis=1)
@@ -259,7 +260,7 @@ def worst_ratio_bounds(B, d, C, rho):
         c = C[m0 : m0 + _ROWS]
         r = rho[m0 : m0 + _ROWS, None]
         a = np.abs(c @ AT)
-        value[m0 : m0 + _ROWS] = a.min(axis=1)
+        value[m0 : m0 + _ROWS] = np.where(zero_ratio(a, na), 0.0, a).min(axis=1)  # zero rule
         bound = np.minimum(a + na * (2.0 * np.sin(r / 2.0)), na).min(axis=1)
         upper[m0 : m0 + _ROWS] = bound * (1.0 + 1e-12)
     return value, upper

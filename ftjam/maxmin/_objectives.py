@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..checks import TOL, canonical_axis, check_array, check_cases
+from ..failure import axis_ratios, log_weight
 
 __all__ = ["MethodResult", "log_weight_of", "worst_ratio_of"]
 
@@ -130,11 +131,7 @@ def log_weight_of(B, d, s):
     -0.693147...
     """
     B, d = check_cases(B, d)
-    s = _unit(s)
-    cos = np.abs(B @ s) / np.linalg.norm(B, axis=1)
-    if cos.min() <= TOL:
-        return -np.inf
-    return float(np.sum(np.log(np.abs(B @ s) / d)))
+    return float(log_weight(B, d, _unit(s)))  # the one zero rule (ftjam.failure)
 
 
 def worst_ratio_of(B, d, s):
@@ -155,7 +152,7 @@ def worst_ratio_of(B, d, s):
     0.0
     """
     B, d = check_cases(B, d)
-    return float(np.min(np.abs(B @ _unit(s)) / d))
+    return float(np.min(axis_ratios(B, d, _unit(s))))  # the one zero rule (ftjam.failure)
 
 
 def _result(name, B, d, s, t0, **kw):

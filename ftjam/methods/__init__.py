@@ -91,13 +91,10 @@ from ..maxmin import (
     worst_ratio_of,
 )
 from ..maxmin._search import MAX_TIE_REGIONS  # noqa: F401  (its old path)
-from . import _comparison
 from ._combined import best_single_method, paper_method, robust_method, weighted_method
-from ._comparison import Comparison, compare_methods, lagrange_method
+from ._comparison import METHODS, Comparison, compare_methods, lagrange_method
 
 # Bound here with its doc comment, which the book's page of ftjam.methods reads from this file.
-#: The methods of :func:`compare_methods`, in the order of the comparison table.
-METHODS = _comparison.METHODS
 
 __all__ = [
     "METHODS",

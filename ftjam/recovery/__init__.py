@@ -81,24 +81,12 @@ from __future__ import annotations
 # path's checks, twists and generators) and _chain (the reconfigured branch) <- _result (the
 # simulation's result) <- _simulation (simulate_jam); _planar_jam (the planar 3-RRR) uses
 # _status and _path.
-from . import _chain, _status
-from ._chain import ReconfiguredBranch
+from ._chain import MAX_NEWTON_STEP, NEWTON_ITERATIONS, RETRY_FACTOR, ReconfiguredBranch
 from ._path import circle_path, line_path, path_twists
 from ._planar_jam import PlanarJamSimulation, planar_circle_path, simulate_planar_jam
 from ._result import JamSimulation
 from ._simulation import simulate_jam
-from ._status import RecoveryStatus
-
-# The constants of ftjam.recovery._chain and ._status, with the comments that the API page
-# shows (Sphinx reads a constant's comment from the module that documents it).
-#: Newton iterations allowed per continuation step of the new chain (it usually needs 2-4).
-NEWTON_ITERATIONS = _chain.NEWTON_ITERATIONS
-#: Largest change of a joint value per Newton step (radians or metres), as in the model's IK.
-MAX_NEWTON_STEP = _chain.MAX_NEWTON_STEP
-#: How many times shorter the continuation steps are on the second try of an instant.
-RETRY_FACTOR = _chain.RETRY_FACTOR
-#: The reason of each status, as text.
-REASONS = _status.REASONS
+from ._status import REASONS, RecoveryStatus
 
 __all__ = [
     "NEWTON_ITERATIONS",

@@ -34,9 +34,9 @@ from __future__ import annotations
 from .. import poses as _poses
 from ..failure import batched_backup_rows, batched_constraint_wrenches  # importable here too
 from ..poses import Workspace, read_poses, sample_poses  # their home: ftjam.poses
-from . import _cases
-from . import _run as _run  # the worker processes import ftjam.study._run._pair_worker
 from ._cases import (
+    CHUNK_COLUMNS,
+    COND_MAX,
     FailureCases,
     failure_cases,
     pose_conditions,
@@ -56,9 +56,6 @@ from ._run import (
     usable_cpus,
 )
 
-# The constants, bound here with their doc comments (the API page reads the comments from this
-# file; their home is the room named on the right).
-
 #: Column names of a pose, in order (angles in degrees, lengths in metres).
 POSE_COLUMNS = _poses.POSE_COLUMNS
 
@@ -67,33 +64,6 @@ POSE_COLUMNS = _poses.POSE_COLUMNS
 #: example pose has ``p_z = 0.416``). Nearly every pose of this box is reachable.
 DEFAULT_WORKSPACE = _poses.DEFAULT_WORKSPACE
 
-#: Columns of ``G`` (eq. 15) that the study's combination hands to the kernel of the log
-#: weights at once. The kernel works in blocks of 16 candidates by 4096 cases whatever the
-#: chunk (its memory does not grow with it); 64 columns fill its blocks and leave the pruned
-#: path re-checking its margin often (measured at ``K = 10**5``: 4 columns take twice as long
-#: as 16 to 128, which are within 10 % of each other). Speed only.
-CHUNK_COLUMNS = _cases.CHUNK_COLUMNS
-
-#: Largest condition number (2-norm, of each studied branch Jacobian ``iJ`` and of the parallel
-#: Jacobian ``J_a``, in radians and metres) of a pose that the study uses by default; poses above
-#: it are *nearly singular*, excluded and counted (``run_study(..., keep_near_singular=True)``
-#: keeps them). What such a pose does: as a branch nears a singularity, ``d = |N^T c_j|`` of a
-#: jammed joint falls like ``1 / kappa`` while ``N`` and ``B`` (of the five healthy columns) stay
-#: regular, so the ratios ``|B a| / d`` of that pose grow without bound for every axis. But
-#: ``d`` is common to every candidate axis and to every backup location of its case: it adds the
-#: same ``-log d`` to every ``log w_k`` of eq. (16) and to every location's ``log w_opt``, so it
-#: cancels in the ratios of the weights, in ``u1``, in the senses, in ``s_opt`` and in the ranking
-#: of the locations that restore every case; and the max-min axis ignores the pose, whose ratios
-#: are never the smallest (the test suite makes a pose of the example singular and checks each
-#: of these). What it does change is the score: ``log w_opt`` and ``log w_opt / K`` grow by the
-#: pose's large ``log f``, which says that the healthy branch is poor there, not that a backup is
-#: good. Near a singularity of ``J_a`` (a parallel singularity: the platform moves with the
-#: actuators locked) the pose is not a usable task pose at all, and the literal two-determinant
-#: path of eq. (12) loses about ``log10 kappa`` digits. ``10^4`` lies far above the branch
-#: Jacobians of the catalogue's manipulators in their documented workspaces and below the inverse
-#: kinematics' singularity cut-off (``1 / sqrt(TOL)``), so it separates the poses that are merely
-#: reachable from the ones that are usable.
-COND_MAX = _cases.COND_MAX
 
 __all__ = [
     "POSE_COLUMNS",

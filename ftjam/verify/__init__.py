@@ -21,7 +21,6 @@ from __future__ import annotations
 
 # The names of ``__all__``, and (marked F401) the constants and each check, importable from here
 # as before: the notebooks call checks one by one; the command runs CHECKS and CATALOGUE_CHECKS.
-from . import _suite
 from ._baseline import BaselineRow, format_baseline, read_baseline, run_baseline
 from ._cases import MAX_DRAWS_PER_POSE, baseline_cases, baseline_poses  # noqa: F401
 from ._chain import (
@@ -46,12 +45,10 @@ from ._ratio import (
     check_stacked_rows,  # noqa: F401
 )
 from ._results import SEED, CheckResult  # noqa: F401
-from ._suite import CATALOGUE_CHECKS, format_table, run_checks  # noqa: F401
+from ._suite import CATALOGUE_CHECKS, CHECKS, format_table, run_checks  # noqa: F401
 
 # Bound here, with its comment, so that the book (``automodule:: ftjam.verify``) documents it;
 # the command reads it from here at run time (a caller may replace it).
-#: The checks of the default run, in order.
-CHECKS = _suite.CHECKS
 
 __all__ = [
     "CheckResult",

@@ -31,11 +31,10 @@ and is re-exported here too: the line of a twist column in :mod:`ftjam.screws`
 
 from ...directions import direction_angles, sphere_directions
 from ...screws import twist_axis
-from . import _unit
 from ._axis_sets import plot_axis_sets, plot_case_ratios
 from ._maps import plot_ratio_map, plot_ratio_on_sphere
 from ._twists import plot_branch_axes, plot_twist_axis
-from ._unit import plot_axes_on_sphere, plot_unit_sphere
+from ._unit import CASE_COLORS, plot_axes_on_sphere, plot_unit_sphere  # noqa: F401 (its page)
 
 __all__ = [
     "twist_axis",
@@ -53,5 +52,3 @@ __all__ = [
 
 # Bound here with its doc comment, which the book's page of ftjam.plotting.sphere reads from
 # this file (the colours are defined in ftjam.plotting.sphere._unit).
-#: Colours of the failure cases (matplotlib's ``tab10`` cycle, repeated for more cases).
-CASE_COLORS = _unit.CASE_COLORS
