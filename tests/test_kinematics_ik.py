@@ -72,3 +72,25 @@ def test_ik_status_codes_are_an_enum_with_the_old_values():
     assert status.dtype == np.int8
     assert (status[0] == IKStatus.OK).all() and (status[1] == IKStatus.UNREACHABLE).all()
     assert m.branch_status(far)[0] == REASONS[status[1, 0]]
+
+
+def test_the_blocks_of_a_large_batch_solved_in_worker_processes_equal_the_serial_solve(
+    monkeypatch,
+):
+    """Above ``PARALLEL_IK_FROM`` poses the blocks of the inverse kinematics run in the shared
+    worker processes; the joint values and statuses are those of the serial solve (the same
+    function on the same blocks), and the model that travels leaves its cache behind."""
+    import pickle
+
+    import ftjam.kinematics._ik as ik
+
+    model = ftjam.builtin_manipulator("gough-stewart")
+    rng = np.random.default_rng(3)
+    poses = model.home_pose + rng.uniform(-1, 1, size=(2500, 6)) * [3, 3, 3, 0.01, 0.01, 0.01]
+    serial = ik.solve(model, poses)
+    assert pickle.loads(pickle.dumps(model))._cache == {}
+    fresh = ftjam.builtin_manipulator("gough-stewart")
+    monkeypatch.setattr(ik, "PARALLEL_IK_FROM", 1000)
+    parallel = ik.solve(fresh, poses)
+    np.testing.assert_array_equal(parallel[1], serial[1])
+    np.testing.assert_allclose(parallel[0], serial[0], rtol=0, atol=1e-13)

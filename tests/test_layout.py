@@ -122,7 +122,7 @@ def test_the_old_import_paths_still_work():
 #: one group do not import each other's group-mates above them either (the cycle test). A room
 #: imports only from rooms of earlier groups.
 FLOW = (
-    ("checks",),
+    ("checks", "workers"),
     ("screws", "directions", "regions"),
     ("jacobians", "description", "backups"),
     ("failure", "kinematics"),

@@ -180,10 +180,13 @@ def _chunk_columns(K, chunk_entries):
 #: Cases per block of :func:`_log_weight_columns` (a multiple of :data:`_GROUP`). Fixed, so
 #: that a candidate's ``log w`` is the same sequence of operations whichever batch, block or
 #: path asks for it: its sum runs over the same blocks in the same order.
-_BLOCK_CASES = 4096
+_BLOCK_CASES = 16384
 
-#: Candidates per block of :func:`_log_weight_columns`: ``16 x 4096`` cosines (512 kB) stay in
-#: the processor cache through the kernel's passes. Speed only (rows do not interact).
+#: Candidates per block of :func:`_log_weight_columns`: ``16 x 16384`` cosines (2 MB) stay in
+#: the processor cache through the kernel's passes, with few passes of the interpreter per
+#: entry (measured at ``K = 10**5`` on a 2-core machine: 0.7 ns per entry, alone or beside a
+#: second process doing the same; 1 ns alone and 1.25 ns beside another with ``16 x 4096``;
+#: 4 MB blocks fall to 2-5 ns beside another). Speed only (rows do not interact).
 _BLOCK_CANDIDATES = 16
 
 #: A group product ``|prod|`` at or below this may hide a zero ratio (``|cos| <= TOL``); only

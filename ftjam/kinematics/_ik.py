@@ -19,6 +19,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..checks import TOL
+from ..workers import usable_cpus, worker_pool
 from ._forward import _as_poses, platform_rotation
 
 __all__ = [
@@ -74,6 +75,10 @@ class IKStatus(enum.IntEnum):
 #: poses). Speed only.
 _IK_BLOCK = 1024
 
+#: Poses from which :func:`solve` spreads its blocks over the shared worker processes
+#: (:mod:`ftjam.workers`); below it, starting them costs more than they save. Speed only.
+PARALLEL_IK_FROM = 20_000
+
 #: The text of each status code of a branch at a pose but :attr:`IKStatus.OK`.
 REASONS = {
     IKStatus.UNREACHABLE: "unreachable: Newton's method finds no configuration of the branch "
@@ -106,9 +111,13 @@ def solve(model, poses):
     if key in model._cache:
         model._cache.move_to_end(key)
         return model._cache[key]
-    parts = [
-        solve_block(model, poses[m0 : m0 + _IK_BLOCK]) for m0 in range(0, len(poses), _IK_BLOCK)
-    ]
+    blocks = [poses[m0 : m0 + _IK_BLOCK] for m0 in range(0, len(poses), _IK_BLOCK)]
+    workers = min(usable_cpus(), len(blocks)) if len(poses) >= PARALLEL_IK_FROM else 1
+    if workers > 1:
+        # the blocks are independent: the same function on the same blocks in worker processes
+        parts = list(worker_pool(workers).map(solve_block, [model] * len(blocks), blocks))
+    else:
+        parts = [solve_block(model, block) for block in blocks]
     theta = np.concatenate([t for t, _ in parts]) if parts else np.zeros((0, model.n_branches, 6))
     status = (
         np.concatenate([s for _, s in parts])

@@ -168,6 +168,12 @@ class ParallelManipulator:
         low, high = self.workspace
         return sample_reachable(self, low, high, int(n), seed)
 
+    def __getstate__(self):
+        """The model without its cache of solutions (what a worker process receives)."""
+        state = self.__dict__.copy()
+        state["_cache"] = OrderedDict()
+        return state
+
     def link_index(self, link):
         """The link index (0: base, ``k``: after joint ``k``) of a link name or index.
 
@@ -541,7 +547,7 @@ class ParallelManipulator:
         array([ 0.   ,  1.   ,  0.   ,  0.316,  0.   , -0.3  ])
         """
         poses, single, theta = self._checked(pose)
-        fk = self._fk(theta)
+        fk = self._fk(theta, links=False)  # the twists need no link frames
         P = poses[:, None, 3:]
         if single and not self._prismatic.any():
             return np.stack(

@@ -34,6 +34,7 @@ from __future__ import annotations
 from .. import poses as _poses
 from ..failure import batched_backup_rows, batched_constraint_wrenches  # importable here too
 from ..poses import Workspace, read_poses, sample_poses  # their home: ftjam.poses
+from ..workers import usable_cpus  # noqa: F401 (its old path; home: ftjam.workers)
 from ._cases import (
     CHUNK_COLUMNS,
     COND_MAX,
@@ -53,7 +54,6 @@ from ._run import (
     run_study,
     study_location,
     study_memory,
-    usable_cpus,
 )
 
 #: Column names of a pose, in order (angles in degrees, lengths in metres).
@@ -84,7 +84,6 @@ __all__ = [
     "study_location",
     "run_study",
     "PARALLEL_FROM",
-    "usable_cpus",
     "STUDY_BYTES_PER_POSE",
     "STUDY_BYTES_PER_POSE_AND_PAIR",
     "study_memory",

@@ -31,7 +31,7 @@ __all__ = [
 ]
 
 #: Columns of ``G`` (eq. 15) that the study's combination hands to the kernel of the log
-#: weights at once. The kernel works in blocks of 16 candidates by 4096 cases whatever the
+#: weights at once. The kernel works in blocks of 16 candidates by 16384 cases whatever the
 #: chunk (its memory does not grow with it); 64 columns fill its blocks and leave the pruned
 #: path re-checking its margin often (measured at ``K = 10**5``: 4 columns take twice as long
 #: as 16 to 128, which are within 10 % of each other). Speed only.

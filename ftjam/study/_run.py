@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import sys
 import time
 import warnings
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -25,6 +23,7 @@ from ..model import (
     ParallelManipulator,
     example_manipulator,
 )
+from ..workers import usable_cpus, worker_pool
 from ._cases import (
     CHUNK_COLUMNS,
     COND_MAX,
@@ -38,7 +37,6 @@ from ._results import LocationResult, StudyResult
 __all__ = [
     "study_location",
     "PARALLEL_FROM",
-    "usable_cpus",
     "run_study",
     "STUDY_BYTES_PER_POSE",
     "STUDY_BYTES_PER_POSE_AND_PAIR",
@@ -109,14 +107,6 @@ def _pair_worker(Jb, active, p, R, backup_type):
 PARALLEL_FROM = 200_000
 
 
-def usable_cpus():
-    """The processors this process may run on (at least 1)."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - platforms without sched_getaffinity
-        return max(1, os.cpu_count() or 1)
-
-
 def _check_workers(workers, c_t, n_pairs):
     if workers is None:
         if c_t * n_pairs < PARALLEL_FROM:
@@ -166,8 +156,9 @@ def run_study(
         The threshold of the condition number (:data:`COND_MAX`).
     workers : int, optional
         Processes that build and combine the failure cases of the (branch, location) pairs
-        at once. By default one per usable processor (:func:`usable_cpus`) when the poses
-        times the pairs reach :data:`PARALLEL_FROM`, else 1 (this process only). The result
+        at once (the shared pool of :mod:`ftjam.workers`). By default one per usable
+        processor (:func:`~ftjam.workers.usable_cpus`) when the poses times the pairs reach
+        :data:`PARALLEL_FROM`, else 1 (this process only). The result
         does not depend on it beyond the last bit: each pair is computed by the same
         functions whichever process runs it, and the decisions (senses, ties, restored cases,
         ranking) are the same (tested); warnings raised in a worker are raised again here.
@@ -269,26 +260,24 @@ def _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show):
     Jacobians; a worker builds the cases and combines them (:func:`_pair_worker`). Returns the
     results and each worker's peak memory in kB.
     """
-    context = multiprocessing.get_context("spawn")
     results, peaks, jobs = {}, {}, []
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        for b, loc in pairs:
-            g0 = time.perf_counter()
-            p, R = loc.p_r_and_R_r(model, poses, design_pose, b)
-            geometry = time.perf_counter() - g0
-            args = (J[:, b], model.active[b], p, R, loc.type)
-            jobs.append((b, loc, geometry, pool.submit(_pair_worker, *args)))
-        for b, loc, geometry, job in _progress(jobs, show):
-            B, d, restorable, combined, raised, seconds, pid, peak = job.result()
-            for category, message in raised:
-                warnings.warn(message, category, stacklevel=3)
-            peaks[pid] = (
-                max(peaks.get(pid, 0.0), peak) if np.isfinite(peak) else peaks.get(pid, 0.0)
-            )
-            cases = _failure_cases_of(model, b, loc, B, d, poses.shape[0])
-            results[b, loc.name] = LocationResult(
-                b, loc, cases, combined, restorable, geometry + seconds
-            )
+    pool = worker_pool(workers)
+    # the shared pool of ftjam.workers stays for the next batch
+    for b, loc in pairs:
+        g0 = time.perf_counter()
+        p, R = loc.p_r_and_R_r(model, poses, design_pose, b)
+        geometry = time.perf_counter() - g0
+        args = (J[:, b], model.active[b], p, R, loc.type)
+        jobs.append((b, loc, geometry, pool.submit(_pair_worker, *args)))
+    for b, loc, geometry, job in _progress(jobs, show):
+        B, d, restorable, combined, raised, seconds, pid, peak = job.result()
+        for category, message in raised:
+            warnings.warn(message, category, stacklevel=3)
+        peaks[pid] = max(peaks.get(pid, 0.0), peak) if np.isfinite(peak) else peaks.get(pid, 0.0)
+        cases = _failure_cases_of(model, b, loc, B, d, poses.shape[0])
+        results[b, loc.name] = LocationResult(
+            b, loc, cases, combined, restorable, geometry + seconds
+        )
     return results, peaks
 
 
