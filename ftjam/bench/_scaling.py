@@ -136,7 +136,7 @@ def combine_scaling(B, d, K_values=SCALING_K, seed=0, literal_seconds_per_entry=
     """The full and the pruned path of :func:`ftjam.combination.combine` at growing ``K``.
 
     For each ``K`` the cases are :func:`scaled_cases` of ``(B, d)``; both paths run with the
-    study's chunking (four columns of ``G`` at a time, the fastest for the full path).
+    study's chunking (``ftjam.study.CHUNK_COLUMNS`` columns of ``G`` at a time).
 
     * **literal**: ``literal_seconds_per_entry * K**2`` (extrapolated; ``None`` without it);
     * **full**: measured up to :data:`FULL_MEASURED_K`, then the time of

@@ -252,7 +252,7 @@ def run_command(args, parser=None):
 def _print_scaling(rows):
     """The table of :func:`ftjam.bench.combine_scaling`."""
     print(
-        "combine (eqs. 13-20) on the same cases, four columns of G at a time; seconds "
+        "combine (eqs. 13-20) on the same cases, in the study's chunks of columns of G; seconds "
         "(* extrapolated: literal from its time per entry, full from sampled columns of G):"
     )
     print(

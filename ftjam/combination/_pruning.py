@@ -431,7 +431,7 @@ def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
     Examples
     --------
     Two clusters of directions (as for a branch with two active joints), four columns of
-    ``G`` at a time (the study's chunks):
+    ``G`` at a time:
 
     >>> from ftjam.combination import log_weights
     >>> rng = np.random.default_rng(0)
