@@ -1,11 +1,39 @@
-"""Input validation and the package's one numerical tolerance.
+"""Input validation, the package's tolerances, and the sense and tie rules.
 
 Every public function of :mod:`ftjam` validates its arguments with the ``check_*`` helpers of
 this module, so that bad input fails early with a :class:`ValueError` that names the argument
 and the problem, never with a silent NaN or a bare NumPy error deep inside a computation.
 
-All tolerance decisions (rank of a Jacobian, "zero" ratios, ties in the sense choice) use the
-single named tolerance :data:`TOL`.
+Tolerances
+----------
+Every decision "is this zero, are these equal" (the rank of a Jacobian, a zero ratio, a tie in
+the sense choice) uses the one relative tolerance :data:`TOL`, scaled by the size of the
+quantity compared. The other tolerances of the package derive from it or bound something else
+(a residual, a rounding, a margin); each is named where it is used:
+
+=====================  ==========  ===============================================================
+name                   value       what it decides (and its scale)
+=====================  ==========  ===============================================================
+``TOL``                1e-9        zero and equal, relative; the zero rule of a ratio
+                                   (``ftjam.failure.zero_ratio``), the tie rule, the sense rule
+``REALIGN_TOL``        1e-6        a sense choice of eqs. (17)-(18) with a smaller relative
+                                   margin is fragile (``ftjam.combination.combine``)
+``SINGULAR_RCOND``     sqrt(TOL)   a branch is singular when sigma_min / sigma_max is at most
+                                   this (``ftjam.kinematics``; also a description's home check)
+``IK_RESIDUAL``        1e-11       Newton's stop: pose error, radians and metres, largest entry
+``COND_MAX``           1e4         a study's pose is nearly singular above this condition number
+                                   (``ftjam.study``; radians and metres)
+``PRUNE_MARGIN``       40          log w below the best by more (plus log K) is pruned
+``DOT_ROUNDING``       1e-15       rounding of a three-term dot product in the pruning bounds
+``ANGLE_SLACK``        1e-12       radians added to every angle of a pruning bound
+``VALUE_TOL``          sqrt(TOL)   two values of the location search are the same optimum
+``POINT_TOL``          TOL**0.25   two points of the location search are the same optimum
+``1e3 TOL``            1e-6        a unit vector or a rotation that should be exact to rounding
+=====================  ==========  ===============================================================
+
+The singularity tests and ``IK_RESIDUAL`` compare radians with metres: a description in
+millimetres changes which poses count as singular. Scaling them by the model's length
+(``ftjam.regions.characteristic_length``) is not done yet.
 
 Senses and ties
 ---------------
