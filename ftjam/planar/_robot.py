@@ -14,6 +14,7 @@ __all__ = ["Planar3RRR"]
 
 
 def _rot2(phi):
+    """The planar rotation by ``phi`` radians, (2, 2)."""
     c, s = np.cos(phi), np.sin(phi)
     return np.array([[c, -s], [s, c]])
 

@@ -17,6 +17,7 @@ from ..checks import TOL, check_array, check_count, check_index, check_number
 from ..failure import constraint_wrench
 from ..jacobians import branch_jacobian
 from ..planar import Planar3RRR, cross2
+from ..planar._robot import _rot2  # the planar robot's rotation (one definition)
 from ._path import _check_path, _jam_instant
 from ._status import RecoveryStatus, _actuation_singular, _branch_singular
 
@@ -141,11 +142,6 @@ class PlanarJamSimulation:
 def _planar_rows(Js, active):
     """``J_a^{-1}`` (eq. 6) of planar branch Jacobians ``Js`` (3, 3, 3)."""
     return np.vstack([np.linalg.inv(J)[list(a)] for J, a in zip(Js, active, strict=True)])
-
-
-def _rot2(angle):
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s], [s, c]])
 
 
 def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
