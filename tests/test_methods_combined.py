@@ -40,7 +40,7 @@ def test_the_paper_variants_follow_eqs_13_to_18(case):
     # away from a tie, so that rounding cannot choose between two answers
     assume(margin > 1e-3 and _paper_axis(B, d, True)[2] > 1e-3)
     # and away from the library's zero rule (a ratio with |cos| <= TOL counts as zero), which
-    # test_combination.py checks on its own
+    # tests/test_combination_*.py check on their own
     cos = np.abs(B @ B.T) / np.outer(np.linalg.norm(B, axis=1), np.linalg.norm(B, axis=1))
     assume(np.all((cos == 0) | (cos > 1e-6)))
     for method, weighted in ((paper_method, False), (weighted_method, True)):
