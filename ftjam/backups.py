@@ -144,7 +144,7 @@ class BackupLocation:
         array([-0.3,  0. ,  0. ])
         """
         origin, R = model.link_frame(pose, self.link, branch)
-        return point_in_frame(R, origin, self.local_point(branch))
+        return self._point(origin, R, branch)
 
     def p_r(self, model, pose, branch=0):
         """``p_r = P - A_r`` of eqs. (5), (8): the platform point relative to the backup.
@@ -186,7 +186,7 @@ class BackupLocation:
         True
         """
         _, R = model.link_frame(pose, self.link, branch)
-        return R @ np.array(self.axis_frame)
+        return self._axes(R)
 
     def R_r(self, model, pose, design_pose=None, branch=0):
         r"""The rotation of eq. (9) from the design pose ``c_0`` to ``pose``: (3, 3) or (M, 3, 3).
@@ -218,11 +218,8 @@ class BackupLocation:
         >>> bool(np.allclose(R @ R.T, np.eye(3))), bool(np.allclose(R, np.eye(3)))
         (True, False)
         """
-        design_pose = model.home_pose if design_pose is None else design_pose
         R_c = self.rotation(model, pose, branch)
-        R_c0 = self.rotation(model, design_pose, branch)
-        if np.ndim(R_c0) != 2:
-            raise ValueError("design_pose must be one pose, shape (6,)")
+        R_c0 = self._design_rotation(model, design_pose, branch)
         if self.on_base(model):
             # the base does not move: R_c = R_c0 and the product is the identity exactly
             return np.broadcast_to(np.eye(3), R_c.shape).copy()
@@ -264,14 +261,26 @@ class BackupLocation:
             # of forward kinematics instead of all of them)
             return model.platform_point(poses) - self.position(model, poses[:1], branch), None
         origin, R_link = model.link_frame(poses, self.link, branch)
-        position = point_in_frame(R_link, origin, self.local_point(branch))
-        p = model.platform_point(poses) - position
-        R_c = R_link @ np.array(self.axis_frame)
+        p = model.platform_point(poses) - self._point(origin, R_link, branch)
+        return p, self._axes(R_link) @ self._design_rotation(model, design_pose, branch).T
+
+    # the formulas that position, rotation, R_r and p_r_and_R_r share
+
+    def _point(self, origin, R_link, branch):
+        """``A_r`` from the frame ``(R_link, origin)`` of the location's link."""
+        return point_in_frame(R_link, origin, self.local_point(branch))
+
+    def _axes(self, R_link):
+        """The backup's frame from the rotation of its link: ``R_link axis_frame``."""
+        return R_link @ np.array(self.axis_frame)
+
+    def _design_rotation(self, model, design_pose, branch):
+        """The backup's frame at the design pose ``c_0`` of eq. (9) (home if None), (3, 3)."""
         design_pose = model.home_pose if design_pose is None else design_pose
         R_c0 = self.rotation(model, design_pose, branch)
         if np.ndim(R_c0) != 2:
             raise ValueError("design_pose must be one pose, shape (6,)")
-        return p, R_c @ R_c0.T
+        return R_c0
 
     def axis_in_frame(self, model, axis, design_pose=None, branch=0):
         """A world axis at the design pose expressed in the backup's own frame, shape (3,).

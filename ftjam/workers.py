@@ -17,7 +17,7 @@ import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor
 
-__all__ = ["usable_cpus", "worker_pool", "shutdown_workers"]
+__all__ = ["usable_cpus", "peak_memory_kb", "worker_pool", "shutdown_workers"]
 
 _POOL = {}
 
@@ -34,6 +34,26 @@ def usable_cpus():
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # pragma: no cover - platforms without sched_getaffinity
         return max(1, os.cpu_count() or 1)
+
+
+def peak_memory_kb():
+    """This process's peak resident memory (``VmHWM`` of ``/proc``) in kB; NaN without it.
+
+    What the benchmarks report for a study or a combination in a fresh process, and what a
+    worker reports with each piece of work.
+
+    Examples
+    --------
+    >>> import math, sys
+    >>> peak = peak_memory_kb()
+    >>> peak > 0 if sys.platform.startswith("linux") else math.isnan(peak)
+    True
+    """
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            return float(next(line.split()[1] for line in fh if line.startswith("VmHWM:")))
+    except (OSError, StopIteration, ValueError, IndexError):
+        return float("nan")
 
 
 def worker_pool(workers):

@@ -34,13 +34,9 @@ _PEAK_MARK = "ftjam-bench-peak-kb:"
 _STUDY_CODE = (
     "import sys\n"
     "from ftjam.cli import main\n"
+    "from ftjam.workers import peak_memory_kb\n"
     "code = main(['study', *sys.argv[1:]])\n"
-    "try:\n"
-    "    with open('/proc/self/status', encoding='ascii') as fh:\n"
-    "        peak = [l.split()[1] for l in fh if l.startswith('VmHWM:')][0]\n"
-    "except (OSError, IndexError):\n"
-    "    peak = 'nan'\n"
-    f"print('{_PEAK_MARK}', peak, file=sys.stderr)\n"
+    f"print('{_PEAK_MARK}', peak_memory_kb(), file=sys.stderr)\n"
     "sys.exit(code)\n"
 )
 

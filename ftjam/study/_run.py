@@ -23,7 +23,7 @@ from ..model import (
     ParallelManipulator,
     example_manipulator,
 )
-from ..workers import usable_cpus, worker_pool
+from ..workers import peak_memory_kb, usable_cpus, worker_pool
 from ._cases import (
     CHUNK_COLUMNS,
     COND_MAX,
@@ -77,15 +77,6 @@ def _combine_cases(B, d):
     return restorable, combined
 
 
-def _own_peak_kb():
-    """This process's peak resident memory (``VmHWM``) in kB, NaN where ``/proc`` is missing."""
-    try:
-        with open("/proc/self/status", encoding="ascii") as fh:
-            return float(next(line.split()[1] for line in fh if line.startswith("VmHWM:")))
-    except (OSError, StopIteration, ValueError):
-        return float("nan")
-
-
 def _pair_worker(Jb, active, p, R, backup_type):
     """One (branch, location) pair in a worker process: its cases and their combination.
 
@@ -99,7 +90,16 @@ def _pair_worker(Jb, active, p, R, backup_type):
         B, d = _branch_cases(Jb, active, p, R, backup_type)
         restorable, combined = _combine_cases(B, d)
     raised = [(w.category, str(w.message)) for w in caught]
-    return B, d, restorable, combined, raised, time.perf_counter() - t0, os.getpid(), _own_peak_kb()
+    return (
+        B,
+        d,
+        restorable,
+        combined,
+        raised,
+        time.perf_counter() - t0,
+        os.getpid(),
+        peak_memory_kb(),
+    )
 
 
 #: Poses times (branch, location) pairs from which :func:`run_study` spreads the pairs over
