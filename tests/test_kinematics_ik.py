@@ -7,6 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import ftjam
+import ftjam.workers
 
 CATALOGUE = {name: ftjam.builtin_manipulator(name) for name in ftjam.builtin_manipulators()}
 
@@ -91,6 +92,9 @@ def test_the_blocks_of_a_large_batch_solved_in_worker_processes_equal_the_serial
     assert pickle.loads(pickle.dumps(model))._cache == {}
     fresh = ftjam.builtin_manipulator("gough-stewart")
     monkeypatch.setattr(ik, "PARALLEL_IK_FROM", 1000)
+    monkeypatch.setattr(ik, "usable_cpus", lambda: 2)  # two workers even on one processor
+    ftjam.workers.shutdown_workers()
     parallel = ik.solve(fresh, poses)
+    assert ftjam.workers._POOL.get("size") == 2  # the blocks went to the pool
     np.testing.assert_array_equal(parallel[1], serial[1])
     np.testing.assert_allclose(parallel[0], serial[0], rtol=0, atol=1e-13)
