@@ -3,7 +3,7 @@ r"""Backup locations: a point and an axis frame fixed on one link of a branch.
 A :class:`BackupLocation` is generic data: it names a link (an index, 0 the base, or a link
 frame name of the model) and a point on it (one for every branch, or one per branch as a
 description gives them), and evaluates, for any model that provides ``link_frame``,
-``link_index``, ``platform_point`` and ``home_pose`` (a
+``link_index``, ``platform_origin`` and ``home_pose`` (a
 :class:`~ftjam.kinematics.ParallelManipulator`), batched over poses:
 
 * the backup's point ``A_r`` in the world (:meth:`BackupLocation.position`);
@@ -165,7 +165,7 @@ class BackupLocation:
         >>> LOCATION_A.p_r(example_manipulator(), [EXAMPLE_POSE] * 2).shape
         (2, 3)
         """
-        return model.platform_point(pose) - self.position(model, pose, branch)
+        return model.platform_origin(pose) - self.position(model, pose, branch)
 
     def rotation(self, model, pose, branch=0):
         """World orientation of the backup's frame: link rotation times ``axis_frame``.
@@ -259,9 +259,9 @@ class BackupLocation:
         if self.on_base(model):
             # the base does not move: the backup's point is the same at every pose (one pose
             # of forward kinematics instead of all of them)
-            return model.platform_point(poses) - self.position(model, poses[:1], branch), None
+            return model.platform_origin(poses) - self.position(model, poses[:1], branch), None
         origin, R_link = model.link_frame(poses, self.link, branch)
-        p = model.platform_point(poses) - self._point(origin, R_link, branch)
+        p = model.platform_origin(poses) - self._point(origin, R_link, branch)
         return p, self._axes(R_link) @ self._design_rotation(model, design_pose, branch).T
 
     # the formulas that position, rotation, R_r and p_r_and_R_r share

@@ -210,7 +210,7 @@ def link_cases(
     o, R = model.link_frame(poses, link, branch)
     _, R0 = model.link_frame(check_array(design_pose, "design_pose", shape=(6,)), link, branch)
     Rr = np.broadcast_to(np.eye(3), R.shape).copy() if k == 0 else R @ R0.T
-    P = model.platform_point(poses)
+    P = model.platform_origin(poses)
     parts = []
     for j in joints:
         N, d = batched_constraint_wrenches(J[:, branch], j)

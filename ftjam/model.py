@@ -31,7 +31,7 @@ is the example pose :data:`EXAMPLE_POSE`, its home configuration the one the pap
 need: the elbow ``0 < q2 < pi`` ("outward": joint 2 farther from the central axis than joint 1),
 ``|q3| < 90`` degrees and ``0 < q5 < pi``, found once in closed form (:func:`example_description`)
 and given as the branches' ``home_joint_values``, so that
-:meth:`~ftjam.kinematics.ParallelManipulator.joint_angles` reports these
+:meth:`~ftjam.kinematics.ParallelManipulator.inverse_kinematics` reports these
 readings. Newton's method (:mod:`ftjam.kinematics`) then stays on that working mode.
 
 **Pose convention.** A pose is ``[theta_x, theta_y, theta_z, p_x, p_y, p_z]``: angles in
@@ -456,7 +456,7 @@ def example_manipulator(geometry=None):
     --------
     >>> example_manipulator().geometry.L1
     0.4
-    >>> np.round(np.degrees(example_manipulator().joint_angles(EXAMPLE_POSE)[0, :3]), 1)
+    >>> np.round(np.degrees(example_manipulator().inverse_kinematics(EXAMPLE_POSE)[0, :3]), 1)
     array([-21. , 124.1,   0. ])
     """
     if geometry is None:

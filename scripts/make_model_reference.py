@@ -45,7 +45,7 @@ np.savez_compressed(
     branch_reachable=branch_reachable,
     branch_jacobians=model.branch_jacobians(ok),
     parallel_jacobian=model.parallel_jacobian(ok),
-    joint_angles=model.joint_angles(ok),
+    joint_angles=model.inverse_kinematics(ok),
     location_names=np.array([loc.name for loc in locations]),
     p_r=p_r,
     R_r=R_r,

@@ -193,3 +193,27 @@ def test_a_link_frame_is_its_branch_of_the_chains_bit_for_bit(name):
             one = m.link_frame(poses[3], link, b)
             np.testing.assert_array_equal(one[0], ch.link_origins[link][3, b])
             np.testing.assert_array_equal(one[1], ch.link_rotations[link][3, b])
+
+
+@pytest.mark.parametrize(
+    "old, new, takes_pose",
+    [
+        ("joint_angles", "inverse_kinematics", True),
+        ("platform_point", "platform_origin", True),
+        ("base_corners", None, False),
+    ],
+)
+def test_the_old_names_warn_and_give_the_new_ones(old, new, takes_pose):
+    model = CATALOGUE["gough-stewart"]
+    poses = model.sample_poses(3, seed=1) if takes_pose else None
+    with pytest.warns(DeprecationWarning, match=old):
+        value = getattr(model, old)(poses) if takes_pose else getattr(model, old)()
+    expected = getattr(model, new)(poses) if takes_pose else model.base_points
+    np.testing.assert_array_equal(value, expected)
+
+
+def test_the_platform_origin_is_the_position_of_the_pose_not_an_attachment_point():
+    model = CATALOGUE["paper-3rrrs"]
+    poses = model.sample_poses(4, seed=2)
+    np.testing.assert_array_equal(model.platform_origin(poses), poses[:, 3:])
+    assert model.platform_points(poses).shape == (4, model.n_branches, 3)

@@ -80,7 +80,7 @@ def test_platform_rotation_broadcasts_over_batches():
 def test_ik_round_trips_through_fk(pose, elbow):
     model = example_manipulator(Geometry(elbow=elbow))
     pose = _reachable_pose(pose, model)
-    q = model.joint_angles(pose)
+    q = model.inverse_kinematics(pose)
     assert q.shape == (3, 6)
     sign = 1 if elbow == "outward" else -1
     assert np.all(sign * q[:, 1] > 0)
@@ -102,7 +102,7 @@ def test_joint_axes_satisfy_the_reading_of_figure_2(pose):
     g = MODEL.geometry
     axes, points = MODEL.joint_axes_points(pose)
     np.testing.assert_allclose(np.linalg.norm(axes, axis=-1), 1.0, atol=1e-12)
-    base = MODEL.base_corners()
+    base = MODEL.base_points
     centres = MODEL.spherical_centres(pose)
     for i in range(3):
         a, A = axes[i], points[i]
@@ -131,7 +131,7 @@ def test_joint_axes_satisfy_the_reading_of_figure_2(pose):
 @given(poses, st.integers(0, 2))
 def test_branch_jacobian_is_the_derivative_of_fk(pose, i):
     pose = _reachable_pose(pose)
-    q = MODEL.joint_angles(pose)[i]
+    q = MODEL.inverse_kinematics(pose)[i]
     J = MODEL.branch_jacobians(pose)[i]
     base = MODEL.branch_forward_kinematics(i, q)
     h = 1e-6
@@ -159,7 +159,7 @@ def test_ik_derivative_matches_the_inverse_branch_jacobian(pose, i):
             twist[:3] / np.linalg.norm(twist[:3]), s * h * np.linalg.norm(twist[:3])
         )
         moved.append(pose_from_platform(R_s @ R, pose[3:] + s * h * twist[3:]))
-    dq = MODEL.joint_angles(moved[0])[i] - MODEL.joint_angles(moved[1])[i]
+    dq = MODEL.inverse_kinematics(moved[0])[i] - MODEL.inverse_kinematics(moved[1])[i]
     qdot = np.angle(np.exp(1j * dq)) / (2 * h)  # q4, q6 may wrap at +-pi
     J = MODEL.branch_jacobians(pose)[i]
     np.testing.assert_allclose(qdot, np.linalg.solve(J, twist), rtol=1e-5, atol=1e-5)
@@ -173,7 +173,7 @@ def test_turning_the_whole_manipulator_by_120_degrees_permutes_the_branches(pose
     # the turned copy: base and platform (with its corner labels) turned by 120 degrees
     turned = pose_from_platform(Rz @ R @ Rz.T, Rz @ pose[3:])
     assume(bool(MODEL.reachable(turned)))
-    q, q_turned = MODEL.joint_angles(pose), MODEL.joint_angles(turned)
+    q, q_turned = MODEL.inverse_kinematics(pose), MODEL.inverse_kinematics(turned)
     change = np.angle(np.exp(1j * (q_turned[[1, 2, 0]] - q)))  # angles modulo 2 pi
     np.testing.assert_allclose(change[:, :5], 0.0, atol=1e-9)
     # the platform frame turned with it, so the last wrist angle is offset by -120 degrees
@@ -193,14 +193,14 @@ def test_batches_equal_single_poses_and_use_the_core():
     )
     batch = batch[MODEL.reachable(batch)]
     assert len(batch) > 30
-    q = MODEL.joint_angles(batch)
+    q = MODEL.inverse_kinematics(batch)
     Js = MODEL.branch_jacobians(batch)
     Ja = MODEL.parallel_jacobian(batch)
     axes, points = MODEL.joint_axes_points(batch)
     assert q.shape == (len(batch), 3, 6) and Js.shape == (len(batch), 3, 6, 6)
     assert axes.shape == points.shape == (len(batch), 3, 6, 3) and Ja.shape == (len(batch), 6, 6)
     for m in range(0, len(batch), 7):
-        np.testing.assert_allclose(q[m], MODEL.joint_angles(batch[m]), atol=1e-12)
+        np.testing.assert_allclose(q[m], MODEL.inverse_kinematics(batch[m]), atol=1e-12)
         np.testing.assert_allclose(Ja[m], MODEL.parallel_jacobian(batch[m]), atol=1e-9)
         for i in range(3):
             core = ftjam.branch_jacobian(axes[m, i], points[m, i], batch[m, 3:])
@@ -214,7 +214,7 @@ def test_batches_equal_single_poses_and_use_the_core():
 
 
 def test_example_pose_values_of_the_reading():
-    q = MODEL.joint_angles(EXAMPLE_POSE)
+    q = MODEL.inverse_kinematics(EXAMPLE_POSE)
     _, points = MODEL.joint_axes_points(EXAMPLE_POSE)
     # READING.md: joint 2 at about (-0.443, 0, 0.473); spherical centre 1 mm above P's plane
     np.testing.assert_allclose(points[0, 1], [-0.443, 0.0, 0.473], atol=1e-3)
@@ -231,7 +231,7 @@ def test_example_pose_values_of_the_reading():
 
 def test_unreachable_pose_names_the_branch_and_the_reason():
     with pytest.raises(ValueError, match=r"branch 0 .*unreachable: Newton's method"):
-        MODEL.joint_angles([0, 0, 0, 0, 0, 2.0])
+        MODEL.inverse_kinematics([0, 0, 0, 0, 0, 2.0])
     with pytest.raises(ValueError, match=r"^pose 1 of the batch: branch 0 .*unreachable"):
         MODEL.branch_jacobians([EXAMPLE_POSE, [0, 0, 0, 0, 0, 2.0]])
     # the spherical centre of branch 1 pushed sideways beyond the forearm length
@@ -267,7 +267,7 @@ def test_singular_branch_names_the_branch_and_the_reason(pose):
     assert not MODEL.reachable(pose, per_branch=True)[0]
     assert "singular" in MODEL.branch_status(pose)[0]
     with pytest.raises(ValueError, match="pose 1 of the batch: branch 0"):
-        MODEL.joint_angles(np.array([EXAMPLE_POSE, pose]))
+        MODEL.inverse_kinematics(np.array([EXAMPLE_POSE, pose]))
 
 
 def test_a_branch_that_crosses_a_singularity_is_reported_not_solved():
@@ -291,11 +291,11 @@ def test_a_branch_that_crosses_a_singularity_is_reported_not_solved():
 )
 def test_bad_pose_shapes(pose, match):
     with pytest.raises(ValueError, match=match):
-        MODEL.joint_angles(pose)
+        MODEL.inverse_kinematics(pose)
 
 
-def test_bad_branch_index_joint_angles_link_and_geometry():
-    q = MODEL.joint_angles(EXAMPLE_POSE)[0]
+def test_bad_branch_index_joint_values_link_and_geometry():
+    q = MODEL.inverse_kinematics(EXAMPLE_POSE)[0]
     for bad in (3, -1, 1.5, True):
         with pytest.raises(ValueError, match="branch"):
             MODEL.branch_forward_kinematics(bad, q)
@@ -327,7 +327,7 @@ def test_bad_branch_index_joint_angles_link_and_geometry():
 
 
 def test_location_a_is_the_base_corner_of_each_branch():
-    corners = MODEL.base_corners()
+    corners = MODEL.base_points
     np.testing.assert_allclose(corners[0], [-0.3, 0, 0], atol=1e-15)
     for i in range(3):
         np.testing.assert_allclose(LOCATION_A.position(MODEL, EXAMPLE_POSE, i), corners[i])
@@ -416,7 +416,7 @@ def test_jacobians_match_the_old_model_at_a_thousand_poses():
     assert same[: int(ok[:1000].sum())].all() and same.sum() >= 1000
     J = MODEL.branch_jacobians(poses[same])
     np.testing.assert_allclose(J, REFERENCE["branch_jacobians"][same], rtol=0, atol=1e-9)
-    q = MODEL.joint_angles(poses[same])
+    q = MODEL.inverse_kinematics(poses[same])
     dq = (q - REFERENCE["joint_angles"][same] + np.pi) % (2 * np.pi) - np.pi
     np.testing.assert_allclose(dq, 0.0, atol=1e-9)
     # J_a inherits the branch Jacobians' agreement times its condition number

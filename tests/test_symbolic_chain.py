@@ -37,7 +37,7 @@ def _geometry(s, geometry, branch):
 def test_differentiated_jacobian_matches_the_model(branch_functions, branch):
     s, J_diff, _ = branch_functions
     m = example_manipulator()
-    q = m.joint_angles(EXAMPLE_POSE)[branch]
+    q = m.inverse_kinematics(EXAMPLE_POSE)[branch]
     J = np.array(J_diff(*q, *_geometry(s, m.geometry, branch)), dtype=float)
     assert np.abs(J - m.branch_jacobians(EXAMPLE_POSE)[branch]).max() <= ftjam.TOL
 

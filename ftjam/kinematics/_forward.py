@@ -332,7 +332,7 @@ class BranchChain:
         --------
         >>> from ftjam.model import EXAMPLE_POSE, example_manipulator
         >>> m = example_manipulator()
-        >>> ch = m.branch_forward_kinematics(0, m.joint_angles(EXAMPLE_POSE)[0])
+        >>> ch = m.branch_forward_kinematics(0, m.inverse_kinematics(EXAMPLE_POSE)[0])
         >>> np.round(ch.pose, 9) + 0.0
         array([0.   , 0.   , 0.   , 0.   , 0.   , 0.416])
         """

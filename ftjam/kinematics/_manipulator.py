@@ -10,6 +10,7 @@ points that the figures draw. Its backup locations are assembled by
 
 from __future__ import annotations
 
+import warnings
 from collections import OrderedDict
 
 import numpy as np
@@ -25,6 +26,13 @@ from ._forward import BranchChain, _as_poses, _chain, _poe, _twists, platform_ro
 from ._ik import REASONS, IKStatus, sample_reachable
 
 __all__ = ["ParallelManipulator"]
+
+
+def _deprecated(old, new):
+    """Warn that ``ParallelManipulator.old`` is deprecated in favour of ``new``."""
+    warnings.warn(
+        f"ParallelManipulator.{old} is deprecated; use {new}", DeprecationWarning, stacklevel=3
+    )
 
 
 class ParallelManipulator:
@@ -56,6 +64,8 @@ class ParallelManipulator:
     home_pose : numpy.ndarray, shape (6,)
     joint_types : tuple of tuple of str
         ``"R"`` or ``"P"`` for every joint of every branch.
+    base_points : numpy.ndarray, shape (n_branches, 3)
+        Where each branch meets the base (the description's ``base_point``), world frame.
 
     Examples
     --------
@@ -255,7 +265,7 @@ class ParallelManipulator:
         --------
         >>> from ftjam.model import EXAMPLE_POSE, example_manipulator
         >>> m = example_manipulator()
-        >>> ch = m.forward_kinematics(m.joint_angles(EXAMPLE_POSE))
+        >>> ch = m.forward_kinematics(m.inverse_kinematics(EXAMPLE_POSE))
         >>> np.round(ch.pose[1], 9) + 0.0
         array([0.   , 0.   , 0.   , 0.   , 0.   , 0.416])
         """
@@ -282,7 +292,7 @@ class ParallelManipulator:
         --------
         >>> from ftjam.model import EXAMPLE_POSE, example_manipulator
         >>> m = example_manipulator()
-        >>> q = m.joint_angles(EXAMPLE_POSE)
+        >>> q = m.inverse_kinematics(EXAMPLE_POSE)
         >>> (np.round(m.branch_forward_kinematics(1, q[1]).pose, 9) + 0.0).tolist()
         [0.0, 0.0, 0.0, 0.0, 0.0, 0.416]
         """
@@ -399,7 +409,13 @@ class ParallelManipulator:
         q = theta + self._home_q
         return q[0] if single else q
 
-    joint_angles = inverse_kinematics
+    def joint_angles(self, pose):
+        """Deprecated name of :meth:`inverse_kinematics` (it returns metres for a prismatic joint).
+
+        Warns with a :class:`DeprecationWarning` and returns ``inverse_kinematics(pose)``.
+        """
+        _deprecated("joint_angles", "inverse_kinematics")
+        return self.inverse_kinematics(pose)
 
     def chains(self, pose):
         """Forward kinematics of the inverse-kinematics solution of every branch.
@@ -482,32 +498,43 @@ class ParallelManipulator:
         return out[0] if single else out
 
     def base_corners(self):
-        """The base point of every branch (where it is drawn to meet the base), (n_branches, 3).
+        """Deprecated: a copy of the attribute ``base_points``, shape (n_branches, 3).
 
-        Examples
-        --------
-        >>> from ftjam.model import example_manipulator
-        >>> np.round(example_manipulator().base_corners()[0], 12) + 0.0
-        array([-0.3,  0. ,  0. ])
+        Warns with a :class:`DeprecationWarning`.
         """
+        _deprecated("base_corners()", "base_points")
         return self.base_points.copy()
 
-    def platform_point(self, pose):
-        """The platform point P of a pose: (3,) or (M, 3).
+    def platform_origin(self, pose):
+        """The platform point P of a pose, the origin of the platform frame: (3,) or (M, 3).
+
+        Not one of :meth:`platform_points`, where the branches meet the platform.
 
         Parameters
         ----------
         pose : array_like, shape (6,) or (M, 6)
             Task pose(s): ``theta_x, theta_y, theta_z`` in degrees, ``p_x, p_y, p_z`` in metres.
 
+        Returns
+        -------
+        numpy.ndarray, shape (3,) or (M, 3)
+
         Examples
         --------
         >>> from ftjam.model import EXAMPLE_POSE, example_manipulator
-        >>> example_manipulator().platform_point(EXAMPLE_POSE)
+        >>> example_manipulator().platform_origin(EXAMPLE_POSE)
         array([0.   , 0.   , 0.416])
         """
         poses, single = _as_poses(pose)
         return poses[0, 3:] if single else poses[:, 3:]
+
+    def platform_point(self, pose):
+        """Deprecated name of :meth:`platform_origin` (beside :meth:`platform_points`, it misled).
+
+        Warns with a :class:`DeprecationWarning` and returns ``platform_origin(pose)``.
+        """
+        _deprecated("platform_point", "platform_origin")
+        return self.platform_origin(pose)
 
     # -- Jacobians ------------------------------------------------------------------------
 

@@ -154,7 +154,7 @@ class _Geometry:
             self.lines = sim.branch_polylines()
             P = sim.poses[:, 3:]
             pts = [ln.reshape(-1, 3) for ln in self.lines]
-            pts.append(sim.model.base_corners())
+            pts.append(sim.model.base_points)
         allpts = np.vstack(pts)
         self.bounds = allpts[np.all(np.isfinite(allpts), axis=1)]
         self.P = P
@@ -178,7 +178,7 @@ def _title(sim, k):
 def _draw_spatial(ax, geo, k, labels):
     sim = geo.sim
     m = sim.model
-    base = m.base_corners()
+    base = m.base_points
     loop = np.vstack([base, base[:1]]).T
     ax.plot(*loop, color="0.3", lw=2.0, gid="base")
     corners = m.platform_points(sim.poses[k])

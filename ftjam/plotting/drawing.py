@@ -26,7 +26,7 @@ _PLANES = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 def _corners(model, pose):
     """Base corners (3, 3) and platform corners (3, 3) of the example manipulator at ``pose``."""
     g = model.geometry
-    base = np.asarray(model.base_corners(), dtype=float)
+    base = np.asarray(model.base_points, dtype=float)
     R = platform_rotation(*pose[:3])
     platform = pose[3:] + (R @ (base / g.b * g.e).T).T
     return base, platform

@@ -149,7 +149,7 @@ def plot_manipulator(
     lines = [wrench_line(N, pose[3:]) for N in wrenches]
     axes, points = model.joint_axes_points(pose)
     centres = model.spherical_centres(pose)
-    base = model.base_corners()
+    base = model.base_points
     corners = model.platform_points(pose)
     P = pose[3:]
     ax = axes3d(ax, figsize=(12.0, 11.0))

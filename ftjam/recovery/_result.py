@@ -187,7 +187,7 @@ class JamSimulation:
         q = np.where(np.isnan(self.joint_values), 0.0, self.joint_values)
         healthy = m.forward_kinematics(q).points  # (T, nb, 6, 3)
         corners = m.platform_points(self.poses)
-        base = m.base_corners()
+        base = m.base_points
         out = []
         for i in range(m.n_branches):
             pts = healthy[:, i]

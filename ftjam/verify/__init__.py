@@ -22,7 +22,7 @@ from __future__ import annotations
 # The names of ``__all__``, and (marked F401) the constants and each check, importable from here
 # as before: the notebooks call checks one by one; the command runs CHECKS and CATALOGUE_CHECKS.
 from ._baseline import BaselineRow, format_baseline, read_baseline, run_baseline
-from ._cases import MAX_DRAWS_PER_POSE, baseline_cases, baseline_poses  # noqa: F401
+from ._cases import baseline_cases, baseline_poses
 from ._chain import (
     check_branch_jacobian_numeric,  # noqa: F401
     check_branch_jacobian_symbolic,  # noqa: F401

@@ -1,8 +1,8 @@
 """The poses and failure cases the checks and the baseline run on, seeded.
 
-Reachable poses near the example pose (:func:`baseline_poses`, drawn by the checks' own sampler
-with a cap on the draws) and the failure cases of a branch's active joints there
-(:func:`baseline_cases`).
+Reachable poses near the example pose (:func:`baseline_poses`, drawn by the package's one
+sampler, :func:`ftjam.kinematics.sample_reachable`) and the failure cases of a branch's active
+joints there (:func:`baseline_cases`).
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ import numpy as np
 
 from ..checks import check_index
 from ..failure import failure_case
+from ..kinematics import sample_reachable
 from ..model import EXAMPLE_POSE, LOCATION_A, example_manipulator
 from ._results import SEED
 
@@ -20,31 +21,22 @@ __all__ = [
 ]
 
 
-def _sample_poses(model, n, rng, spread_deg=10.0, spread_m=0.03):
-    """``n`` reachable poses near the example pose (seeded), in batches, with a cap.
+def _sample_poses(model, n, seed, spread_deg=10.0, spread_m=0.03):
+    """``n`` reachable poses near the example pose, seeded: the package's one sampler.
 
-    Raises
-    ------
-    ValueError
-        If fewer than one drawn pose in :data:`MAX_DRAWS_PER_POSE` is reachable (a geometry
-        whose workspace misses the example pose), instead of drawing for ever.
+    The box ``EXAMPLE_POSE +- (spread_deg, spread_m)`` drawn by
+    :func:`ftjam.kinematics.sample_reachable`, which gives up (a :class:`ValueError`) when
+    fewer than one pose in :data:`~ftjam.kinematics.DRAWS_PER_REACHABLE` is reachable (a
+    geometry whose workspace misses the example pose) instead of drawing for ever.
     """
     spread = np.array([spread_deg] * 3 + [spread_m] * 3)
-    kept, drawn = [], 0
-    while sum(len(k) for k in kept) < n:
-        if drawn >= MAX_DRAWS_PER_POSE * n:
-            raise ValueError(
-                f"only {sum(len(k) for k in kept)} of {drawn} poses drawn near the example pose "
-                f"are reachable by {model.name}; the checks need {n}"
-            )
-        batch = np.array(EXAMPLE_POSE) + rng.uniform(-spread, spread, size=(2 * n, 6))
-        drawn += batch.shape[0]
-        kept.append(batch[model.reachable(batch)])
-    return np.concatenate(kept)[:n]
-
-
-#: Poses drawn per pose wanted before :func:`_sample_poses` gives up.
-MAX_DRAWS_PER_POSE = 100
+    low, high = np.subtract(EXAMPLE_POSE, spread), np.add(EXAMPLE_POSE, spread)
+    try:
+        return sample_reachable(model, low, high, n, seed)
+    except ValueError as err:
+        raise ValueError(
+            f"the checks need {n} poses near the example pose reachable by {model.name}: {err}"
+        ) from None
 
 
 def baseline_poses(n, seed=SEED, model=None):
@@ -65,7 +57,7 @@ def baseline_poses(n, seed=SEED, model=None):
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise ValueError(f"n must be a positive integer number of poses, got {n!r}")
     model = example_manipulator() if model is None else model
-    return _sample_poses(model, n, np.random.default_rng(seed))
+    return _sample_poses(model, n, seed)
 
 
 def baseline_cases(poses, branch=0, location=LOCATION_A, model=None):

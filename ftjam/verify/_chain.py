@@ -142,11 +142,10 @@ def check_branch_jacobian_numeric(n=20, geometry=None):
     """Numeric: the differentiated Jacobian against ``model.branch_jacobians`` at random poses."""
     model = example_manipulator() if geometry is None else _model(geometry)
     s, f = _branch_functions()
-    rng = np.random.default_rng(SEED)
-    poses = _sample_poses(model, n, rng)
+    poses = _sample_poses(model, n, SEED)
     errors = []
     for pose in poses:
-        q = model.joint_angles(pose)
+        q = model.inverse_kinematics(pose)
         Js = model.branch_jacobians(pose)
         for i in range(model.n_branches):
             g = _geometry_args(s, model.geometry, i)
