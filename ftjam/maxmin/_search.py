@@ -140,6 +140,23 @@ def _branch_and_bound(B, d, bounds, refine, seeds, level, gap_tol, relative, max
     return alternatives, max(upper, best), details
 
 
+def _search(name, B, d, bounds, refine, seeds, level, gap_tol, relative, max_entries, starts):
+    """The cases and seeds checked, the branch and bound run and timed: a ``MethodResult``.
+
+    The body of :func:`global_max_method` and :func:`max_min_method`, which differ only in the
+    objective's bounds, its refinement and whether ``gap_tol`` is relative.
+    """
+    t0 = time.perf_counter()
+    B, d = check_cases(B, d)
+    seeds = [_unit(s, "seeds") for s in seeds]
+    alts, upper, details = _branch_and_bound(
+        B, d, bounds, refine, seeds, level, gap_tol, relative, max_entries, starts
+    )
+    return _result(
+        name, B, d, alts[0], t0, upper_bound=upper, details=details, alternatives=tuple(alts)
+    )
+
+
 def global_max_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10**8, starts=4):
     r"""The global maximum of ``log w(s)`` over the unit sphere, with a certified gap.
 
@@ -178,24 +195,9 @@ def global_max_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10*
     >>> np.round(np.abs(r.axis), 6), round(r.log_w, 6), bool(r.gap <= 1e-6)
     (array([0.57735, 0.57735, 0.57735]), -1.647918, True)
     """
-    t0 = time.perf_counter()
-    B, d = check_cases(B, d)
-    seeds = [_unit(s, "seeds") for s in seeds]
-    alts, upper, details = _branch_and_bound(
-        B,
-        d,
-        log_weight_bounds,
-        refine_log_weight,
-        seeds,
-        level,
-        gap_tol,
-        False,
-        max_entries,
-        starts,
-    )
-    return _result(
-        "global_max", B, d, alts[0], t0, upper_bound=upper, details=details,
-        alternatives=tuple(alts),
+    return _search(
+        "global_max", B, d, log_weight_bounds, refine_log_weight, seeds, level, gap_tol, False,
+        max_entries, starts,
     )  # fmt: skip
 
 
@@ -227,22 +229,7 @@ def max_min_method(B, d, seeds=(), level=4, gap_tol=1e-6, max_entries=5 * 10**8,
     >>> round(r.min_f, 6), bool(r.gap <= 1e-6)
     (0.57735, True)
     """
-    t0 = time.perf_counter()
-    B, d = check_cases(B, d)
-    seeds = [_unit(s, "seeds") for s in seeds]
-    alts, upper, details = _branch_and_bound(
-        B,
-        d,
-        worst_ratio_bounds,
-        refine_worst_ratio,
-        seeds,
-        level,
-        gap_tol,
-        True,
-        max_entries,
-        starts,
-    )
-    return _result(
-        "max_min", B, d, alts[0], t0, upper_bound=upper, details=details,
-        alternatives=tuple(alts),
+    return _search(
+        "max_min", B, d, worst_ratio_bounds, refine_worst_ratio, seeds, level, gap_tol, True,
+        max_entries, starts,
     )  # fmt: skip

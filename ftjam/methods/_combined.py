@@ -19,6 +19,22 @@ from ..study import CHUNK_COLUMNS
 __all__ = ["paper_method", "robust_method", "weighted_method", "best_single_method"]
 
 
+def _paper_steps(name, B, d, weighted):
+    """The paper's steps on the pruned path (its realignment, no guarantee): ``paper_s_opt``.
+
+    The body of :func:`paper_method` (the sum of eq. 18) and :func:`weighted_method` (its
+    weighted sum).
+    """
+    t0 = time.perf_counter()
+    B, d = check_cases(B, d)
+    r = combine(
+        B, d, weighted=weighted, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0],
+        method="pruned",
+    )  # fmt: skip
+    details = {"degenerate": r.degenerate, "kept": r.pruning["kept"]}
+    return _result(name, B, d, r.paper_s_opt, t0, details=details)
+
+
 def paper_method(B, d):
     """The paper's ``s_opt`` of eq. (18), literally
     (:attr:`ftjam.combination.CombineResult.paper_s_opt`).
@@ -36,11 +52,7 @@ def paper_method(B, d):
     >>> r.name, np.round(r.axis, 3)
     ('paper', array([ 0.688, -0.707, -0.165]))
     """
-    t0 = time.perf_counter()
-    B, d = check_cases(B, d)
-    r = combine(B, d, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0], method="pruned")
-    details = {"degenerate": r.degenerate, "kept": r.pruning["kept"]}
-    return _result("paper", B, d, r.paper_s_opt, t0, details=details)
+    return _paper_steps("paper", B, d, weighted=False)
 
 
 def robust_method(B, d):
@@ -82,14 +94,7 @@ def weighted_method(B, d):
     d : array_like, shape (K,)
         The positive ``d_g = |N^T c_j|`` of the cases (the denominators of eq. 12).
     """
-    t0 = time.perf_counter()
-    B, d = check_cases(B, d)
-    r = combine(
-        B, d, weighted=True, guarantee=False, chunk_entries=CHUNK_COLUMNS * B.shape[0],
-        method="pruned",
-    )  # fmt: skip
-    details = {"degenerate": r.degenerate, "kept": r.pruning["kept"]}
-    return _result("weighted", B, d, r.paper_s_opt, t0, details=details)
+    return _paper_steps("weighted", B, d, weighted=True)
 
 
 def best_single_method(B, d):

@@ -217,6 +217,14 @@ def planar_failure_case(J, j, P):
     return w, b, jammed_projection(J, j, N)
 
 
+def _check_points(A, name="A"):
+    """Points of the plane, shape (..., 2): the locations at which a planar ratio is evaluated."""
+    A = check_array(A, name)
+    if A.ndim == 0 or A.shape[-1] != 2:
+        raise ValueError(f"{name} must have shape (..., 2), got {A.shape}")
+    return A
+
+
 def planar_ratio(w, b, d, A):
     r"""The planar ratio of eq. (12) at backup location(s) ``A``: ``|w . A + b| / d``.
 
@@ -242,8 +250,6 @@ def planar_ratio(w, b, d, A):
     d = float(check_array(d, "d", shape=()))
     if d <= 0:
         raise ValueError(f"d must be positive, got {d!r}")
-    A = check_array(A, "A")
-    if A.ndim == 0 or A.shape[-1] != 2:
-        raise ValueError(f"A must have shape (..., 2), got {A.shape}")
+    A = _check_points(A)
     out = np.abs(A @ w + b) / d
     return float(out) if out.ndim == 0 else out

@@ -22,7 +22,7 @@ from ..checks import (
     tied_with_best,
 )
 from ..combination import log_weight_opt
-from ._lines import cross2, planar_ratio
+from ._lines import _check_points, cross2, planar_ratio
 
 __all__ = [
     "check_planar_cases",
@@ -115,9 +115,7 @@ def log_ratio_product(W, b, d, A):
     2.0
     """
     W, b, d = check_planar_cases(W, b, d)
-    A = check_array(A, "A")
-    if A.ndim == 0 or A.shape[-1] != 2:
-        raise ValueError(f"A must have shape (..., 2), got {A.shape}")
+    A = _check_points(A)
     with np.errstate(divide="ignore"):
         out = np.sum(np.log(np.abs(A @ W.T + b)) - np.log(d), axis=-1)
     return float(out) if out.ndim == 0 else out

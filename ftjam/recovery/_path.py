@@ -167,16 +167,22 @@ def circle_path(model, n=200, duration=10.0, fraction=0.5):
 def _path_args(model, n, duration, fraction):
     if not isinstance(model, ParallelManipulator):
         raise ValueError(f"model must be a ParallelManipulator, got {type(model).__name__}")
+    n, duration = _check_instants(n, duration)
+    fraction = check_number(fraction, "fraction", "number in (0, 1]")
+    if not 0 < fraction <= 1:
+        raise ValueError(f"fraction must lie in (0, 1], got {fraction!r}")
+    return n, duration, fraction
+
+
+def _check_instants(n, duration):
+    """A generated path's number of instants (at least 2) and its positive duration."""
     n = check_count(n, "n")
     if n < 2:
         raise ValueError(f"n must be at least 2 instants, got {n}")
     duration = check_number(duration, "duration", "positive number of seconds", minimum=0)
     if duration <= 0:
         raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
-    fraction = check_number(fraction, "fraction", "number in (0, 1]")
-    if not 0 < fraction <= 1:
-        raise ValueError(f"fraction must lie in (0, 1], got {fraction!r}")
-    return n, duration, fraction
+    return n, duration
 
 
 def _jam_instant(times, poses, at):

@@ -13,12 +13,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from ..checks import TOL, check_array, check_count, check_index, check_number
+from ..checks import TOL, check_array, check_index, check_number
 from ..failure import constraint_wrench
 from ..jacobians import branch_jacobian
 from ..planar import Planar3RRR, cross2
 from ..planar._robot import _rot2  # the planar robot's rotation (one definition)
-from ._path import _check_path, _jam_instant
+from ._path import _check_instants, _check_path, _jam_instant
 from ._status import RecoveryStatus, _actuation_singular, _branch_singular
 
 __all__ = ["planar_circle_path", "PlanarJamSimulation", "simulate_planar_jam"]
@@ -56,14 +56,9 @@ def planar_circle_path(robot, n=120, duration=10.0, radius=0.08, centre=None, tu
     """
     if not isinstance(robot, Planar3RRR):
         raise ValueError(f"robot must be a Planar3RRR, got {type(robot).__name__}")
-    n = check_count(n, "n")
-    if n < 2:
-        raise ValueError(f"n must be at least 2 instants, got {n}")
-    duration = check_number(duration, "duration", "positive number of seconds", minimum=0)
+    n, duration = _check_instants(n, duration)
     radius = check_number(radius, "radius", "non-negative length in metres", minimum=0)
     turn = check_number(turn, "turn", "number of degrees")
-    if duration <= 0:
-        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
     if centre is None:
         c = robot.base_points().mean(axis=0)
     else:
