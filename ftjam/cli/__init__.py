@@ -1,6 +1,7 @@
 """Command line: ``python -m ftjam <command>`` (also installed as the ``ftjam`` script).
 
-One module per command, each with ``register(subparsers)``, which adds the command's
+One module per command, each described by one ``COMMAND`` (its name, help, options and the
+function that runs it): its ``register(subparsers)`` adds the command's
 sub-parser and sets ``func`` to the callable that runs it and returns the exit code (called
 with the parsed arguments and the sub-parser, which reports bad arguments):
 :mod:`ftjam.cli.reproduce` (``reproduce``), :mod:`ftjam.cli.verify`
@@ -9,7 +10,9 @@ with the parsed arguments and the sub-parser, which reports bad arguments):
 The library modules (:mod:`ftjam.reproduction`, :mod:`ftjam.verify`, :mod:`ftjam.study`,
 :mod:`ftjam.recovery`, :mod:`ftjam.bench`)
 compute and format; only these modules parse arguments and print. Bad arguments are refused
-before any work, with a message naming the argument and exit status 2.
+before any work, with a message naming the argument and exit status 2. What several commands
+share is written once: the argument types, options and checks in ``ftjam.cli._args``, the
+wiring of a command (``register``, and ``main`` to run it alone) in ``ftjam.cli._command``.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import sys
 from collections.abc import Sequence
 
 from . import bench, models, reproduce, simulate, study, verify
+from ._command import PROG, run
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
@@ -55,14 +59,14 @@ def build_parser():
     argparse.ArgumentParser
     """
     parser = argparse.ArgumentParser(
-        prog="python -m ftjam",
+        prog=PROG,
         description=(
             "Fault tolerance to joint jam: reproduce, verify, study, simulate and benchmark."
         ),
     )
     sub = parser.add_subparsers(dest="command", required=True)
     for module in COMMANDS:
-        module.register(sub)
+        module.COMMAND.register(sub)
     return parser
 
 
@@ -81,9 +85,7 @@ def main(argv=None):
         0 on success, 1 when a check fails (``reproduce``, ``verify-derivations``), 2 for bad
         input (argument errors raise ``SystemExit(2)`` from :mod:`argparse`).
     """
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    return int(args.func(args, args.command_parser) or 0)
+    return run(build_parser(), argv)
 
 
 if __name__ == "__main__":

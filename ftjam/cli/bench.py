@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import sys
 
 import numpy as np
 
+from .. import bench as _bench
 from ..bench import (
     SCALE_POSES,
     SCALING_K,
@@ -23,34 +23,22 @@ from ..bench import (
     simulate_timing,
     targets_met,
 )
-from ._args import DEFAULT_MODEL, manipulator, output_file, positive_int, seed
+from ._args import (
+    DEFAULT_MODEL,
+    add_count,
+    add_json,
+    add_model,
+    add_output,
+    add_seed,
+    backup_locations,
+    check_instants,
+    manipulator,
+    print_json,
+    write_json,
+)
+from ._command import Command
 
-__all__ = ["register", "add_arguments", "run_command", "main"]
-
-
-def register(subparsers):
-    """Add the ``bench`` command to a sub-parser set of :mod:`argparse`.
-
-    Parameters
-    ----------
-    subparsers : argparse._SubParsersAction
-        From ``parser.add_subparsers()``.
-
-    Returns
-    -------
-    argparse.ArgumentParser
-        The sub-parser; its ``func`` default is :func:`run_command`.
-    """
-    from .. import bench
-
-    p = subparsers.add_parser(
-        "bench",
-        help="benchmarks: literal vs identity, full vs pruned combination, the full study",
-        description=bench.__doc__.split("\n\n")[0],
-    )
-    add_arguments(p)
-    p.set_defaults(func=run_command, command_parser=p)
-    return p
+__all__ = ["COMMAND", "register", "add_arguments", "run_command", "main"]
 
 
 def add_arguments(p):
@@ -61,17 +49,14 @@ def add_arguments(p):
     p : argparse.ArgumentParser
         The ``bench`` sub-parser, or a parser of its own (:func:`main`).
     """
-    p.add_argument(
-        "--model",
-        default=DEFAULT_MODEL,
-        metavar="NAME_OR_FILE",
-        help=f"a manipulator of the catalogue or a description file (default {DEFAULT_MODEL}, "
+    add_model(  # the name itself, loaded by run_command (a study process loads it again)
+        p,
+        f"a manipulator of the catalogue or a description file (default {DEFAULT_MODEL}, "
         "the paper's example)",
+        load=False,
     )
-    p.add_argument(
-        "--poses", type=positive_int, default=10_000, metavar="N", help="c_t (default 10000)"
-    )
-    p.add_argument("--seed", type=seed, default=0, metavar="S", help="seed of the poses")
+    add_count(p, "--poses", "c_t (default 10000)", default=10_000)
+    add_seed(p, "seed of the poses")
     p.add_argument(
         "--location",
         default=None,
@@ -79,35 +64,30 @@ def add_arguments(p):
         help="backup location of the benchmark cases and the study (default: A, or the first "
         "location of the model where every failure case is restorable)",
     )
-    p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    add_json(p, "print the figures as JSON")
     p.add_argument("--no-study", action="store_true", help="skip the study runs")
-    p.add_argument(
+    add_count(
+        p,
         "--study-poses",
-        type=positive_int,
-        default=SCALE_POSES,
-        metavar="N",
-        help=f"poses of the two studies at scale (default {SCALE_POSES})",
+        f"poses of the two studies at scale (default {SCALE_POSES})",
+        SCALE_POSES,
     )
     p.add_argument("--no-scale-studies", action="store_true", help="skip the two studies at scale")
-    p.add_argument(
+    add_count(
+        p,
         "--scaling",
-        type=positive_int,
-        nargs="+",
+        "numbers of cases for the full vs pruned combination (default "
+        f"{' '.join(str(k) for k in SCALING_K)})",
         default=list(SCALING_K),
         metavar="K",
-        help="numbers of cases for the full vs pruned combination (default "
-        f"{' '.join(str(k) for k in SCALING_K)})",
+        nargs="+",
     )
     p.add_argument("--no-scaling", action="store_true", help="skip the full vs pruned combination")
     p.add_argument(
         "--no-ik", action="store_true", help="skip the inverse-kinematics timing (gough-stewart)"
     )
-    p.add_argument(
-        "--instants",
-        type=positive_int,
-        default=1000,
-        metavar="N",
-        help="path instants of the jam simulation (default 1000; at least 2)",
+    add_count(
+        p, "--instants", "path instants of the jam simulation (default 1000; at least 2)", 1000
     )
     p.add_argument(
         "--no-simulate",
@@ -115,12 +95,8 @@ def add_arguments(p):
         help="skip the jam simulation (gough-stewart, 1000 path instants) and its animation",
     )
     p.add_argument("--compare", action="store_true", help="also run the method comparison over c_t")
-    p.add_argument(
-        "--output",
-        type=output_file,
-        default=None,
-        metavar="FILE",
-        help="write the figures (JSON) to FILE (its folder must exist)",
+    add_output(
+        p, "--output", "write the figures (JSON) to FILE (its folder must exist)", metavar="FILE"
     )
 
 
@@ -145,7 +121,7 @@ def run_command(args, parser=None):
         model = manipulator(args.model)
     except argparse.ArgumentTypeError as exc:
         parser.error(f"argument --model: {exc}")
-    locations = {loc.name: loc for loc in model.backup_locations}
+    locations = backup_locations(model)
     name = default_location(model) if args.location is None else args.location
     if name not in locations:
         parser.error(
@@ -158,10 +134,7 @@ def run_command(args, parser=None):
     if not args.no_ik:
         fig.update(ik_timing(n_poses=args.poses, seed=args.seed))
     if not args.no_simulate:
-        if args.instants < 2:
-            parser.error(
-                f"argument --instants: a path needs at least 2 instants, got {args.instants}"
-            )
+        check_instants(parser, args.instants)
         fig.update(simulate_timing(n_instants=args.instants, frames=min(40, args.instants)))
     if not args.no_study:
         if example:
@@ -181,12 +154,9 @@ def run_command(args, parser=None):
     if args.compare:
         fig["comparison"] = run_comparison(seed=args.seed)
     if args.output:
-        with open(args.output, "w", encoding="utf-8") as fh:
-            json.dump(fig, fh, indent=1)
-            fh.write("\n")
+        write_json(args.output, fig, indent=1)
     if args.json:
-        print(json.dumps(fig, indent=2))
-        return 0
+        return print_json(fig)
     print(
         f"log weights of eq. (16), {fig['model']}, branch {fig['branch']}, location "
         f"{fig['location']}: K = {fig['K']} cases, {fig['G_entries']:.3g} entries of G"
@@ -285,23 +255,15 @@ def _print_scaling(rows):
     )
 
 
-def main(argv=None):
-    """Run the ``bench`` command alone.
-
-    Parameters
-    ----------
-    argv : list of str, optional
-        The options, without the command name (``sys.argv[1:]`` if omitted).
-
-    Returns
-    -------
-    int
-        The exit code.
-    """
-    parser = argparse.ArgumentParser(prog="python -m ftjam bench")
-    add_arguments(parser)
-    return run_command(parser.parse_args(argv), parser)
-
+#: The ``bench`` command: its sub-parser (:func:`register`) or a parser of its own (:func:`main`).
+COMMAND = Command(
+    "bench",
+    run_command,
+    help="benchmarks: literal vs identity, full vs pruned combination, the full study",
+    add_arguments=add_arguments,
+    description=_bench.__doc__.split("\n\n")[0],
+)
+register, main = COMMAND.register, COMMAND.main
 
 if __name__ == "__main__":
     sys.exit(main())

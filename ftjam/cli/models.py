@@ -2,30 +2,12 @@
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
 
-__all__ = ["register", "add_arguments", "run_command", "main"]
+from ._args import add_json, print_json
+from ._command import Command
 
-
-def register(subparsers):
-    """Add the ``models`` command to a sub-parser set of :mod:`argparse`.
-
-    Parameters
-    ----------
-    subparsers : argparse._SubParsersAction
-        From ``parser.add_subparsers()``.
-
-    Returns
-    -------
-    argparse.ArgumentParser
-        The sub-parser; its ``func`` default is :func:`run_command`.
-    """
-    p = subparsers.add_parser("models", help="list the manipulators of the catalogue")
-    add_arguments(p)
-    p.set_defaults(func=run_command, command_parser=p)
-    return p
+__all__ = ["COMMAND", "register", "add_arguments", "run_command", "main"]
 
 
 def add_arguments(p):
@@ -36,7 +18,7 @@ def add_arguments(p):
     p : argparse.ArgumentParser
         The ``models`` sub-parser, or a parser of its own (:func:`main`).
     """
-    p.add_argument("--json", action="store_true", help="print the list as JSON")
+    add_json(p, "print the list as JSON")
 
 
 def run_command(args, parser=None):
@@ -58,8 +40,7 @@ def run_command(args, parser=None):
 
     rows = catalogue_table()
     if args.json:
-        print(json.dumps(rows, indent=2))
-        return 0
+        return print_json(rows)
     for r in rows:
         print(f"{r['name']:<14} {r['branches']:<10} active {r['active']:<3} "
               f"backups: {', '.join(r['backups'])}")  # fmt: skip
@@ -67,23 +48,14 @@ def run_command(args, parser=None):
     return 0
 
 
-def main(argv=None):
-    """Run the ``models`` command alone.
-
-    Parameters
-    ----------
-    argv : list of str, optional
-        The options, without the command name (``sys.argv[1:]`` if omitted).
-
-    Returns
-    -------
-    int
-        The exit code.
-    """
-    parser = argparse.ArgumentParser(prog="python -m ftjam models")
-    add_arguments(parser)
-    return run_command(parser.parse_args(argv), parser)
-
+#: The ``models`` command: its sub-parser (:func:`register`) or a parser of its own (:func:`main`).
+COMMAND = Command(
+    "models",
+    run_command,
+    help="list the manipulators of the catalogue",
+    add_arguments=add_arguments,
+)
+register, main = COMMAND.register, COMMAND.main
 
 if __name__ == "__main__":
     sys.exit(main())

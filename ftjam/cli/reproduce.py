@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import json
+import sys
 
 from ..model import EXAMPLE_POSE
 from ..reproduction import (
@@ -20,8 +20,10 @@ from ..reproduction import (
     reproduction_table,
     sensitivity,
 )
+from ._args import add_json, print_json
+from ._command import Command
 
-__all__ = ["register", "run"]
+__all__ = ["COMMAND", "register", "add_arguments", "run", "main"]
 
 
 def run(args, parser=None):
@@ -57,7 +59,7 @@ def run(args, parser=None):
         for k in ("f1", "f3"):
             payload[k] = payload[k][0]
         payload["max_deviation"] = worst
-        print(json.dumps(payload))
+        print_json(payload, indent=None)
     else:
         print("Section 4 of the paper: branch 1, backup at location A, example pose")
         print(f"pose {list(EXAMPLE_POSE)} (degrees, metres)\n")
@@ -82,18 +84,13 @@ def run(args, parser=None):
     return 0 if worst <= TOLERANCE else 1
 
 
-def register(subparsers):
-    """Add the ``reproduce`` command to the command-line parser.
+def add_arguments(p):
+    """Add the options of ``reproduce`` to a parser.
 
     Parameters
     ----------
-    subparsers : argparse._SubParsersAction
-        From ``parser.add_subparsers()``.
-
-    Returns
-    -------
-    argparse.ArgumentParser
-        The ``reproduce`` sub-parser; its ``func`` default is :func:`run`.
+    p : argparse.ArgumentParser
+        The ``reproduce`` sub-parser, or a parser of its own (:func:`main`).
 
     Examples
     --------
@@ -103,20 +100,28 @@ def register(subparsers):
     >>> parser.parse_args(["reproduce", "--json"]).json
     True
     """
-    parser = subparsers.add_parser(
-        "reproduce",
-        help="recompute every published number of the paper's example (Section 4)",
-        description=(
-            "Recompute the numbers of Section 4 from the model of the example manipulator and "
-            f"compare them with the published values; exit 1 if any deviates by more than "
-            f"{TOLERANCE}."
-        ),
-    )
-    parser.add_argument("--json", action="store_true", help="print one JSON object instead")
-    parser.add_argument(
+    add_json(p, "print one JSON object instead")
+    p.add_argument(
         "--fit",
         action="store_true",
         help="also fit the uncertain dimensions of Figure 2 and print the 1 mm sensitivity",
     )
-    parser.set_defaults(func=run, command_parser=parser)
-    return parser
+
+
+#: The ``reproduce`` command: its sub-parser (:func:`register`) or a parser of its own
+#: (:func:`main`).
+COMMAND = Command(
+    "reproduce",
+    run,
+    help="recompute every published number of the paper's example (Section 4)",
+    add_arguments=add_arguments,
+    description=(
+        "Recompute the numbers of Section 4 from the model of the example manipulator and "
+        f"compare them with the published values; exit 1 if any deviates by more than "
+        f"{TOLERANCE}."
+    ),
+)
+register, main = COMMAND.register, COMMAND.main
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 import sys
 
@@ -11,10 +9,26 @@ import numpy as np
 
 from ..plotting.animation import MAX_FRAMES
 from ..recovery import RecoveryStatus, circle_path, line_path, simulate_jam
-from ..study import read_poses
-from ._args import DEFAULT_MODEL, manipulator, output_file, positive_float, positive_int
+from ._args import (
+    add_count,
+    add_json,
+    add_model,
+    add_no_progress,
+    add_output,
+    backup_locations,
+    check_branch,
+    check_instants,
+    finite_float,
+    first_unreachable,
+    index,
+    positive_float,
+    print_json,
+    read_poses_file,
+    refused,
+)
+from ._command import Command
 
-__all__ = ["register", "add_arguments", "path_from_args", "run_command", "main"]
+__all__ = ["COMMAND", "register", "add_arguments", "path_from_args", "run_command", "main"]
 
 #: The paths that ``--path`` generates (any other value is a poses file).
 PATHS = {"line": line_path, "circle": circle_path}
@@ -26,56 +40,6 @@ DEFAULT_DURATION = 10.0
 DEFAULT_FRAMES = 40
 
 
-def register(subparsers):
-    """Add the ``simulate`` command to a sub-parser set of :mod:`argparse`.
-
-    Parameters
-    ----------
-    subparsers : argparse._SubParsersAction
-        From ``parser.add_subparsers()``.
-
-    Returns
-    -------
-    argparse.ArgumentParser
-        The sub-parser; its ``func`` default is :func:`run_command`.
-    """
-    p = subparsers.add_parser(
-        "simulate",
-        help="a joint jams along a path and the backup takes over",
-        description=(
-            "Simulate the jam of an active joint along a path of task poses: the jammed joint "
-            "is frozen, the backup at a location is released (its axis: --axis, or the "
-            "combined s_opt of eqs. (13)-(18) over the path), and the reconfigured branch "
-            "follows the rest of the path by continuation; report the ratio of eq. (12) along "
-            "the path, the instants it cannot follow and why, and optionally write an offline "
-            "HTML animation."
-        ),
-    )
-    add_arguments(p)
-    p.set_defaults(func=run_command, command_parser=p)
-    return p
-
-
-def _index(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer (0-based), got {text}")
-    return value
-
-
-def _number(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text}")
-    return value
-
-
 def add_arguments(p):
     """Add the options of ``simulate`` to a parser.
 
@@ -84,14 +48,7 @@ def add_arguments(p):
     p : argparse.ArgumentParser
         The ``simulate`` sub-parser, or a parser of its own (:func:`main`).
     """
-    p.add_argument(
-        "--model",
-        type=manipulator,
-        default=DEFAULT_MODEL,
-        metavar="NAME_OR_FILE",
-        help=f"a manipulator of the catalogue (python -m ftjam models) or a description file "
-        f"(TOML); default {DEFAULT_MODEL}, the paper's example",
-    )
+    add_model(p)
     p.add_argument(
         "--path",
         required=True,
@@ -99,13 +56,7 @@ def add_arguments(p):
         help="the path: 'line' or 'circle' through the model's workspace, or a CSV file of "
         "poses (theta_x,theta_y,theta_z in degrees, p_x,p_y,p_z in metres), one per instant",
     )
-    p.add_argument(
-        "--instants",
-        type=positive_int,
-        default=None,
-        metavar="N",
-        help=f"instants of a generated path (default {DEFAULT_INSTANTS})",
-    )
+    add_count(p, "--instants", f"instants of a generated path (default {DEFAULT_INSTANTS})")
     p.add_argument(
         "--duration",
         type=positive_float,
@@ -117,13 +68,13 @@ def add_arguments(p):
     p.add_argument(
         "--jam",
         nargs=2,
-        type=_index,
+        type=index,
         required=True,
         metavar=("BRANCH", "JOINT"),
         help="the 0-based branch and active joint that jam",
     )
     p.add_argument(
-        "--at", type=_number, required=True, metavar="T", help="the time of the jam, seconds"
+        "--at", type=finite_float, required=True, metavar="T", help="the time of the jam, seconds"
     )
     p.add_argument(
         "--location", required=True, metavar="NAME", help="the backup location (by name)"
@@ -131,27 +82,25 @@ def add_arguments(p):
     p.add_argument(
         "--axis",
         nargs=3,
-        type=_number,
+        type=finite_float,
         default=None,
         metavar=("X", "Y", "Z"),
         help="the backup's axis in the world frame at the home pose (default: s_opt over the path)",
     )
-    p.add_argument("--json", action="store_true", help="print the results as JSON")
-    p.add_argument(
+    add_json(p)
+    add_output(
+        p,
         "--animation",
-        type=output_file,
-        default=None,
+        "write an offline HTML animation to FILE (its folder must exist)",
         metavar="FILE",
-        help="write an offline HTML animation to FILE (its folder must exist)",
     )
-    p.add_argument(
+    add_count(
+        p,
         "--frames",
-        type=positive_int,
+        f"frames of the animation (default {DEFAULT_FRAMES}, at most {MAX_FRAMES})",
         default=DEFAULT_FRAMES,
-        metavar="N",
-        help=f"frames of the animation (default {DEFAULT_FRAMES}, at most {MAX_FRAMES})",
     )
-    p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+    add_no_progress(p)
 
 
 def path_from_args(args, parser):
@@ -172,8 +121,7 @@ def path_from_args(args, parser):
     model = args.model
     if args.path in PATHS:
         n = DEFAULT_INSTANTS if args.instants is None else args.instants
-        if n < 2:
-            parser.error(f"argument --instants: a path needs at least 2 instants, got {n}")
+        check_instants(parser, n)
         poses, times = PATHS[args.path](model, n=n, duration=args.duration)
     else:
         if args.instants is not None:
@@ -181,20 +129,16 @@ def path_from_args(args, parser):
                 "argument --instants: only for a generated path (line or circle); a poses file "
                 "gives its own instants"
             )
-        try:
-            poses = read_poses(args.path)
-        except ValueError as exc:
-            parser.error(f"argument --path: {exc}")
+        poses = read_poses_file(parser, args.path, "--path")
         if poses.shape[0] < 2:
             parser.error(f"argument --path: {args.path!r} holds 1 pose; a path needs at least 2")
         times = np.linspace(0.0, args.duration, poses.shape[0])
-    ok = model.reachable(poses)
-    if not ok.all():
-        bad = int(np.flatnonzero(~ok)[0])
-        reasons = [r for r in model.branch_status(poses[bad]) if r]
+    unreachable = first_unreachable(model, poses)
+    if unreachable is not None:
+        bad, reason = unreachable
         parser.error(
             f"argument --path: pose {bad} ({np.round(poses[bad], 6).tolist()}) cannot be "
-            f"followed by the healthy {model.name}: {reasons[0]}"
+            f"followed by the healthy {model.name}: {reason}"
         )
     return poses, times
 
@@ -202,11 +146,7 @@ def path_from_args(args, parser):
 def _check(args, parser, times):
     model = args.model
     branch, joint = args.jam
-    if branch >= model.n_branches:
-        parser.error(
-            f"argument --jam: {branch} is not a branch of {model.name} "
-            f"(0 to {model.n_branches - 1})"
-        )
+    check_branch(parser, model, branch, "--jam")
     if joint not in model.active[branch]:
         parser.error(
             f"argument --jam: joint {joint} of branch {branch} of {model.name} is not active "
@@ -217,7 +157,7 @@ def _check(args, parser, times):
             f"argument --at: {args.at:g} is outside the path's times ({times[0]:g} to "
             f"{times[-1]:g} s)"
         )
-    names = [loc.name for loc in model.backup_locations]
+    names = list(backup_locations(model))
     if args.location not in names:
         parser.error(
             f"argument --location: unknown backup location {args.location!r} of {model.name}; "
@@ -270,8 +210,7 @@ def run_command(args, parser):
 
             html = jam_animation_html(sim, frames=args.frames)
     except ValueError as exc:
-        print(f"simulate: error: {exc}", file=sys.stderr)
-        return 2
+        return refused("simulate", exc)
     if html is not None:
         head = '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         title = f"<title>jam of joint {joint} of branch {branch}, {model.name}</title></head>"
@@ -281,8 +220,7 @@ def run_command(args, parser):
     summary["path"] = args.path
     summary["animation"] = args.animation
     if args.json:
-        print(json.dumps(summary, indent=2))
-        return 0
+        return print_json(summary)
     after = sim.T - sim.jam_index
     unit = "" if sim.unit == "1" else f" {sim.unit}"
     print(
@@ -315,23 +253,23 @@ def run_command(args, parser):
     return 0
 
 
-def main(argv=None):
-    """Run the ``simulate`` command alone.
-
-    Parameters
-    ----------
-    argv : list of str, optional
-        The options, without the command name (``sys.argv[1:]`` if omitted).
-
-    Returns
-    -------
-    int
-        The exit code.
-    """
-    parser = argparse.ArgumentParser(prog="python -m ftjam simulate")
-    add_arguments(parser)
-    return run_command(parser.parse_args(argv), parser)
-
+#: The ``simulate`` command: its sub-parser (:func:`register`) or a parser of its own
+#: (:func:`main`).
+COMMAND = Command(
+    "simulate",
+    run_command,
+    help="a joint jams along a path and the backup takes over",
+    add_arguments=add_arguments,
+    description=(
+        "Simulate the jam of an active joint along a path of task poses: the jammed joint "
+        "is frozen, the backup at a location is released (its axis: --axis, or the "
+        "combined s_opt of eqs. (13)-(18) over the path), and the reconfigured branch "
+        "follows the rest of the path by continuation; report the ratio of eq. (12) along "
+        "the path, the instants it cannot follow and why, and optionally write an offline "
+        "HTML animation."
+    ),
+)
+register, main = COMMAND.register, COMMAND.main
 
 if __name__ == "__main__":
     sys.exit(main())

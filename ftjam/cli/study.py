@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
@@ -12,41 +11,28 @@ import numpy as np
 
 from ..design import search_location
 from ..regions import LENGTH_KINDS, characteristic_length, unit_free_log_w
-from ..study import COND_MAX, read_poses, run_study, sample_poses, study_memory
-from ._args import DEFAULT_MODEL, distinct, manipulator, positive_int, seed
+from ..study import COND_MAX, run_study, sample_poses, study_memory
+from ._args import (
+    DEFAULT_MODEL,
+    add_count,
+    add_json,
+    add_model,
+    add_no_progress,
+    add_seed,
+    backup_locations,
+    check_branch,
+    distinct,
+    first_unreachable,
+    print_json,
+    read_poses_file,
+    refused,
+)
+from ._command import Command
 
-__all__ = ["register", "add_arguments", "study_from_args", "run_command", "main"]
+__all__ = ["COMMAND", "register", "add_arguments", "study_from_args", "run_command", "main"]
 
 #: Poses sampled when neither ``--poses`` nor ``--poses-file`` is given.
 DEFAULT_POSES = 100
-
-
-def register(subparsers):
-    """Add the ``study`` command to a sub-parser set of :mod:`argparse`.
-
-    Parameters
-    ----------
-    subparsers : argparse._SubParsersAction
-        From ``parser.add_subparsers()``.
-
-    Returns
-    -------
-    argparse.ArgumentParser
-        The sub-parser; its ``func`` default is :func:`run_command`.
-    """
-    p = subparsers.add_parser(
-        "study",
-        help="the design study over many poses, every branch and backup location",
-        description=(
-            "Run the paper's method over c_t task poses of a manipulator (the paper's example "
-            "by default) for every branch, active joint and backup location; report s_opt, "
-            "f_opt, the cases restored and log w_opt per location and rank the locations per "
-            "branch: those that restore every case first, by eq. (20)."
-        ),
-    )
-    add_arguments(p)
-    p.set_defaults(func=run_command, command_parser=p)
-    return p
 
 
 def add_arguments(p):
@@ -57,23 +43,14 @@ def add_arguments(p):
     p : argparse.ArgumentParser
         The ``study`` sub-parser, or a parser of its own (:func:`main`).
     """
-    p.add_argument(
-        "--model",
-        type=manipulator,
-        default=DEFAULT_MODEL,
-        metavar="NAME_OR_FILE",
-        help=f"a manipulator of the catalogue (python -m ftjam models) or a description file "
-        f"(TOML); default {DEFAULT_MODEL}, the paper's example",
-    )
-    p.add_argument(
+    add_model(p)
+    add_count(
+        p,
         "--poses",
-        type=positive_int,
-        default=None,
-        metavar="N",
-        help=f"number of task poses c_t (sampled; default {DEFAULT_POSES}; with --poses-file: "
+        f"number of task poses c_t (sampled; default {DEFAULT_POSES}; with --poses-file: "
         "the first N)",
     )
-    p.add_argument("--seed", type=seed, default=0, metavar="S", help="seed of the pose sampling")
+    add_seed(p, "seed of the pose sampling")
     p.add_argument(
         "--poses-file",
         default=None,
@@ -130,8 +107,8 @@ def add_arguments(p):
         help="processes that build and combine the (branch, location) pairs at once (default: "
         "one per processor for a large study, else 1); the results do not depend on it",
     )
-    p.add_argument("--json", action="store_true", help="print the results as JSON")
-    p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+    add_json(p)
+    add_no_progress(p)
 
 
 def _workers(text):
@@ -199,7 +176,7 @@ def _check_memory(parser, c_t, n_pairs, available=None):
 
 
 def _select_locations(parser, names, model):
-    candidates = {loc.name: loc for loc in model.backup_locations}
+    candidates = backup_locations(model)
     if names is None:
         return list(candidates.values())
     distinct(parser, names, "--locations")
@@ -233,21 +210,13 @@ def study_from_args(args, parser):
     t0 = time.perf_counter()
     model = args.model
     distinct(parser, args.branches, "--branches")
-    if args.branches is not None:
-        for b in args.branches:
-            if not 0 <= b < model.n_branches:
-                parser.error(
-                    f"argument --branches: {b} is not a branch of {model.name} "
-                    f"(0 to {model.n_branches - 1})"
-                )
+    for b in args.branches or ():
+        check_branch(parser, model, b, "--branches")
     locations = _select_locations(parser, args.locations, model)
     branches = tuple(range(model.n_branches)) if args.branches is None else tuple(args.branches)
     n_pairs = len(branches) * len(locations)
     if args.poses_file is not None:
-        try:
-            poses = read_poses(args.poses_file)
-        except ValueError as exc:
-            parser.error(f"argument --poses-file: {exc}")
+        poses = read_poses_file(parser, args.poses_file, "--poses-file")
         if args.poses is not None:
             if args.poses > poses.shape[0]:
                 parser.error(
@@ -256,13 +225,12 @@ def study_from_args(args, parser):
                 )
             poses = poses[: args.poses]
         _check_memory(parser, poses.shape[0], n_pairs)
-        ok = model.reachable(poses)
-        if not ok.all():
-            bad = int(np.flatnonzero(~ok)[0])
-            reasons = [r for r in model.branch_status(poses[bad]) if r]
+        unreachable = first_unreachable(model, poses)
+        if unreachable is not None:
+            bad, reason = unreachable
             parser.error(
                 f"argument --poses-file: pose {bad} of {args.poses_file!r} "
-                f"({poses[bad].tolist()}) cannot be studied: {reasons[0]}"
+                f"({poses[bad].tolist()}) cannot be studied: {reason}"
             )
     else:
         c_t = DEFAULT_POSES if args.poses is None else args.poses
@@ -313,8 +281,7 @@ def run_command(args, parser):
                     )  # fmt: skip
                 )
     except ValueError as exc:  # e.g. a workspace box that is almost nowhere reachable
-        print(f"study: error: {exc}", file=sys.stderr)
-        return 2
+        return refused("study", exc)
     summary = result.to_dict()
     summary["length"] = length
     for row in summary["results"]:
@@ -326,8 +293,7 @@ def run_command(args, parser):
     summary["seed"] = None if args.poses_file else args.seed
     summary["poses_file"] = args.poses_file
     if args.json:
-        print(json.dumps(summary, indent=2))
-        return 0
+        return print_json(summary)
     print(
         f"design study of {result.model_name}: c_t = {result.c_t} poses, "
         f"{len(result.results)} branch/location pairs"
@@ -402,23 +368,20 @@ def _print_search(s):
         print(f"    {c['name']:18s} {c['type']}  {score:>10s} ({c['unit']})  unit-free {free:>10s}")
 
 
-def main(argv=None):
-    """Run the ``study`` command alone.
-
-    Parameters
-    ----------
-    argv : list of str, optional
-        The options, without the command name (``sys.argv[1:]`` if omitted).
-
-    Returns
-    -------
-    int
-        The exit code.
-    """
-    parser = argparse.ArgumentParser(prog="python -m ftjam study")
-    add_arguments(parser)
-    return run_command(parser.parse_args(argv), parser)
-
+#: The ``study`` command: its sub-parser (:func:`register`) or a parser of its own (:func:`main`).
+COMMAND = Command(
+    "study",
+    run_command,
+    help="the design study over many poses, every branch and backup location",
+    add_arguments=add_arguments,
+    description=(
+        "Run the paper's method over c_t task poses of a manipulator (the paper's example "
+        "by default) for every branch, active joint and backup location; report s_opt, "
+        "f_opt, the cases restored and log w_opt per location and rank the locations per "
+        "branch: those that restore every case first, by eq. (20)."
+    ),
+)
+register, main = COMMAND.register, COMMAND.main
 
 if __name__ == "__main__":
     sys.exit(main())

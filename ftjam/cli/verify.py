@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import json
+import sys
 from dataclasses import asdict
 
 from .. import verify as _verify
@@ -14,55 +14,41 @@ from ..verify import (
     run_baseline,
     run_checks,
 )
-from ._args import output_file, positive_float, positive_int, seed
+from ._args import (
+    add_count,
+    add_json,
+    add_output,
+    add_seed,
+    positive_float,
+    print_json,
+    write_json,
+)
+from ._command import Command
 
-__all__ = ["register", "run_command"]
+__all__ = ["COMMAND", "register", "add_arguments", "run_command", "main"]
 
 
-def register(subparsers):
-    """Add ``verify-derivations`` to the command line.
+def add_arguments(p):
+    """Add the options of ``verify-derivations`` to a parser.
 
     Parameters
     ----------
-    subparsers : argparse._SubParsersAction
-        From ``parser.add_subparsers()``.
-
-    Returns
-    -------
-    argparse.ArgumentParser
-        The sub-parser; its ``func`` default is :func:`run_command`.
+    p : argparse.ArgumentParser
+        The ``verify-derivations`` sub-parser, or a parser of its own (:func:`main`).
     """
-    p = subparsers.add_parser(
-        "verify-derivations",
-        help="check every SymPy derivation against the numeric library",
-        description=(
-            "Run every symbolic-vs-numeric check (one line each: name, equation, max abs "
-            "error, tolerance, pass/fail); exit 1 if any fails. With --baseline, measure Ref. "
-            "[4]'s Lagrange approach against the algebraic method instead."
-        ),
-    )
-    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    add_json(p, "print JSON instead of a table")
     p.add_argument(
         "--baseline", action="store_true", help="run the Ref. [4] Lagrange baseline table"
     )
-    p.add_argument(
-        "--max-poses", type=positive_int, default=5, help="baseline: poses 1..N (default 5)"
-    )
+    add_count(p, "--max-poses", "baseline: poses 1..N (default 5)", default=5, metavar=None)
     p.add_argument(
         "--timeout",
         type=positive_float,
         default=60.0,
         help="baseline: seconds per solve (default 60)",
     )
-    p.add_argument("--seed", type=seed, default=SEED, help="baseline: seed of the poses")
-    p.add_argument(
-        "--output",
-        type=output_file,
-        default=None,
-        help="baseline: also write the JSON to this file",
-    )
-    p.set_defaults(func=run_command, command_parser=p)
-    return p
+    add_seed(p, "baseline: seed of the poses", default=SEED, metavar=None)
+    add_output(p, "--output", "baseline: also write the JSON to this file")
 
 
 def run_command(args, parser=None):
@@ -71,7 +57,7 @@ def run_command(args, parser=None):
     Parameters
     ----------
     args : argparse.Namespace
-        The parsed options of :func:`register`'s sub-parser.
+        The options of :func:`add_arguments`.
     parser : argparse.ArgumentParser, optional
         Unused (every command's function takes it).
 
@@ -85,7 +71,7 @@ def run_command(args, parser=None):
     # looked up at run time, so that a caller (a test) may change the lists
     results = run_checks(_verify.CHECKS + _verify.CATALOGUE_CHECKS)
     if args.json:
-        print(json.dumps([r.to_json() for r in results], indent=2))
+        print_json([r.to_json() for r in results])
     else:
         print(format_table(results))
     return 0 if all(r.passed for r in results) else 1
@@ -114,9 +100,25 @@ def _run_baseline_command(args):
         "rows": [asdict(r) for r in rows],
     }
     if args.output:
-        with open(args.output, "w", encoding="utf-8") as fh:
-            json.dump(doc, fh, indent=2)
-            fh.write("\n")
+        write_json(args.output, doc)
     if args.json:
-        print(json.dumps(doc, indent=2))
-    return 0
+        return print_json(doc)
+
+
+#: The ``verify-derivations`` command: its sub-parser (:func:`register`) or a parser of its own
+#: (:func:`main`).
+COMMAND = Command(
+    "verify-derivations",
+    run_command,
+    help="check every SymPy derivation against the numeric library",
+    add_arguments=add_arguments,
+    description=(
+        "Run every symbolic-vs-numeric check (one line each: name, equation, max abs "
+        "error, tolerance, pass/fail); exit 1 if any fails. With --baseline, measure Ref. "
+        "[4]'s Lagrange approach against the algebraic method instead."
+    ),
+)
+register, main = COMMAND.register, COMMAND.main
+
+if __name__ == "__main__":
+    sys.exit(main())
