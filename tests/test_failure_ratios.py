@@ -1,5 +1,13 @@
+"""The ratio f of eq. (12): the literal determinants against the branch identity, its invariance
+(frame, reference point, unit), its units (a jammed leg), the actuator's view of f, the errors,
+and the one zero rule that every room applies.
+
+The room ``ftjam.failure._ratios``.
+"""
+
 import numpy as np
 import pytest
+from failure_helpers import cases
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -8,52 +16,13 @@ import ftjam.failure
 from conftest import (
     MAX_COND,
     arrays,
-    branch_counts,
     branch_jacobians,
-    branch_kinds,
-    manipulators,
     random_unit,
     rotations,
     unit_rows,
     unit_vectors,
 )
 from ftjam.checks import TOL
-
-
-@st.composite
-def cases(draw, n_branches=None, kind=None):
-    """A manipulator, a failed branch i, an active jammed joint j and a backup point p."""
-    n_branches = draw(branch_counts) if n_branches is None else n_branches
-    kind = draw(branch_kinds) if kind is None else kind
-    Js, active = draw(manipulators(n_branches, kind))
-    i = draw(st.integers(0, n_branches - 1))
-    j = draw(st.sampled_from(active[i]))
-    p = draw(arrays(3))
-    return Js, active, i, j, p
-
-
-@given(branch_jacobians(), st.integers(0, 5))
-def test_constraint_wrench_is_reciprocal_to_the_healthy_joints(J, j):
-    N = ftjam.constraint_wrench(J, j)
-    assert np.isclose(np.linalg.norm(N), 1.0)
-    np.testing.assert_allclose(np.delete(J, j, axis=1).T @ N, 0.0, atol=1e-10)
-    assert abs(N @ J[:, j]) > 0
-    # the sense rule: first non-negligible component positive, whatever the column order
-    first = N[np.argmax(np.abs(N) > 1e-9)]
-    assert first > 0
-
-
-def test_constraint_wrench_rejects_non_one_dimensional_null_space():
-    J = np.eye(6)
-    J[:, 1] = J[:, 0]  # dependent healthy columns: 2-D null space after jamming joint 5
-    with pytest.raises(ValueError, match="dimension 2"):
-        ftjam.constraint_wrench(J, 5)
-    with pytest.raises(ValueError, match="dimension 2"):
-        ftjam.constraint_wrench(np.eye(6)[:, :5], 0)  # a five-joint branch
-    with pytest.raises(ValueError, match="out of range"):
-        ftjam.constraint_wrench(np.eye(6), 6)
-    with pytest.raises(ValueError, match="J must have shape"):
-        ftjam.constraint_wrench(np.eye(5), 0)
 
 
 @given(cases(), unit_vectors(6))
@@ -64,44 +33,6 @@ def test_literal_ratio_equals_branch_identity(case, twist):
     identity = ftjam.fault_tolerance_ratio(Js[i], j, column)
     # ratios at the level of TOL are rounding noise, which the determinant path may call zero
     assert literal == pytest.approx(identity, rel=1e-9, abs=10 * TOL)
-
-
-@given(cases(n_branches=3, kind="revolute"), unit_vectors())
-def test_identity_equals_B_over_d(case, a):
-    Js, active, i, j, p = case
-    B, d = ftjam.failure_case(Js[i], j, p)
-    assert ftjam.axis_ratio(B, d, a) == pytest.approx(
-        ftjam.fault_tolerance_ratio(Js[i], j, ftjam.revolute_column(a, p)), rel=1e-12
-    )
-
-
-#: 2000 fixed axes spread over the sphere (a Fibonacci lattice), for brute-force maxima.
-_n = np.arange(2000) + 0.5
-_z = 1 - 2 * _n / 2000
-SPHERE = np.column_stack(
-    [np.sqrt(1 - _z**2) * np.cos(np.pi * (1 + 5**0.5) * _n),
-     np.sqrt(1 - _z**2) * np.sin(np.pi * (1 + 5**0.5) * _n), _z]
-)  # fmt: skip
-
-
-@given(cases(n_branches=3, kind="revolute"))
-def test_optimal_axis_is_never_beaten_by_random_axes(case):
-    Js, active, i, j, p = case
-    N = ftjam.constraint_wrench(Js[i], j)
-    a_opt = ftjam.optimal_backup_axis(N, p)
-    best = ftjam.fault_tolerance_ratio(Js[i], j, ftjam.revolute_column(a_opt, p))
-    B, d = ftjam.failure_case(Js[i], j, p)
-    assert best == pytest.approx(np.linalg.norm(B) / d, rel=1e-12)
-    # brute force on a dense sphere grid, by the definition of eq. (12) at the branch level:
-    # |det| of the branch with the backup column in place of joint j over |det| of the branch
-    restored = np.repeat(Js[i][None], len(SPHERE), axis=0)
-    restored[:, :, j] = SPHERE @ ftjam.moment_matrix(p).T
-    grid = np.abs(np.linalg.det(restored)) / abs(np.linalg.det(Js[i]))
-    assert grid.max() <= best * (1 + 1e-9)
-    assert grid.max() >= best * np.cos(0.1)  # the grid's spacing is below 0.1 rad
-    # and the literal determinants agree that it is the best of the lot
-    literal = ftjam.fault_tolerance_ratio_det(Js, active, i, j, ftjam.revolute_column(a_opt, p))
-    assert literal == pytest.approx(best, rel=1e-9)
 
 
 @given(cases(n_branches=3), unit_vectors(), rotations, arrays(3, -2.0, 2.0))
@@ -116,14 +47,6 @@ def test_ratio_is_invariant_under_change_of_frame_and_reference_point(case, a, R
     after_id = ftjam.fault_tolerance_ratio(moved[i], j, T @ column)
     assert after_det == pytest.approx(before_det, rel=1e-8)
     assert after_id == pytest.approx(before_id, rel=1e-8)
-
-
-@given(unit_vectors(6), arrays(3, -2.0, 2.0), unit_vectors(), rotations, rotations)
-def test_backup_row_follows_a_rotation_of_the_design_frame(N, p, a, R_c0, R_c):
-    """Eq. (9): B(R) a = B(I) (R a): the row rotates with the link."""
-    R = ftjam.relative_rotation(R_c, R_c0)
-    np.testing.assert_allclose(R, R_c @ R_c0.T, atol=1e-12)
-    assert ftjam.backup_row(N, p, R) @ a == pytest.approx(ftjam.backup_row(N, p) @ (R @ a))
 
 
 def test_failure_errors():
@@ -202,78 +125,19 @@ def test_ratio_does_not_depend_on_the_length_unit_nor_on_the_choice_of_P(
     assert by_det == pytest.approx(f, rel=1e-6)
 
 
-# -- one code path: the batched core against the single-case functions ---------------------
-
-
-def _mixed_branch(data, P):
-    """A branch of revolute and prismatic joints drawn by hypothesis (kinds, axes, points)."""
-    kinds = data.draw(st.lists(st.sampled_from("RP"), min_size=6, max_size=6), label="kinds")
-    axes, points = data.draw(unit_rows(6), label="axes"), data.draw(arrays((6, 3)), label="points")
-    columns = [
-        ftjam.revolute_column(axes[k], P - points[k])
-        if kind == "R"
-        else ftjam.prismatic_column(axes[k])
-        for k, kind in enumerate(kinds)
-    ]
-    return np.column_stack(columns)
-
-
-@given(st.data(), st.integers(1, 5), st.booleans())
-def test_batched_failure_cases_equal_the_single_case_functions(data, M, moving_link):
-    """Any branch (revolute and prismatic joints), any jammed joint, base or moving link."""
-    P = data.draw(arrays(3), label="P")
-    J = np.array([_mixed_branch(data, P) for _ in range(M)])
-    assume(max(np.linalg.cond(Jm) for Jm in J) < MAX_COND)
-    j = data.draw(st.integers(0, 5), label="j")
-    p = data.draw(arrays((M, 3)), label="p")
-    R = np.array([data.draw(rotations, label="R") for _ in range(M)]) if moving_link else None
-    axes = data.draw(unit_rows(M), label="backup axes")
-    B, d = ftjam.batched_failure_cases(J, j, p, R)
-    N, d2 = ftjam.batched_constraint_wrenches(J, j)
-    np.testing.assert_array_equal(d, d2)
-    np.testing.assert_array_equal(B, ftjam.batched_backup_rows(N, p, R))
-    np.testing.assert_array_equal(d, ftjam.batched_jammed_projections(J, j, N))
-    for m in range(M):
-        Rm = None if R is None else R[m]
-        Bm, dm = ftjam.failure_case(J[m], j, p[m], Rm)
-        np.testing.assert_allclose(B[m], Bm, atol=1e-12)
-        assert d[m] == pytest.approx(dm, rel=1e-12)
-        np.testing.assert_allclose(N[m], ftjam.constraint_wrench(J[m], j), atol=1e-12)
-        np.testing.assert_allclose(B[m], ftjam.backup_row(N[m], p[m], Rm), atol=1e-12)
-        # and (B, d) gives the ratio of eq. (12) of a backup column at that location
-        a = axes[m]
-        axis = a if Rm is None else Rm @ a
-        f = ftjam.fault_tolerance_ratio(J[m], j, ftjam.revolute_column(axis, p[m]))
-        assert ftjam.axis_ratio(B[m], d[m], a) == pytest.approx(f, rel=1e-9, abs=1e-12)
-        # the literal determinant ratio of a one-branch manipulator with every joint active
-        # but the backup's: the branch identity holds whatever the joint kinds
-        column = ftjam.revolute_column(axis, p[m])
-        literal = ftjam.fault_tolerance_ratio_det([J[m]], [list(range(6))], 0, j, column)
-        # the literal path's zero rule (|N . c_r| <= TOL |c_r| is exactly 0) reaches this far
-        zero_rule = TOL * np.linalg.norm(column) / d[m]
-        assert literal == pytest.approx(f, rel=1e-8, abs=max(1e-12, zero_rule))
-
-
-def test_batched_core_names_the_singular_member():
-    J = np.array([np.eye(6), np.eye(6), np.eye(6)])
-    J[2][:, 3] = J[2][:, 2]
-    with pytest.raises(ValueError, match=r"J\[2\] is singular: .* dimension 2"):
-        ftjam.batched_failure_cases(J, 0, np.zeros((3, 3)))
-    J = np.array([np.eye(6), np.eye(6)])
-    J[1][:, 0] = J[1][:, 1]  # singular through the jammed column only: N exists, d = 0
-    assert ftjam.constraint_wrench(J[1], 0) @ J[1][:, 0] == 0.0
-    with pytest.raises(ValueError, match=r"J\[1\] is singular: N\^T c_j = 0 for j=0"):
-        ftjam.batched_constraint_wrenches(J, 0)
-    with pytest.raises(ValueError, match=r"^J is singular: N\^T c_j = 0"):
-        ftjam.jammed_projection(J[1], 0)
-    with pytest.raises(ValueError, match=r"J must have shape \(M, 6, n\)"):
-        ftjam.batched_constraint_wrenches(np.eye(6)[None, :5], 0)
-    with pytest.raises(ValueError, match="at least one branch"):
-        ftjam.batched_constraint_wrenches(np.zeros((0, 6, 6)), 0)
-    with pytest.raises(ValueError, match="p must have shape"):
-        ftjam.batched_failure_cases(np.eye(6)[None], 0, np.zeros((2, 3)))
-    with pytest.raises(ValueError, match="j = 6 is out of range"):
-        ftjam.batched_failure_cases(np.eye(6)[None], 6, np.zeros((1, 3)))
+def test_literal_ratio_of_a_large_backup_column_is_large_not_zero():
+    """A well-formed backup column of large norm makes the restored branch badly scaled, not
+    singular: the literal determinants give its ratio (here 1e10), as the identity does. Only a
+    column in the span of the healthy ones gives 0."""
+    Js = [np.eye(6), np.eye(6)]
+    active = [[0, 1, 2], [3, 4, 5]]
+    big = np.array([1e10, 0.0, 0.0, 0.0, 0.0, 0.0])
+    f = ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, big)
+    assert f == pytest.approx(1e10, rel=1e-9)
+    assert f == pytest.approx(ftjam.fault_tolerance_ratio(Js[0], 0, big), rel=1e-9)
+    assert ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [0, 1.0, 0, 0, 0, 0]) == 0.0
+    with pytest.raises(ValueError, match="column must be finite"):
+        ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [np.nan, 0, 0, 0, 0, 0])
 
 
 # -- ratios with units: a jammed prismatic leg and a revolute backup --------------------------
@@ -349,52 +213,6 @@ def test_ratio_unit_rejects_unknown_types():
         ftjam.ratio_unit("S")
 
 
-def test_literal_ratio_of_a_large_backup_column_is_large_not_zero():
-    """A well-formed backup column of large norm makes the restored branch badly scaled, not
-    singular: the literal determinants give its ratio (here 1e10), as the identity does. Only a
-    column in the span of the healthy ones gives 0."""
-    Js = [np.eye(6), np.eye(6)]
-    active = [[0, 1, 2], [3, 4, 5]]
-    big = np.array([1e10, 0.0, 0.0, 0.0, 0.0, 0.0])
-    f = ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, big)
-    assert f == pytest.approx(1e10, rel=1e-9)
-    assert f == pytest.approx(ftjam.fault_tolerance_ratio(Js[0], 0, big), rel=1e-9)
-    assert ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [0, 1.0, 0, 0, 0, 0]) == 0.0
-    with pytest.raises(ValueError, match="column must be finite"):
-        ftjam.fault_tolerance_ratio_det(Js, active, 0, 0, [np.nan, 0, 0, 0, 0, 0])
-
-
-@given(cases(), unit_vectors())
-def test_prismatic_backup_ratio_equals_the_literal_determinants(case, u):
-    # a backup slider's column is [0; u]: N^T c_r = F . u, whatever the point
-    Js, active, i, j, p = case
-    B, d = ftjam.failure_case(Js[i], j, p, backup="P")
-    N = ftjam.constraint_wrench(Js[i], j)
-    np.testing.assert_allclose(B, N[3:], atol=1e-15)
-    column = ftjam.prismatic_column(u)
-    literal = ftjam.fault_tolerance_ratio_det(Js, active, i, j, column)
-    assert np.isclose(abs(B @ u) / d, literal, rtol=1e-7, atol=1e-9)
-    # the location does not matter: another point gives the same row
-    np.testing.assert_array_equal(ftjam.failure_case(Js[i], j, p + 1.0, backup="P")[0], B)
-
-
-@given(cases(), rotations)
-def test_prismatic_backup_on_a_moving_link_uses_R_r(case, R):
-    Js, active, i, j, p = case
-    B, d = ftjam.failure_case(Js[i], j, p, R, backup="P")
-    u = np.array([0.6, 0.0, 0.8])
-    literal = ftjam.fault_tolerance_ratio_det(Js, active, i, j, ftjam.prismatic_column(R @ u))
-    assert np.isclose(abs(B @ u) / d, literal, rtol=1e-7, atol=1e-9)
-
-
-def test_prismatic_backup_units_and_bad_types():
-    assert ftjam.ratio_unit("R", "P") == "1/m" and ftjam.ratio_unit("P", "P") == "1"
-    with pytest.raises(ValueError, match="backup must be a joint type"):
-        ftjam.failure_case(np.eye(6), 0, [0, 0, 0], backup="S")
-    with pytest.raises(ValueError, match="backup must be a joint type"):
-        ftjam.batched_backup_rows([[0, 0, 0, 0, 1, 0]], [[0, 0, 0]], backup="U")
-
-
 # -- the actuator's view of f -------------------------------------------------------------
 
 
@@ -451,6 +269,9 @@ def test_the_actuator_view_by_hand():
     rates_after = np.linalg.solve(ftjam.replace_column(J, 0, c_r), twist)
     assert rates_after[0] == pytest.approx(rates[0] / 2.0)
     assert abs(N @ c_r) == pytest.approx(2.0 * abs(N @ J[:, 0]))
+
+
+# -- the one zero rule, in every room that computes a ratio --------------------------------
 
 
 def test_every_room_applies_the_one_zero_rule():
