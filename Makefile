@@ -67,7 +67,7 @@ test-suite: venv lab-setup
 # variant is for running by hand: CI must not set OPENBLAS_CORETYPE). MPLBACKEND=Agg on the way:
 # the notebooks must not depend on it either.
 PORTABLE_TESTS := ftjam notebooks tests/test_checks*.py tests/test_screws.py \
-	tests/test_jacobians.py tests/test_failure*.py tests/test_combination*.py \
+	tests/test_jacobians.py tests/test_failure*.py tests/test_combination*.py tests/test_cli_study.py \
 	tests/test_equations.py tests/test_methods*.py tests/test_planar*.py tests/test_description.py \
 	tests/test_kinematics*.py tests/test_model.py tests/test_study*.py tests/test_reproduction.py \
 	tests/test_symbolic*.py tests/test_verify*.py tests/test_interactive.py tests/test_plotting_planar.py

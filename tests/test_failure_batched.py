@@ -13,10 +13,12 @@ import ftjam
 from conftest import (
     MAX_COND,
     arrays,
+    branch_jacobians,
     rotations,
     unit_rows,
 )
 from ftjam.checks import TOL
+from ftjam.failure import batched_backup_rows, batched_constraint_wrenches
 
 
 def _mixed_branch(data, P):
@@ -96,3 +98,40 @@ def test_prismatic_backup_units_and_bad_types():
         ftjam.failure_case(np.eye(6), 0, [0, 0, 0], backup="S")
     with pytest.raises(ValueError, match="backup must be a joint type"):
         ftjam.batched_backup_rows([[0, 0, 0, 0, 1, 0]], [[0, 0, 0]], backup="U")
+
+
+# -- the batched wrenches, rows and signs against the per-pose core functions --------------
+
+
+@given(st.lists(branch_jacobians(), min_size=4, max_size=4), st.integers(0, 5))
+def test_batched_constraint_wrenches_equal_the_core_function(branches, j):
+    J = np.array(branches)  # well-conditioned by construction: no early exit
+    N, d = batched_constraint_wrenches(J, j)
+    for m in range(4):
+        np.testing.assert_allclose(N[m], ftjam.constraint_wrench(J[m], j), atol=1e-10)
+        assert d[m] == pytest.approx(ftjam.jammed_projection(J[m], j), rel=1e-10)
+
+
+@given(
+    arrays((5, 6), -2.0, 2.0),
+    arrays((5, 3), -2.0, 2.0),
+    st.lists(rotations, min_size=5, max_size=5),
+)
+def test_batched_rows_and_signs_equal_the_core_functions(N, p, rotations_):
+    N[0, 0] = 0.0  # the sign rule skips negligible leading entries
+    R = np.array([ftjam.relative_rotation(Rm) for Rm in rotations_])
+    B = batched_backup_rows(N, p, R)
+    signed = ftjam.checks.canonical_sign(N)
+    for m in range(5):
+        np.testing.assert_allclose(B[m], ftjam.backup_row(N[m], p[m], R[m]), atol=1e-12)
+        np.testing.assert_array_equal(signed[m], ftjam.checks.canonical_sign(N[m]))
+    np.testing.assert_allclose(batched_backup_rows(N, p), N[:, :3] - np.einsum(
+        "mi,mij->mj", N[:, 3:], np.array([ftjam.skew(x) for x in p])
+    ), atol=1e-12)  # fmt: skip
+
+
+def test_batched_wrench_rejects_a_singular_branch():
+    J = np.array([np.eye(6), np.eye(6)])
+    J[1][:, 3] = J[1][:, 2]
+    with pytest.raises(ValueError, match=r"J\[1\] is singular"):
+        batched_constraint_wrenches(J, 0)

@@ -284,7 +284,7 @@ def _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show):
 #: Bytes per task pose the study holds at its peak, beyond the interpreter: a part for the
 #: poses, their Jacobians and the sampling, and a part per (branch, location) pair for its
 #: failure cases and results. About 1.3 times what ``tracemalloc`` measures at 1,000 and 4,000
-#: poses (``tests/test_study.py`` checks that the estimate stays above the measured peak).
+#: poses (``tests/test_study_run.py`` checks that the estimate stays above the measured peak).
 STUDY_BYTES_PER_POSE = 23_000
 #: Bytes per task pose and per (branch, location) pair studied: see :data:`STUDY_BYTES_PER_POSE`.
 STUDY_BYTES_PER_POSE_AND_PAIR = 400

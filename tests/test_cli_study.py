@@ -1,0 +1,191 @@
+"""``python -m ftjam study``: the JSON and printed output, poses and description files, nearly
+singular poses, every catalogue model, and every bad argument refused before any work.
+
+The module ``ftjam.cli.study``.
+"""
+
+import json
+
+import numpy as np
+import pytest
+from study_helpers import (
+    MODEL,
+    _nearly_singular_pose,
+    poses_fixture,  # noqa: F401 (the fixture ``poses``)
+)
+
+import ftjam
+import ftjam.cli.study as study_cli
+from ftjam.cli import main as cli_main
+from ftjam.study import (
+    POSE_COLUMNS,
+    run_study,
+    sample_poses,
+    study_memory,
+)
+
+
+def _csv_row(pose):
+    return ",".join(repr(float(x)) for x in pose)
+
+
+def test_cli_json_keys(capsys):
+    assert cli_main(["study", "--poses", "4", "--seed", "2", "--locations", "A", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["c_t"] == 4 and out["seed"] == 2
+    assert [(r["branch"], r["location"]) for r in out["results"]] == [(0, "A"), (1, "A"), (2, "A")]
+    for r in out["results"]:
+        assert {"s_opt", "log_w_opt", "min_f_opt", "seconds", "worst_case", "K"} <= set(r)
+        assert len(r["s_opt"]) == 3 and r["K"] == 8
+        assert r["min_f_opt"] == pytest.approx(r["worst_case"]["f_opt"])
+        assert len(r["worst_case"]["pose"]) == 6
+    assert out["best_location"] == {"0": "A", "1": "A", "2": "A"}
+    assert {"total", "jacobians", "cases_and_combine", "poses"} <= set(out["timing"])
+
+
+def test_cli_reads_a_poses_file_and_reports_infeasible_locations(tmp_path, capsys, poses):
+    f = tmp_path / "p.csv"
+    f.write_text("\n".join(_csv_row(p) for p in poses))
+    args = ["study", "--poses-file", str(f), "--poses", "3", "--branches", "0", "--json"]
+    assert cli_main(args + ["--locations", "A", "forearm_mid"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["c_t"] == 3 and out["poses_file"] == str(f) and out["seed"] is None
+    infeasible = [r for r in out["results"] if r["location"] == "forearm_mid"][0]
+    assert infeasible["log_w_opt"] is None and infeasible["unrestorable_cases"] == 3
+    assert cli_main(["study", "--poses", "3", "--branches", "0", "--locations", "A"]) == 0
+    assert "best location by eq. (20): A" in capsys.readouterr().out
+
+
+def _refused(capsys, monkeypatch, *argv):
+    """Run ``study`` with bad arguments: exit status 2 before any pose is sampled or studied."""
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the study started despite a bad argument")
+
+    monkeypatch.setattr(study_cli, "sample_poses", no_work)
+    monkeypatch.setattr(study_cli, "run_study", no_work)
+    with pytest.raises(SystemExit) as exc:
+        cli_main(["study", *argv])
+    assert exc.value.code == 2
+    return capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--locations", "Z"], "argument --locations: unknown backup location"),
+        (["--locations", "A", "A"], "argument --locations: A is given more than once"),
+        (["--poses", "0"], "argument --poses: must be a positive integer, got 0"),
+        (["--poses", "many"], "argument --poses: must be an integer, got 'many'"),
+        (["--seed", "-1"], "argument --seed: must be a non-negative integer (a seed), got -1"),
+        (["--branches", "7"], "argument --branches: 7 is not a branch of paper-3rrrs (0 to 2)"),
+        (["--branches", "0", "0"], "argument --branches: 0 is given more than once"),
+        (["--poses-file", "missing.csv"], "argument --poses-file: poses file 'missing.csv' does"),
+    ],
+)
+def test_cli_errors(capsys, monkeypatch, args, message):
+    assert message in _refused(capsys, monkeypatch, *args)
+
+
+def test_cli_refuses_a_study_too_large_for_the_memory_up_front(capsys, monkeypatch):
+    err = _refused(capsys, monkeypatch, "--poses", "1000000000")
+    assert "argument --poses: 1000000000 poses need about" in err
+    assert "GiB of memory" in err and "the largest count that fits is about" in err
+    # the largest count quoted does fit: the estimate at that count is within the memory
+    monkeypatch.setattr(study_cli, "_available_memory", lambda: 2**30)
+    err = _refused(capsys, monkeypatch, "--poses", "1000000", "--branches", "0", "--locations", "A")
+    largest = int(err.rsplit("about", 1)[1].split()[0])
+    assert study_memory(largest, 1) <= 2**30 < study_memory(largest + 1, 1)
+
+
+def test_cli_poses_file_errors_name_the_argument_and_the_file(tmp_path, capsys, monkeypatch):
+    assert "is a directory, not a file" in _refused(
+        capsys, monkeypatch, "--poses-file", str(tmp_path)
+    )
+    f = tmp_path / "latin1.csv"
+    f.write_bytes(",".join(POSE_COLUMNS).encode() + b"\n0,0,0,0,0,0.416 # \xe9\n")
+    err = _refused(capsys, monkeypatch, "--poses-file", str(f))
+    assert "argument --poses-file:" in err and "latin1.csv" in err and "is not UTF-8" in err
+    g = tmp_path / "p.csv"
+    g.write_text("0,0,0,0,0,0.416\n0,0,0,0,0,2.0\n")
+    assert "pose 1" in _refused(capsys, monkeypatch, "--poses-file", str(g))
+    assert "asks for more poses" in _refused(
+        capsys, monkeypatch, "--poses-file", str(g), "--poses", "3"
+    )
+
+
+def test_cli_counts_nearly_singular_poses(tmp_path, capsys, poses):
+    bad, _ = _nearly_singular_pose(MODEL, 2e4)
+    f = tmp_path / "p.csv"
+    f.write_text("\n".join(_csv_row(p) for p in [*poses[:2], bad]))
+    args = ["study", "--poses-file", str(f), "--branches", "0", "--locations", "A"]
+    assert cli_main(args + ["--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["c_t"] == 2 and out["near_singular"]["excluded"] == 1
+    assert cli_main(args + ["--json", "--keep-near-singular"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["c_t"] == 3 and out["near_singular"]["kept"]
+    assert cli_main(args) == 0
+    assert "1 nearly singular pose(s)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("name", ["paper-3rrrs", "gough-stewart", "6-rus"])
+def test_cli_study_runs_on_every_catalogue_entry(capsys, name):
+    model = ftjam.builtin_manipulator(name)
+    assert cli_main(["study", "--model", name, "--poses", "3", "--seed", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["model"] == name and out["c_t"] == 3
+    pairs = [(r["branch"], r["location"]) for r in out["results"]]
+    names = [loc.name for loc in model.backup_locations]
+    assert pairs == [(b, n) for b in range(model.n_branches) for n in names]
+    units = {"paper-3rrrs": "1", "gough-stewart": "m", "6-rus": "1"}[name]
+    assert {r["unit"] for r in out["results"]} == {units}
+    # the poses come from the description's workspace box
+    low, high = model.workspace
+    poses = np.array([r["worst_case"]["pose"] for r in out["results"]])
+    assert np.all(poses >= low - 1e-12) and np.all(poses <= high + 1e-12)
+
+
+def test_cli_study_reads_a_description_file(tmp_path, capsys):
+    from importlib import resources
+
+    text = resources.files("ftjam.manipulators").joinpath("6-rus.toml").read_text()
+    f = tmp_path / "my-hexapod.toml"
+    f.write_text(text.replace('name = "6-rus"', 'name = "my-hexapod"'))
+    args = ["study", "--model", str(f), "--poses", "2", "--locations", "A", "--json"]
+    assert cli_main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["model"] == "my-hexapod" and len(out["results"]) == 6
+    direct = run_study(
+        sample_poses(2, seed=0, model=ftjam.load_manipulator(f)),
+        ftjam.load_manipulator(f),
+        locations=[ftjam.builtin_manipulator("6-rus").backup_locations[0]],
+    )
+    assert out["results"][0]["log_w_opt"] == pytest.approx(direct.results[0, "A"].log_w_opt)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace('type = "R"', 'type = "Q"', 1))
+    with pytest.raises(SystemExit) as exc:
+        cli_main(["study", "--model", str(bad)])
+    assert exc.value.code == 2
+    assert "argument --model:" in capsys.readouterr().err
+
+
+def test_cli_study_refuses_a_branch_the_model_lacks(capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli_main(["study", "--model", "paper-3rrrs", "--branches", "5"])
+    assert exc.value.code == 2
+    assert "argument --branches: 5 is not a branch of paper-3rrrs" in capsys.readouterr().err
+
+
+def test_cli_shows_the_cases_restored_and_a_branch_without_a_restoring_location(capsys):
+    args = ["study", "--poses", "3", "--branches", "0", "--no-progress"]
+    assert cli_main(args + ["--locations", "forearm_mid", "link1_end"]) == 0
+    out = capsys.readouterr().out
+    assert "cases restored" in out and "3/6" in out
+    assert "no location restores every case" in out
+    assert cli_main(args + ["--locations", "A", "forearm_mid", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["restores_all"] == {"0": True}
+    rows = {row["location"]: row for row in summary["results"]}
+    assert (rows["A"]["n_restored"], rows["A"]["restores_all"]) == (6, True)
+    assert (rows["forearm_mid"]["n_restored"], rows["forearm_mid"]["restores_all"]) == (3, False)

@@ -1,0 +1,132 @@
+"""The results of a study: the ranking by eq. (20), cases restored, ties, the table and the
+output's units.
+
+The room ``ftjam.study._results``.
+"""
+
+import numpy as np
+import pytest
+from study_helpers import (
+    LOCATIONS,
+    poses_fixture,  # noqa: F401 (the fixture ``poses``)
+)
+
+import ftjam
+from ftjam.model import EXAMPLE_POSE, LOCATION_A
+from ftjam.study import run_study
+
+
+def test_ranking_follows_eq_20_and_unrestorable_locations_come_last(poses):
+    res = run_study(poses, branches=[0, 1])
+    for b in (0, 1):
+        order = res.ranking(b)
+        scores = [res.results[b, n].log_w_opt for n in order]
+        assert scores == sorted(scores, reverse=True)
+        assert res.best_location(b) == order[0]
+        assert sorted(order) == sorted(loc.name for loc in LOCATIONS)
+    # jam of joint 1 leaves a force along the forearm: no backup on its line helps
+    for name in ("link1_end", "forearm_quarter", "forearm_mid"):
+        r = res.results[0, name]
+        assert r.log_w_opt == -np.inf
+        np.testing.assert_array_equal(r.restorable, r.cases.joint != 0)
+        assert np.all(r.f_opt[r.cases.joint == 0] == 0.0)
+        assert np.all(r.f_opt[r.cases.joint == 2] > 0.0)
+    assert np.isfinite(res.results[0, "A"].log_w_opt)
+    with pytest.raises(ValueError, match="was not studied"):
+        res.ranking(2)
+
+
+def test_ratio_units_in_the_study_output():
+    gs = ftjam.builtin_manipulator("gough-stewart")
+    res = run_study(gs.sample_poses(3, seed=1), gs, locations=gs.backup_locations[:2])
+    rows = res.to_dict()["results"]
+    assert len(rows) == 6 * 2 and {r["unit"] for r in rows} == {"m"}
+    example = run_study([EXAMPLE_POSE], branches=[0], locations=[LOCATION_A]).to_dict()
+    assert example["results"][0]["unit"] == "1" and example["model"] == "paper-3rrrs"
+
+
+# -- rankings that mean what they say -----------------------------------------------------
+
+
+def _location_result(name, B, d, branch=0):
+    """A LocationResult of made-up cases (zero rows of B: cases no axis restores)."""
+    from ftjam.model import BackupLocation
+    from ftjam.study import FailureCases, LocationResult
+
+    B, d = np.asarray(B, float), np.asarray(d, float)
+    K = B.shape[0]
+    loc = BackupLocation(name, 0)
+    cases = FailureCases(B, d, np.arange(K) // 2, np.tile([0, 2], K // 2), branch, loc)
+    restorable = np.linalg.norm(B, axis=1) > 0
+    combined = ftjam.combine(B[restorable], d[restorable]) if restorable.any() else None
+    return LocationResult(branch, loc, cases, combined, restorable, 0.0)
+
+
+def _made_up_study(*locations):
+    from ftjam.study import StudyResult
+
+    results = {(0, r.location.name): r for r in locations}
+    return StudyResult(poses=np.zeros((2, 6)), results=results, model_name="made-up")
+
+
+_ONES = np.ones(4)
+
+
+#: four cases along one direction; scaled rows give worse (finite) scores
+_ALL = np.array([[1.0, 0.1, 0.0], [1.0, -0.1, 0.0], [1.0, 0.0, 0.1], [1.0, 0.0, -0.1]])
+
+
+_THREE = np.array([[1.0, 0.1, 0.0], [1.0, -0.1, 0.0], [1.0, 0.0, 0.1], [0.0, 0.0, 0.0]])
+
+
+_ONE = np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+
+
+def test_locations_that_restore_every_case_rank_first_then_by_cases_restored():
+    """Two locations that each leave a case unrestored have log w_opt = -inf; the one that
+    restores more cases ranks first, whatever their names, and the ones that restore every
+    case rank above both, by eq. (20)."""
+    study = _made_up_study(
+        _location_result("a_one", _ONE, _ONES),  # first by name among the -inf scores
+        _location_result("b_three", _THREE, _ONES),
+        _location_result("c_all_weak", 0.5 * _ALL, _ONES),
+        _location_result("d_all", _ALL, _ONES),
+    )
+    r = study.results
+    assert [r[0, n].n_restored for n in ("a_one", "b_three", "c_all_weak", "d_all")] == [1, 3, 4, 4]
+    assert [r[0, n].restores_all for n in ("a_one", "b_three", "d_all")] == [False, False, True]
+    assert r[0, "a_one"].log_w_opt == r[0, "b_three"].log_w_opt == -np.inf
+    assert study.ranking(0) == ["d_all", "c_all_weak", "b_three", "a_one"]
+    assert study.best_location(0) == "d_all" and study.restores_all(0)
+    assert study.restoring_locations(0) == ["d_all", "c_all_weak"]
+    assert study.ties(0) == []
+    assert r[0, "d_all"].log_w_restored == pytest.approx(r[0, "d_all"].log_w_opt)
+
+
+def test_a_branch_where_no_location_restores_every_case_says_so():
+    study = _made_up_study(
+        _location_result("a_one", _ONE, _ONES), _location_result("b_three", _THREE, _ONES)
+    )
+    assert not study.restores_all(0) and study.restoring_locations(0) == []
+    assert study.best_location(0) == "b_three"
+    table = ftjam.study.location_table(study, 0).splitlines()
+    assert table[-1] == "no location restores every case of branch 0"
+    assert table[1].split()[:3] == ["1", "b_three", "3/4"]
+    out = study.to_dict()
+    assert out["restores_all"] == {"0": False}
+    rows = {row["location"]: row for row in out["results"]}
+    assert (rows["b_three"]["n_restored"], rows["b_three"]["restores_all"]) == (3, False)
+
+
+def test_tied_locations_are_flagged_and_ordered_by_name_in_the_table():
+    study = _made_up_study(
+        _location_result("twin_b", _ALL, _ONES),
+        _location_result("twin_a", _ALL, _ONES),
+        _location_result("weak", 0.5 * _ALL, _ONES),
+    )
+    assert study.ranking(0) == ["twin_a", "twin_b", "weak"]
+    assert study.ties(0) == [("twin_a", "twin_b")]
+    table = ftjam.study.location_table(study, 0).splitlines()
+    assert [line.split()[0] for line in table[1:]] == ["1=", "1=", "3"]
+    assert all("4/4" in line for line in table[1:])
+    assert "no location restores" not in table[-1]
