@@ -413,6 +413,10 @@ class ParallelManipulator:
         """Deprecated name of :meth:`inverse_kinematics` (it returns metres for a prismatic joint).
 
         Warns with a :class:`DeprecationWarning` and returns ``inverse_kinematics(pose)``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (6,) or (M, 6)
         """
         _deprecated("joint_angles", "inverse_kinematics")
         return self.inverse_kinematics(pose)
@@ -532,6 +536,10 @@ class ParallelManipulator:
         """Deprecated name of :meth:`platform_origin` (beside :meth:`platform_points`, it misled).
 
         Warns with a :class:`DeprecationWarning` and returns ``platform_origin(pose)``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (6,) or (M, 6)
         """
         _deprecated("platform_point", "platform_origin")
         return self.platform_origin(pose)
