@@ -1,6 +1,8 @@
 """The Axes that every ``plot_*`` helper draws on: created when none is given, checked if given.
 
-matplotlib is imported only when a figure has to be made.
+matplotlib is imported only when a figure has to be made. :func:`check_resolution` checks the
+number of grid points of a map drawn on them; :data:`PLANES` and :func:`plane_segment` draw 3-D
+points on a 2-D Axes in a coordinate plane.
 """
 
 from __future__ import annotations
@@ -8,6 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..checks import TOL
+
+#: The coordinate planes a 3-D drawing can be projected on: name -> the two coordinates kept.
+PLANES = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 
 
 def axes3d(ax, figsize=(12.0, 10.5)):
@@ -38,6 +43,25 @@ def axes2d(ax, figsize=(11.0, 6.0)):
             f"{getattr(ax, 'name', None)!r}"
         )
     return ax
+
+
+def check_resolution(resolution, name="resolution", minimum=4):
+    """Return ``resolution`` as ``int``: grid points of a sampled map, an integer >= ``minimum``."""
+    if isinstance(resolution, bool) or not isinstance(resolution, int | np.integer):
+        raise ValueError(f"{name} must be an integer, got {resolution!r}")
+    if resolution < minimum:
+        raise ValueError(f"{name} must be at least {minimum}, got {resolution}")
+    return int(resolution)
+
+
+def plane_segment(ax, p, q, ij, gid, **style):
+    """Draw the segment from ``p`` to ``q`` (3-D points) in the plane ``ij``; return its line.
+
+    ``ij`` is a pair of :data:`PLANES`; ``style`` goes to ``ax.plot``.
+    """
+    (line,) = ax.plot([p[ij[0]], q[ij[0]]], [p[ij[1]], q[ij[1]]], **style)
+    line.set_gid(gid)
+    return line
 
 
 def equal_aspect_3d(ax, points, margin=0.1, unit="m"):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._axes import axes2d
+from ._axes import axes2d, check_resolution
 
 __all__ = ["plot_location_search"]
 
@@ -44,10 +44,7 @@ def plot_location_search(search, *, resolution=81, ax=None):
 
     if not isinstance(search, LocationSearch):
         raise ValueError(f"search must be a LocationSearch, got {type(search).__name__}")
-    if isinstance(resolution, bool) or not isinstance(resolution, int | np.integer):
-        raise ValueError(f"resolution must be an integer, got {resolution!r}")
-    if resolution < 2:
-        raise ValueError(f"resolution must be at least 2, got {resolution}")
+    resolution = check_resolution(resolution, minimum=2)
     ax = axes2d(ax, figsize=(8.0, 5.5))
     region = search.region
     label = "sum log f (best axis)" if search.objective == "product" else "log w_opt at s_opt"

@@ -15,12 +15,10 @@ import numpy as np
 
 from ..checks import TOL, check_array, check_index, check_matrix, check_vector
 from ..model import platform_rotation
-from ._axes import axes2d, axes3d, equal_aspect_3d
+from ._axes import PLANES, axes2d, axes3d, equal_aspect_3d, plane_segment
 from .manipulator import BRANCH_COLORS, plot_manipulator, wrench_line
 
 __all__ = ["plot_labelled_manipulator", "plot_branch_side_view", "plot_jam_cartoon"]
-
-_PLANES = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 
 
 def _corners(model, pose):
@@ -154,7 +152,7 @@ def plot_branch_side_view(
         force, a wrong number of labels or a 3-D ``ax``.
     """
     pose = check_array(pose, "pose", shape=(6,))
-    if plane not in _PLANES:
+    if plane not in PLANES:
         raise ValueError(f'plane must be one of "xz", "xy", "yz", got {plane!r}')
     wrenches = [] if wrenches is None else [check_vector(N, "wrench", 6) for N in wrenches]
     if wrench_labels is not None and len(wrench_labels) != len(wrenches):
@@ -167,7 +165,7 @@ def plot_branch_side_view(
     branch = check_index(branch, len(points), "branch")
     centres = model.spherical_centres(pose)
     base, platform = _corners(model, pose)
-    ij = _PLANES[plane]
+    ij = PLANES[plane]
     P, O = pose[3:], np.zeros(3)
     J1, J2, S = points[branch, 0], points[branch, 1], centres[branch]
     Bc, Cc = base[branch], platform[branch]
@@ -185,10 +183,8 @@ def plot_branch_side_view(
         label=f"branch {branch + 1}",
     )
     ln.set_gid("links")
-    (bl,) = ax.plot([O[ij[0]], Bc[ij[0]]], [O[ij[1]], Bc[ij[1]]], color="0.4", linewidth=2.0)
-    bl.set_gid("base")
-    (pl,) = ax.plot([P[ij[0]], Cc[ij[0]]], [P[ij[1]], Cc[ij[1]]], color="k", linewidth=2.0)
-    pl.set_gid("platform")
+    plane_segment(ax, O, Bc, ij, "base", color="0.4", linewidth=2.0)
+    plane_segment(ax, P, Cc, ij, "platform", color="k", linewidth=2.0)
     named = {
         "O": O,
         "P": P,

@@ -19,12 +19,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..checks import TOL, check_vector
-from ._axes import axes2d
+from ._axes import PLANES, axes2d, plane_segment
 from .manipulator import wrench_line
 
 __all__ = ["force_line_arms", "plot_moment_arm"]
-
-_PLANES = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 
 
 def _unit(v, name):
@@ -186,28 +184,21 @@ def plot_moment_arm(
     >>> [ln.get_gid() for ln in ax.lines][:2]
     ['force', 'arm_A']
     """
-    if plane not in _PLANES:
+    if plane not in PLANES:
         raise ValueError(f'plane must be one of "xz", "xy", "yz", got {plane!r}')
     if not np.isfinite(length) or length <= 0:
         raise ValueError(f"length must be positive and finite, got {length!r}")
     geo = force_line_arms(N, P, A_r, jammed_point, jammed_axis)
     A_r = check_vector(A_r, "A_r")
-    ij = _PLANES[plane]
+    ij = PLANES[plane]
     txt = {"A_r": "$A_r$", "force": "force line of $N$", "jammed": "jammed axis"}
     txt.update(names or {})
     ax = axes2d(ax, figsize=(9.0, 7.5))
     ax.set_aspect("equal")
     _draw_line_or_point(ax, geo["X0"], geo["u"], ij, length, txt["force"], "tab:blue", "-", "force")
     foot = geo["foot"]
-    (arm,) = ax.plot(
-        [A_r[ij[0]], foot[ij[0]]],
-        [A_r[ij[1]], foot[ij[1]]],
-        color="tab:red",
-        linewidth=2.0,
-        linestyle="--",
-        label=f"moment arm $r_A$ = {geo['r_A']:.4f} m",
-    )
-    arm.set_gid("arm_A")
+    label = f"moment arm $r_A$ = {geo['r_A']:.4f} m"
+    plane_segment(ax, A_r, foot, ij, "arm_A", color="tab:red", lw=2.0, ls="--", label=label)
     sc = ax.scatter(*A_r[list(ij)], marker="D", s=70, color="k", zorder=5)
     sc.set_gid("A_r")
     ax.annotate(
@@ -221,15 +212,8 @@ def plot_moment_arm(
             ax, Q, a, ij, 0.6 * length, txt["jammed"], "tab:green", "-.", "jammed", symbol="o"
         )
         fj, fl = geo["foot_j"], geo["foot_line"]
-        (armj,) = ax.plot(
-            [fj[ij[0]], fl[ij[0]]],
-            [fj[ij[1]], fl[ij[1]]],
-            color="tab:green",
-            linewidth=2.0,
-            linestyle=":",
-            label=f"arm $r_j$ = {geo['r_j']:.4f} m to the jammed axis",
-        )
-        armj.set_gid("arm_j")
+        label = f"arm $r_j$ = {geo['r_j']:.4f} m to the jammed axis"
+        plane_segment(ax, fj, fl, ij, "arm_j", color="tab:green", lw=2.0, ls=":", label=label)
         drawn += [Q, fj, fl]
     B = geo["B"]
     nB = float(np.linalg.norm(B))
@@ -238,14 +222,8 @@ def plot_moment_arm(
         inplane = float(np.linalg.norm(b[list(ij)]))
         if inplane > 1e-6:
             tip = A_r + 0.5 * length * b
-            (opt,) = ax.plot(
-                [A_r[ij[0]], tip[ij[0]]],
-                [A_r[ij[1]], tip[ij[1]]],
-                color="tab:purple",
-                linewidth=3.0,
-                label=r"optimal axis $\pm B/\|B\|$ (eq. 11)",
-            )
-            opt.set_gid("optimum")
+            label = r"optimal axis $\pm B/\|B\|$ (eq. 11)"
+            plane_segment(ax, A_r, tip, ij, "optimum", color="tab:purple", lw=3.0, label=label)
             drawn.append(tip)
         else:
             opt = ax.scatter(

@@ -92,6 +92,18 @@ def log_weight_field(B, d, s):
     return log_weight(B, d, s)
 
 
+def _disk_grid(resolution):
+    """A square grid over the map: ``X``, ``Y``, the mask of the disk and the directions there.
+
+    ``resolution`` points along each side of ``[-1, 1]^2``; outside the disk the direction is
+    the pole's (the centre's), to be masked by the caller.
+    """
+    g = np.linspace(-1.0, 1.0, int(resolution))
+    X, Y = np.meshgrid(g, g)
+    inside = X**2 + Y**2 <= 1.0
+    return X, Y, inside, lambert_unproject(np.where(inside, X, 0.0), np.where(inside, Y, 0.0))
+
+
 def _disk(ax, figsize=(11.5, 10.5)):
     ax = axes2d(ax, figsize=figsize)
     ax.set_aspect("equal")
@@ -189,10 +201,7 @@ def plot_hemisphere_field(
     if not np.isfinite(floor):
         raise ValueError(f"floor must be finite, got {floor!r}")
     ax = _disk(ax)
-    g = np.linspace(-1.0, 1.0, int(resolution))
-    X, Y = np.meshgrid(g, g)
-    inside = X**2 + Y**2 <= 1.0
-    s = lambert_unproject(np.where(inside, X, 0.0), np.where(inside, Y, 0.0))
+    X, Y, inside, s = _disk_grid(resolution)
     logw = log_weight_field(B, d, s)
     if quantity == "log_w":
         Z = np.maximum(logw / np.log(10.0), floor)

@@ -16,6 +16,8 @@ from ..checks import check_case
 from ..directions import lambert_project, lambert_unproject
 from ..interactive import InteractiveState
 from ._axes import axes2d as _axes2d
+from ._axes import check_resolution
+from .hemisphere import _disk_grid
 
 __all__ = [
     "hemisphere_point",
@@ -106,15 +108,9 @@ def plot_hemisphere_ratio(B, d, ax=None, resolution=121, cmap="viridis", colorba
         If ``B`` is not a finite 3-vector, ``d`` is not positive, or ``resolution`` is too small.
     """
     B, d = check_case(B, d)
-    if isinstance(resolution, bool) or not isinstance(resolution, int | np.integer):
-        raise ValueError(f"resolution must be an integer, got {resolution!r}")
-    if resolution < 11:
-        raise ValueError(f"resolution must be at least 11, got {resolution}")
+    resolution = check_resolution(resolution, minimum=11)
     ax = _axes2d(ax, figsize=(5.0, 4.2))
-    u = np.linspace(-1.0, 1.0, int(resolution))
-    X, Y = np.meshgrid(u, u)
-    inside = X**2 + Y**2 <= 1.0
-    dirs = hemisphere_direction(np.stack([np.where(inside, X, 0.0), np.where(inside, Y, 0.0)], -1))
+    _, _, inside, dirs = _disk_grid(resolution)
     f = np.abs(dirs @ B) / d
     f = np.where(inside, f, np.nan)
     image = ax.imshow(f, origin="lower", extent=(-1, 1, -1, 1), cmap=cmap, vmin=0.0)
@@ -132,6 +128,21 @@ def plot_hemisphere_ratio(B, d, ax=None, resolution=121, cmap="viridis", colorba
     if colorbar:
         ax.figure.colorbar(image, ax=ax, shrink=0.8, label="ratio f(a) = |B a| / d")
     return ax
+
+
+#: The axes marked by :func:`plot_interactive_state`: gid -> style of ``ax.scatter``.
+_MARKS = {
+    "a_r": {"marker": "*", "s": 220, "color": "tab:red", "ec": "white", "zorder": 4},
+    "S": {"marker": "o", "s": 60, "fc": "none", "ec": "white", "lw": 1.5, "zorder": 3},
+    "s_opt": {"marker": "D", "s": 60, "color": "tab:orange", "ec": "black", "zorder": 4},
+}
+_MARK_LABELS = {"a_r": "a_r (eq. 11)", "S": "S: joints 1, 3 (eq. 13)", "s_opt": "s_opt (eq. 18)"}
+
+
+def _mark(ax, a, gid):
+    """Mark the axes ``a`` (shape (3,) or (M, 3)) at their points of the disk, styled by ``gid``."""
+    pts = np.reshape(hemisphere_point(a), (-1, 2))
+    ax.scatter(pts[:, 0], pts[:, 1], label=_MARK_LABELS[gid], gid=gid, **_MARKS[gid])
 
 
 def plot_interactive_state(state, ax=None, resolution=121):
@@ -163,45 +174,11 @@ def plot_interactive_state(state, ax=None, resolution=121):
         raise ValueError(f"state must be an InteractiveState, got {type(state).__name__}")
     ax = plot_hemisphere_ratio(state.B, state.d, ax=ax, resolution=resolution)
     if state.a_r is not None:
-        x, y = hemisphere_point(state.a_r)
-        ax.scatter(
-            [x],
-            [y],
-            marker="*",
-            s=220,
-            color="tab:red",
-            edgecolor="white",
-            label="a_r (eq. 11)",
-            gid="a_r",
-            zorder=4,
-        )
+        _mark(ax, state.a_r, "a_r")
     r = state.result
     if r is not None:
-        pts = hemisphere_point(r.S.T)
-        ax.scatter(
-            pts[:, 0],
-            pts[:, 1],
-            marker="o",
-            s=60,
-            facecolor="none",
-            edgecolor="white",
-            linewidth=1.5,
-            label="S: joints 1, 3 (eq. 13)",
-            gid="S",
-            zorder=3,
-        )
-        x, y = hemisphere_point(r.s_opt)
-        ax.scatter(
-            [x],
-            [y],
-            marker="D",
-            s=60,
-            color="tab:orange",
-            edgecolor="black",
-            label="s_opt (eq. 18)",
-            gid="s_opt",
-            zorder=4,
-        )
+        _mark(ax, r.S.T, "S")
+        _mark(ax, r.s_opt, "s_opt")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="lower left", fontsize=7, bbox_to_anchor=(-0.05, -0.12), framealpha=0.9)
     ax.set_title(

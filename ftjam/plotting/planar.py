@@ -6,7 +6,7 @@ import numpy as np
 
 from ..checks import check_array, check_polygon, check_vector
 from ..planar import Planar3RRR, check_planar_cases, log_ratio_product
-from ._axes import axes2d
+from ._axes import axes2d, check_resolution
 
 __all__ = ["plot_planar_ratio_map", "plot_planar_robot"]
 
@@ -64,10 +64,7 @@ def plot_planar_ratio_map(
     """
     W, b, d = check_planar_cases(W, b, d)
     ext = _check_extent(extent)
-    if isinstance(resolution, bool) or not isinstance(resolution, int | np.integer):
-        raise ValueError(f"resolution must be an integer, got {resolution!r}")
-    if resolution < 2:
-        raise ValueError(f"resolution must be at least 2, got {resolution}")
+    resolution = check_resolution(resolution, minimum=2)
     log = W.shape[0] > 1 if log is None else bool(log)
     ax = axes2d(ax, figsize=(10.0, 6.5))
     xs = np.linspace(ext[0], ext[1], resolution)

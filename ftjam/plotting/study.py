@@ -48,6 +48,9 @@ METHOD_STYLES = {
     "lagrange": ("tab:brown", "P"),
 }
 
+#: The unit of each pose coordinate on the axes of the workspace maps.
+_UNITS = {c: ("deg" if c.startswith("theta") else "m") for c in POSE_COLUMNS}
+
 _METRICS = {
     "log_w_per_case": ("mean log ratio per case, log w / K", lambda r: r["log_w"] / r["K"]),
     "min_f": ("worst-case ratio, min f", lambda r: r["min_f"]),
@@ -88,26 +91,11 @@ def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=Non
     >>> [c.get_gid() for c in ax.collections]
     ['ratio_map']
     """
-    if not isinstance(result, LocationResult):
-        raise ValueError(f"result must be a LocationResult, got {type(result).__name__}")
-    poses = np.asarray(poses, dtype=float)
-    ratios = result.pose_ratios
-    if poses.shape != (ratios.shape[0], 6):
-        raise ValueError(f"poses must have shape ({ratios.shape[0]}, 6), got {poses.shape}")
-    for name, value in (("x", x), ("y", y)):
-        if value not in POSE_COLUMNS:
-            raise ValueError(f"{name} must be one of {POSE_COLUMNS}, got {value!r}")
-    active = sorted(np.unique(result.cases.joint).tolist())
+    colour, label = _pose_values(result, poses, joint, coordinates=(x, y))
     if joint is None:
-        colour = ratios.min(axis=1)
-        label = "worst-case ratio at s_opt (over the active joints)"
-    else:
-        if joint not in active:
-            raise ValueError(f"joint must be an active joint of the branch {active}, got {joint}")
-        colour = ratios[:, active.index(joint)]
-        label = f"ratio at s_opt, joint {joint + 1} jammed"
+        label += " (over the active joints)"
+    poses = np.asarray(poses, dtype=float)
     ax = axes2d(ax, figsize=(9.5, 6.0))
-    units = {c: ("deg" if c.startswith("theta") else "m") for c in POSE_COLUMNS}
     sc = ax.scatter(
         poses[:, POSE_COLUMNS.index(x)],
         poses[:, POSE_COLUMNS.index(y)],
@@ -117,8 +105,8 @@ def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=Non
     )
     sc.set_gid("ratio_map")
     ax.figure.colorbar(sc, ax=ax, label=label)
-    ax.set_xlabel(f"{x} [{units[x]}]")
-    ax.set_ylabel(f"{y} [{units[y]}]")
+    ax.set_xlabel(f"{x} [{_UNITS[x]}]")
+    ax.set_ylabel(f"{y} [{_UNITS[y]}]")
     ax.set_title(f"branch {result.branch + 1}, location {result.location.name}")
     return ax
 
@@ -155,11 +143,9 @@ def binned_ratio_map(result, poses, x="p_x", y="p_y", joint=None, bins=10, stati
         For a wrong ``result``, shape of ``poses``, coordinate name, ``joint``, ``bins`` or
         ``statistic``.
     """
-    ratios, colour_label = _pose_values(result, poses, joint)
+    ratios, _ = _pose_values(result, poses, joint)
     poses = np.asarray(poses, dtype=float)
-    for name, value in (("x", x), ("y", y)):
-        if value not in POSE_COLUMNS:
-            raise ValueError(f"{name} must be one of {POSE_COLUMNS}, got {value!r}")
+    _check_coordinates(x, y)
     if x == y:
         raise ValueError(f"x and y must be different coordinates, got {x!r} twice")
     if not isinstance(bins, (int, np.integer)) or isinstance(bins, bool) or bins < 2:
@@ -186,14 +172,27 @@ def binned_ratio_map(result, poses, x="p_x", y="p_y", joint=None, bins=10, stati
     return values, counts, x_edges, y_edges
 
 
-def _pose_values(result, poses, joint):
-    """The per-pose ratio drawn by the workspace maps, and its label."""
+def _check_coordinates(x, y):
+    """Check that ``x`` and ``y`` name pose coordinates (:data:`ftjam.study.POSE_COLUMNS`)."""
+    for name, value in (("x", x), ("y", y)):
+        if value not in POSE_COLUMNS:
+            raise ValueError(f"{name} must be one of {POSE_COLUMNS}, got {value!r}")
+
+
+def _pose_values(result, poses, joint, coordinates=None):
+    """The per-pose ratio drawn by the workspace maps, and its label.
+
+    ``coordinates``, a pair ``(x, y)``, is checked after ``result`` and ``poses`` and before
+    ``joint``.
+    """
     if not isinstance(result, LocationResult):
         raise ValueError(f"result must be a LocationResult, got {type(result).__name__}")
     poses = np.asarray(poses, dtype=float)
     ratios = result.pose_ratios
     if poses.shape != (ratios.shape[0], 6):
         raise ValueError(f"poses must have shape ({ratios.shape[0]}, 6), got {poses.shape}")
+    if coordinates is not None:
+        _check_coordinates(*coordinates)
     active = sorted(np.unique(result.cases.joint).tolist())
     if joint is None:
         return ratios.min(axis=1), "worst-case ratio at s_opt"
@@ -265,9 +264,8 @@ def plot_binned_ratio_map(
     if colorbar:
         cb = ax.figure.colorbar(mesh, ax=ax)
         cb.set_label(f"{statistic} {label}", fontsize=11)
-    units = {c: ("deg" if c.startswith("theta") else "m") for c in POSE_COLUMNS}
-    ax.set_xlabel(f"{x} [{units[x]}]", fontsize=11)
-    ax.set_ylabel(f"{y} [{units[y]}]", fontsize=11)
+    ax.set_xlabel(f"{x} [{_UNITS[x]}]", fontsize=11)
+    ax.set_ylabel(f"{y} [{_UNITS[y]}]", fontsize=11)
     ax.set_title(
         f"branch {result.branch + 1}, location {result.location.name}: "
         f"{bins} x {bins} cells, other coordinates pooled",
@@ -289,6 +287,23 @@ def _methods_in(rows):
     return [m for m in METHOD_STYLES if any(r["method"] == m for r in rows)] + sorted(
         {r["method"] for r in rows} - set(METHOD_STYLES)
     )
+
+
+def _method_line(ax, method, pts):
+    """Draw one method's points ``(c_t, value)`` in its style (``gid`` = its name); its colour."""
+    colour, marker = METHOD_STYLES.get(method, ("k", "."))
+    (ln,) = ax.plot(*zip(*pts, strict=True), color=colour, marker=marker, label=method)
+    ln.set_gid(method)
+    return colour
+
+
+def _against_poses(ax, ylabel):
+    """Finish a plot of the methods against ``c_t``: log scale in ``c_t``, labels, legend."""
+    ax.set_xscale("log")
+    ax.set_xlabel("task poses c_t")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=10)
+    return ax
 
 
 def plot_method_comparison(rows, metric="log_w_per_case", ax=None):
@@ -332,9 +347,7 @@ def plot_method_comparison(rows, metric="log_w_per_case", ax=None):
         )
         if not pts:
             continue
-        colour, marker = METHOD_STYLES.get(m, ("k", "."))
-        (ln,) = ax.plot(*zip(*pts, strict=True), color=colour, marker=marker, label=m)
-        ln.set_gid(m)
+        colour = _method_line(ax, m, pts)
         if m == "global_max" and metric == "log_w_per_case":
             ub = sorted(
                 (r["c_t"], r["upper_bound"] / r["K"])
@@ -345,11 +358,7 @@ def plot_method_comparison(rows, metric="log_w_per_case", ax=None):
                 ax.scatter(*zip(*ub, strict=True), marker="_", s=200, color=colour).set_gid(
                     "upper_bound"
                 )
-    ax.set_xscale("log")
-    ax.set_xlabel("task poses c_t")
-    ax.set_ylabel(label)
-    ax.legend(fontsize=10)
-    return ax
+    return _against_poses(ax, label)
 
 
 def plot_scaling(rows, ax=None):
@@ -380,15 +389,9 @@ def plot_scaling(rows, ax=None):
     ax = axes2d(ax, figsize=(9.5, 6.0))
     for m in _methods_in(rows):
         pts = sorted((r["c_t"], max(r["seconds"], 1e-6)) for r in rows if r["method"] == m)
-        colour, marker = METHOD_STYLES.get(m, ("k", "."))
-        (ln,) = ax.plot(*zip(*pts, strict=True), color=colour, marker=marker, label=m)
-        ln.set_gid(m)
-    ax.set_xscale("log")
+        _method_line(ax, m, pts)
     ax.set_yscale("log")
-    ax.set_xlabel("task poses c_t")
-    ax.set_ylabel("wall time [s]")
-    ax.legend(fontsize=10)
-    return ax
+    return _against_poses(ax, "wall time [s]")
 
 
 def plot_location_ranking(result, branch=0, model=None, pose=EXAMPLE_POSE, ax=None):

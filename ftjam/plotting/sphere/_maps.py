@@ -12,14 +12,16 @@ from ...checks import TOL, check_case
 from ...directions import direction_angles, sphere_directions
 from .._axes import axes2d as _axes2d
 from .._axes import axes3d as _axes3d
-from ._unit import _check_resolution, _sphere_frame
+from .._axes import check_resolution
+from ._unit import _lon_lat_edges, _sphere_frame, _sphere_grid
 
 __all__ = ["plot_ratio_on_sphere", "plot_ratio_map"]
 
 
-def _check_case(B, d):
+def _check_map(B, d, resolution):
+    """The inputs of both ratio maps: ``B``, ``d``, ``|B|`` and the number of latitude bands."""
     B, d = check_case(B, d, allow_zero=False)
-    return B, d, float(np.linalg.norm(B))
+    return B, d, float(np.linalg.norm(B)), check_resolution(resolution)
 
 
 # --------------------------------------------------------------------------------------------
@@ -90,12 +92,9 @@ def plot_ratio_on_sphere(
     from matplotlib.colors import Normalize
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    B, d, normB = _check_case(B, d)
-    n = _check_resolution(resolution)
+    B, d, normB, n = _check_map(B, d, resolution)
     ax = _axes3d(ax)
-    lon = np.linspace(-180.0, 180.0, 2 * n + 1)
-    lat = np.linspace(-90.0, 90.0, n + 1)
-    X = sphere_directions(*np.meshgrid(lon, lat))  # (n + 1, 2n + 1, 3)
+    X = _sphere_grid(n)  # (n + 1, 2n + 1, 3)
     verts = np.stack([X[:-1, :-1], X[:-1, 1:], X[1:, 1:], X[1:, :-1]], axis=2).reshape(-1, 4, 3)
     centres = verts.mean(axis=1)
     centres /= np.linalg.norm(centres, axis=1)[:, None]
@@ -178,11 +177,9 @@ def plot_ratio_map(
     >>> mesh.get_array().shape
     (12, 24)
     """
-    B, d, normB = _check_case(B, d)
-    n = _check_resolution(resolution)
+    B, d, normB, n = _check_map(B, d, resolution)
     ax = _axes2d(ax)
-    lon_e = np.linspace(-180.0, 180.0, 2 * n + 1)
-    lat_e = np.linspace(-90.0, 90.0, n + 1)
+    lon_e, lat_e = _lon_lat_edges(n)
     lon_c = (lon_e[:-1] + lon_e[1:]) / 2
     lat_c = (lat_e[:-1] + lat_e[1:]) / 2
     A = sphere_directions(*np.meshgrid(lon_c, lat_c))

@@ -12,6 +12,7 @@ import numpy as np
 from ...checks import TOL, check_array
 from ...directions import sphere_directions
 from .._axes import axes3d as _axes3d
+from .._axes import check_resolution
 
 __all__ = ["plot_unit_sphere", "plot_axes_on_sphere"]
 
@@ -28,14 +29,6 @@ CASE_COLORS = (
     "tab:gray",
     "tab:red",
 )
-
-
-def _check_resolution(resolution, name="resolution", minimum=4):
-    if isinstance(resolution, bool) or not isinstance(resolution, int | np.integer):
-        raise ValueError(f"{name} must be an integer, got {resolution!r}")
-    if resolution < minimum:
-        raise ValueError(f"{name} must be at least {minimum}, got {resolution}")
-    return int(resolution)
 
 
 def _check_axes_columns(S, name="S"):
@@ -63,6 +56,16 @@ def _check_labels(labels, K, name="labels"):
 # --------------------------------------------------------------------------------------------
 # Axes handling
 # --------------------------------------------------------------------------------------------
+
+
+def _lon_lat_edges(n):
+    """Longitudes and latitudes (degrees) of ``n`` latitude bands and ``2 n`` sectors."""
+    return np.linspace(-180.0, 180.0, 2 * n + 1), np.linspace(-90.0, 90.0, n + 1)
+
+
+def _sphere_grid(n):
+    """The unit directions at the corners of :func:`_lon_lat_edges`, shape (n + 1, 2n + 1, 3)."""
+    return sphere_directions(*np.meshgrid(*_lon_lat_edges(n)))
 
 
 def _has_gid(ax, gid):
@@ -110,11 +113,9 @@ def plot_unit_sphere(ax=None, resolution=24, color="0.55", alpha=0.35, linewidth
     >>> ax.name, [c.get_gid() for c in ax.collections]
     ('3d', ['unit_sphere'])
     """
-    n = _check_resolution(resolution)
+    n = check_resolution(resolution)
     ax = _axes3d(ax)
-    lon = np.linspace(-180.0, 180.0, 2 * n + 1)
-    lat = np.linspace(-90.0, 90.0, n + 1)
-    X = sphere_directions(*np.meshgrid(lon, lat))
+    X = _sphere_grid(n)
     wire = ax.plot_wireframe(
         X[..., 0], X[..., 1], X[..., 2], color=color, alpha=alpha, linewidth=linewidth
     )
