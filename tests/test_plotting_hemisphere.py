@@ -96,3 +96,16 @@ def test_field_is_the_product_of_the_ratios():
 def test_bad_input_raises_value_error(call):
     with pytest.raises(ValueError):
         call()
+
+
+def test_the_disk_grid_samples_the_square_and_unprojects_inside_the_disk():
+    from ftjam.plotting.hemisphere import _disk_grid
+
+    X, Y, inside, s = _disk_grid(21)
+    assert X.shape == Y.shape == inside.shape == (21, 21) and s.shape == (21, 21, 3)
+    assert X[0, 0] == Y[0, 0] == -1.0 and X[-1, -1] == Y[-1, -1] == 1.0
+    assert np.array_equal(inside, X**2 + Y**2 <= 1.0)
+    strictly = X**2 + Y**2 < 1.0 - 1e-9  # on the rim a line has its sense-rule representative
+    back = lambert_project(s[strictly])
+    np.testing.assert_allclose(back, np.column_stack([X[strictly], Y[strictly]]), atol=1e-12)
+    assert np.all(s[~inside] == [0.0, 0.0, 1.0])  # outside: the pole, masked by the maps

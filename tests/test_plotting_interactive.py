@@ -64,3 +64,24 @@ def test_plot_interactive_state_marks_the_axes():
     assert "a_r" not in _gids(ax) and "ratio" in _gids(ax)
     with pytest.raises(ValueError, match="InteractiveState"):
         plot_interactive_state(None)
+
+
+def test_the_marks_of_the_interactive_state_have_their_styles():
+    from matplotlib.colors import to_rgba
+
+    s = interactive_state(theta_x=10.0, p_y=0.03, model=MODEL)
+    ax = plot_interactive_state(s)
+    marks = {c.get_gid(): c for c in ax.collections if c.get_gid() in ("a_r", "S", "s_opt")}
+    assert [c.get_gid() for c in ax.collections if c.get_gid() in marks] == ["a_r", "S", "s_opt"]
+    assert len(marks["S"].get_offsets()) == s.result.S.shape[1]
+    assert np.allclose(marks["S"].get_offsets(), hemisphere_point(s.result.S.T))
+    assert np.allclose(marks["s_opt"].get_offsets()[0], hemisphere_point(s.result.s_opt))
+    assert marks["S"].get_facecolor().size == 0  # facecolor "none": open circles
+    assert tuple(marks["S"].get_edgecolor()[0]) == to_rgba("white")
+    assert marks["S"].get_linewidths()[0] == 1.5
+    assert [marks[g].get_zorder() for g in ("a_r", "S", "s_opt")] == [4, 3, 4]
+    assert [marks[g].get_label() for g in ("a_r", "S", "s_opt")] == [
+        "a_r (eq. 11)",
+        "S: joints 1, 3 (eq. 13)",
+        "s_opt (eq. 18)",
+    ]

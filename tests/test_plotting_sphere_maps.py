@@ -101,3 +101,16 @@ def test_ratio_map_repeats_a_star_on_the_seam():
     np.testing.assert_allclose(wrap.get_offsets(), [[-lon, lat]])
     ax = plot_ratio_map(PAPER_B[0], PAPER_D[0], resolution=6)  # +-y: longitudes -90 and 90
     assert by_gid(ax.collections, "optimum_wrap") == []
+
+
+def test_both_maps_check_their_input_alike():
+    from ftjam.plotting.sphere._maps import _check_map
+
+    B, d, normB, n = _check_map([0.0, -3.0, 4.0], 2.0, np.int64(6))
+    assert B.tolist() == [0.0, -3.0, 4.0] and d == 2.0 and normB == 5.0
+    assert n == 6 and type(n) is int
+    for draw in (plot_ratio_map, plot_ratio_on_sphere):
+        with pytest.raises(ValueError, match="resolution must be at least 4"):
+            draw(PAPER_B[0], PAPER_D[0], resolution=3)
+        with pytest.raises(ValueError):
+            draw([0.0, 0.0, 0.0], 1.0)

@@ -78,3 +78,19 @@ def test_axes_on_sphere_scale_arrows_by_weight_and_draw_the_sphere_once():
 def test_axes_on_sphere_reject_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
         plot_axes_on_sphere(**kwargs)
+
+
+# ------------------------------------------------------------------ the longitude-latitude grid
+
+
+def test_the_grid_has_2n_sectors_and_n_bands_of_unit_directions():
+    from ftjam.plotting import sphere_directions
+    from ftjam.plotting.sphere._unit import _lon_lat_edges, _sphere_grid
+
+    lon, lat = _lon_lat_edges(3)
+    assert lon.tolist() == [-180.0, -120.0, -60.0, 0.0, 60.0, 120.0, 180.0]
+    assert lat.tolist() == [-90.0, -30.0, 30.0, 90.0]
+    X = _sphere_grid(3)
+    assert X.shape == (4, 7, 3)
+    assert np.array_equal(X, sphere_directions(*np.meshgrid(lon, lat)))
+    np.testing.assert_allclose(np.linalg.norm(X, axis=-1), 1.0, atol=1e-12)

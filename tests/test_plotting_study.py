@@ -67,3 +67,43 @@ def test_wrong_result_or_poses_raise_value_error():
         binned_ratio_map("no", POSES)
     with pytest.raises(ValueError):
         binned_ratio_map(RESULT, POSES[:5])
+
+
+def test_the_workspace_map_checks_its_input_in_the_binned_maps_order():
+    from ftjam.plotting import plot_workspace_ratio_map
+    from ftjam.plotting.study import _pose_values
+
+    with pytest.raises(ValueError, match="LocationResult"):
+        plot_workspace_ratio_map("no", POSES, x="p_w", joint=99)
+    with pytest.raises(ValueError, match="poses must have shape"):
+        plot_workspace_ratio_map(RESULT, POSES[:5], x="p_w", joint=99)
+    with pytest.raises(ValueError, match="x must be one of"):
+        plot_workspace_ratio_map(RESULT, POSES, x="p_w", joint=99)
+    with pytest.raises(ValueError, match="y must be one of"):
+        _pose_values(RESULT, POSES, 99, coordinates=("p_x", "q"))
+    with pytest.raises(ValueError, match="joint must be an active joint"):
+        plot_workspace_ratio_map(RESULT, POSES, joint=99)
+    values, label = _pose_values(RESULT, POSES, None, coordinates=("p_x", "p_y"))
+    assert np.array_equal(values, RESULT.pose_ratios.min(axis=1))
+    assert label == "worst-case ratio at s_opt"
+    ax = plot_workspace_ratio_map(RESULT, POSES, x="theta_x", y="p_z")
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("theta_x [deg]", "p_z [m]")
+    (bar,) = [a for a in ax.figure.axes if a is not ax]
+    assert bar.get_ylabel() == "worst-case ratio at s_opt (over the active joints)"
+
+
+def test_a_method_line_has_the_methods_style_and_the_axes_are_finished_alike():
+    from ftjam.plotting.study import METHOD_STYLES, _against_poses, _method_line
+
+    ax = plt.figure().add_subplot()
+    assert _method_line(ax, "paper", [(1, 2.0), (10, 3.0)]) == METHOD_STYLES["paper"][0]
+    assert _method_line(ax, "someone's", [(1, 1.0)]) == "k"
+    assert [ln.get_gid() for ln in ax.lines] == ["paper", "someone's"]
+    assert [ln.get_marker() for ln in ax.lines] == [METHOD_STYLES["paper"][1], "."]
+    assert _against_poses(ax, "a measure") is ax
+    assert (ax.get_xscale(), ax.get_xlabel(), ax.get_ylabel()) == (
+        "log",
+        "task poses c_t",
+        "a measure",
+    )
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["paper", "someone's"]
