@@ -38,7 +38,9 @@ that order; ``active = true`` marks an actuated R or P joint, six in all. Axes a
 
 Every problem gets a :class:`ValueError` that names the branch, the joint and the field: an
 unknown joint type, a wrong number of joints, a zero or non-finite axis, ``active`` on a U or S,
-a wrong number of active joints, an unknown key, a branch singular at home.
+a wrong number of active joints, an unknown key, a branch singular at home (its Jacobian made
+unit-free by the platform's radius, :attr:`ManipulatorDescription.length_scale`, has
+``sigma_min <= sqrt(TOL) sigma_max``: the same in metres and in millimetres).
 """
 
 from __future__ import annotations
@@ -55,7 +57,8 @@ except ModuleNotFoundError:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
 from .checks import TOL
-from .screws import joint_twists
+from .regions import platform_radius
+from .screws import joint_twists, unit_free_jacobian
 
 __all__ = [
     "JOINT_TYPES",
@@ -195,6 +198,26 @@ class ManipulatorDescription:
     workspace_description: str
     branches: tuple
 
+    @property
+    def size(self):
+        """The largest side of the bounding box of the joint, base and home platform points, float.
+
+        In the description's unit of length (at least ``1e-3``).
+        """
+        return _extent(self.branches, self.home_pose[3:])
+
+    @property
+    def length_scale(self):
+        r"""The length ``L`` that makes the singularity tests and Newton's stop unit-free, float.
+
+        The platform's radius (:func:`ftjam.regions.platform_radius`, the ``"platform"`` length
+        of :func:`ftjam.regions.characteristic_length`): the mean distance of the branches'
+        platform points from the platform point at the home pose; :attr:`size` if every
+        platform point is the platform point. Every length of the description multiplied by
+        ``c`` multiplies it by ``c``.
+        """
+        return _length_scale(self.branches, self.home_pose[3:])
+
 
 # ------------------------------------------------------------------------------------------
 # Validation helpers
@@ -245,6 +268,45 @@ def _text(value, where, field):
 def _home_jacobian(types, axes, points, P):
     prismatic = np.array([t == "P" for t in types])
     return joint_twists(np.asarray(axes), np.asarray(points), np.asarray(P), prismatic)
+
+
+def _extent(branches, home_P):
+    """The largest extent of the joint, base and platform points (the model's ``size``)."""
+    spread = np.vstack(
+        [np.concatenate([b.points for b in branches]), [b.base_point for b in branches], [home_P]]
+    )
+    return float(max(np.ptp(spread, axis=0).max(), 1e-3))
+
+
+def _length_scale(branches, home_P):
+    """The platform radius of the branches, or their extent if it is zero."""
+    radius = platform_radius(np.array([b.platform_point for b in branches]), np.asarray(home_P))
+    return radius if radius > 0 else _extent(branches, home_P)
+
+
+def _check_home_nonsingular(branch, i, home_P, length):
+    r"""Fail when branch ``i`` is singular at the home pose, in the unit-free sense.
+
+    The test of the inverse kinematics (:data:`ftjam.kinematics.SINGULAR_RCOND`) on the
+    branch's home Jacobian made a pure number by the length ``L``
+    (:func:`ftjam.screws.unit_free_jacobian`):
+
+    .. math::
+
+        \sigma_{\min}(\tilde J) \le \sqrt{\mathrm{TOL}}\;\sigma_{\max}(\tilde J),\qquad
+        \tilde J = D_t\,J\,D_q .
+    """
+    prismatic = np.array([t == "P" for t in branch.joint_types])
+    J = _home_jacobian(branch.joint_types, branch.axes, branch.points, home_P)
+    s = np.linalg.svd(unit_free_jacobian(J, length, prismatic), compute_uv=False)
+    if s[-1] <= np.sqrt(TOL) * s[0]:
+        _fail(
+            f"branch {i}",
+            "joints",
+            f"the branch is singular at the home pose (sigma_min / sigma_max = "
+            f"{s[-1] / s[0]:.3g}, unit-free): its joint twists do not span the six platform "
+            "velocities",
+        )
 
 
 def _branch(data, i, home_P):
@@ -305,15 +367,6 @@ def _branch(data, i, home_P):
     platform_point = points[5] if types[5] == "R" else home_P.copy()
     if "platform_point" in data:
         platform_point = _vector(data["platform_point"], where, "platform_point")
-    J = _home_jacobian(types, axes, points, home_P)
-    s = np.linalg.svd(J, compute_uv=False)
-    if s[-1] <= np.sqrt(TOL) * s[0]:
-        _fail(
-            where,
-            "joints",
-            f"the branch is singular at the home pose (sigma_min / sigma_max = "
-            f"{s[-1] / s[0]:.3g}): its joint twists do not span the six platform velocities",
-        )
     backups, names = [], set()
     raw = data.get("backups", [])
     if not isinstance(raw, list):
@@ -390,6 +443,9 @@ def description_from_dict(data):
     if not isinstance(branches, list) or not branches:
         _fail(where, "branches", f"must be a non-empty list of branch tables, got {branches!r}")
     parsed = tuple(_branch(b, i, home[3:]) for i, b in enumerate(branches))
+    length = _length_scale(parsed, home[3:])
+    for i, b in enumerate(parsed):
+        _check_home_nonsingular(b, i, home[3:], length)
     n_active = [len(b.active) for b in parsed]
     if sum(n_active) != 6:
         _fail(

@@ -154,8 +154,8 @@ def link_cases(
 
     Equal, point by point, to :func:`ftjam.study.failure_cases` of a
     :class:`~ftjam.backups.BackupLocation` at that point of the link (tested). Poses whose
-    condition number exceeds ``cond_max`` (:func:`ftjam.study.pose_conditions`) are left out
-    unless ``keep_near_singular``.
+    unit-free condition number exceeds ``cond_max`` (:func:`ftjam.study.pose_conditions`,
+    independent of the unit of length) are left out unless ``keep_near_singular``.
 
     Parameters
     ----------

@@ -50,6 +50,7 @@ __all__ = [
     "default_region",
     "LENGTH_KINDS",
     "characteristic_length",
+    "platform_radius",
     "UNIT_EXPONENTS",
     "unit_free_log_w",
 ]
@@ -355,6 +356,39 @@ def default_region(model, link, branch=0):
 LENGTH_KINDS = ("platform", "workspace", "size")
 
 
+def platform_radius(platform_points, P):
+    r"""The platform's radius: the mean distance of its attachment points from the point P.
+
+    .. math::
+
+        L = \frac{1}{n}\sum_{i=1}^{n} \lVert C_i - P \rVert
+
+    The ``"platform"`` length of :func:`characteristic_length`, and the length scale that
+    makes the model's singularity tests and Newton's stop independent of the unit
+    (:attr:`ftjam.kinematics.ParallelManipulator.length_scale`).
+
+    Parameters
+    ----------
+    platform_points : array_like, shape (n, 3)
+        The branches' platform points ``C_i`` at the home pose.
+    P : array_like, shape (3,)
+        The platform point at the home pose.
+
+    Returns
+    -------
+    float
+        In the unit of the points (zero when every point is P).
+
+    Examples
+    --------
+    >>> platform_radius([[0.2, 0, 0], [0, -0.2, 0]], [0, 0, 0])
+    0.2
+    """
+    points = check_array(platform_points, "platform_points", shape=(None, 3))
+    P = check_array(P, "P", shape=(3,))
+    return float(np.linalg.norm(points - P, axis=1).mean())
+
+
 def characteristic_length(model, kind="platform"):
     r"""A documented length that makes every ratio of eq. (12) a pure number.
 
@@ -390,8 +424,7 @@ def characteristic_length(model, kind="platform"):
     if not isinstance(kind, str):
         return _positive(check_number(kind, "length", "length"))
     if kind == "platform":
-        P = model.home_pose[3:]
-        value = float(np.linalg.norm(model._platform_points0 - P, axis=1).mean())
+        value = platform_radius(model._platform_points0, model.home_pose[3:])
     elif kind == "workspace":
         low, high = model.workspace
         value = float(np.linalg.norm(high[3:] - low[3:]) / 2)

@@ -24,6 +24,8 @@ __all__ = [
     "wrench_transform",
     "twist_axis",
     "point_in_frame",
+    "unit_free_jacobian",
+    "unit_free_inverse",
 ]
 
 
@@ -56,6 +58,129 @@ def point_in_frame(R, t, p):
     return (
         t + R[..., 0] * p[..., None, 0] + R[..., 1] * p[..., None, 1] + R[..., 2] * p[..., None, 2]
     )
+
+
+def _unit_free_scales(shape, length, prismatic, angular, joint_axis):
+    """The two diagonal scalings of :func:`unit_free_jacobian`, broadcastable to ``shape``."""
+    length = float(length)
+    if not (np.isfinite(length) and length > 0):
+        raise ValueError(f"length must be a positive finite length, got {length!r}")
+    n_twist = shape[-2] if joint_axis == -1 else shape[-1]
+    if not 0 < angular < n_twist:
+        raise ValueError(f"angular must be 1..{n_twist - 1}, got {angular!r}")
+    linear = np.arange(n_twist) >= angular
+    twist = np.where(linear, 1.0 / length, 1.0)
+    joints = np.ones(shape[joint_axis])
+    if prismatic is not None:
+        joints = np.where(np.asarray(prismatic, dtype=bool), length, 1.0)
+    return twist, joints
+
+
+def unit_free_jacobian(J, length, prismatic=None, angular=3):
+    r"""A Jacobian with twist rows and joint columns made a pure number by a length ``L``.
+
+    A column of a Jacobian ``J`` (``xdot = J qdot``, rows the twist ``[omega; v]``, columns the
+    joints) is the twist of a unit joint rate: ``[a; a x (P - A)]`` (radians and metres) for a
+    revolute joint, ``[0; a]`` per metre for a prismatic one. Measuring every velocity ``v`` in
+    lengths ``L`` per second and every prismatic rate in ``L`` per second turns both into pure
+    numbers:
+
+    .. math::
+
+        \tilde J = D_t\,J\,D_q,\qquad
+        D_t = \operatorname{diag}\big(I_{n_\omega},\ I/L\big),\qquad
+        (D_q)_{kk} = \begin{cases} 1 & \text{revolute } k \\ L & \text{prismatic } k\end{cases}
+
+    so that ``[omega; v / L] = J~ (D_q^{-1} qdot)``. Every length of the manipulator multiplied
+    by ``c`` (with ``L``) leaves ``J~`` unchanged: a revolute column ``[a; a x (P - A) / L]``
+    and a prismatic column ``[0; a L / L]`` are ratios of lengths. Its singular values, its
+    condition number and ``sigma_min / sigma_max`` are then independent of the unit of
+    length, and ``D_t``, ``D_q`` being positive, ``det J~`` has the sign of ``det J``.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., n_t, n_q)
+        Rows the twist (``angular`` angular rows first), columns the joints (a branch
+        Jacobian ``iJ`` of eq. 1 or the parallel Jacobian ``J_a`` of eq. 6).
+    length : float
+        The length ``L`` (the model's :attr:`~ftjam.kinematics.ParallelManipulator.length_scale`).
+    prismatic : array_like of bool, shape (..., n_q), optional
+        Which columns are prismatic (none if omitted).
+    angular : int, optional
+        The angular rows: 3 in space, 1 in the plane (``[omega; v_x; v_y]``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n_t, n_q)
+
+    Raises
+    ------
+    ValueError
+        If ``length`` is not a positive finite number or ``angular`` leaves no linear row.
+
+    Examples
+    --------
+    >>> J = np.column_stack([revolute_column([0, 0, 1], [0.2, 0, 0]), prismatic_column([1, 0, 0])])
+    >>> unit_free_jacobian(J, 0.2, prismatic=[False, True]).T + 0.0
+    array([[0., 0., 1., 0., 1., 0.],
+           [0., 0., 0., 1., 0., 0.]])
+
+    The same joints in millimetres give the same pure numbers:
+
+    >>> J_mm = np.column_stack([revolute_column([0, 0, 1], [200, 0, 0]), J[:, 1]])
+    >>> bool(np.allclose(unit_free_jacobian(J_mm, 200.0, [False, True]),
+    ...                  unit_free_jacobian(J, 0.2, [False, True])))
+    True
+    """
+    J = np.asarray(J, dtype=float)
+    twist, joints = _unit_free_scales(J.shape, length, prismatic, angular, -1)
+    return J * twist[:, None] * joints[..., None, :]
+
+
+def unit_free_inverse(Jinv, length, prismatic=None, angular=3):
+    r"""A matrix of joint rows and twist columns (``J^{-1}``, ``J_a^{-1}``) made a pure number.
+
+    The inverse of :func:`unit_free_jacobian`'s ``J~``:
+
+    .. math::
+
+        \tilde J^{-1} = (D_t J D_q)^{-1} = D_q^{-1}\,J^{-1}\,D_t^{-1},
+
+    a prismatic row divided by ``L`` and the linear columns (the velocity ``v``) multiplied by
+    ``L``. It applies to a stack of rows of branch inverses too (``J_a^{-1}`` of eq. 6, rows
+    the active joints): the rows of ``J~^{-1}`` of the active joints are the active rows of
+    ``J^{-1}`` scaled the same way.
+
+    Parameters
+    ----------
+    Jinv : array_like, shape (..., n_q, n_t)
+        Rows the joints, columns the twist (``angular`` angular columns first).
+    length : float
+        The length ``L``.
+    prismatic : array_like of bool, shape (..., n_q), optional
+        Which rows are prismatic joints (none if omitted).
+    angular : int, optional
+        The angular columns: 3 in space, 1 in the plane.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n_q, n_t)
+
+    Raises
+    ------
+    ValueError
+        If ``length`` is not a positive finite number or ``angular`` leaves no linear column.
+
+    Examples
+    --------
+    >>> J = np.diag([1.0, 1.0, 1.0, 2.0, 2.0, 2.0])
+    >>> bool(np.allclose(unit_free_inverse(np.linalg.inv(J), 0.5),
+    ...                  np.linalg.inv(unit_free_jacobian(J, 0.5))))
+    True
+    """
+    Jinv = np.asarray(Jinv, dtype=float)
+    twist, joints = _unit_free_scales(Jinv.shape, length, prismatic, angular, -2)
+    return Jinv / twist / joints[..., None]
 
 
 def skew(v):

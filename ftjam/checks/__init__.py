@@ -18,11 +18,15 @@ name                   value       what it decides (and its scale)
                                    (``ftjam.failure.zero_ratio``), the tie rule, the sense rule
 ``REALIGN_TOL``        1e-6        a sense choice of eqs. (17)-(18) with a smaller relative
                                    margin is fragile (``ftjam.combination.combine``)
-``SINGULAR_RCOND``     sqrt(TOL)   a branch is singular when sigma_min / sigma_max is at most
-                                   this (``ftjam.kinematics``; also a description's home check)
-``IK_RESIDUAL``        1e-11       Newton's stop: pose error, radians and metres, largest entry
+``SINGULAR_RCOND``     sqrt(TOL)   a branch is singular when sigma_min / sigma_max of its unit-free
+                                   Jacobian is at most this (``ftjam.kinematics``; also a
+                                   description's home check and the recovery's new chain)
+``IK_RESIDUAL``        1e-11       Newton's stop: largest entry of the unit-free pose error
+                                   (``ftjam.kinematics.pose_error``: radians, and the platform
+                                   point's error divided by L)
 ``COND_MAX``           1e4         a study's pose is nearly singular above this condition number
-                                   (``ftjam.study``; radians and metres)
+                                   of a unit-free branch Jacobian or J_a (``ftjam.study``,
+                                   ``ftjam.link_cases``)
 ``PRUNE_MARGIN``       40          log w below the best by more (plus log K) is pruned
 ``DOT_ROUNDING``       1e-15       rounding of a three-term dot product in the pruning bounds
 ``ANGLE_SLACK``        1e-12       radians added to every angle of a pruning bound
@@ -31,9 +35,18 @@ name                   value       what it decides (and its scale)
 ``1e3 TOL``            1e-6        a unit vector or a rotation that should be exact to rounding
 =====================  ==========  ===============================================================
 
-The singularity tests and ``IK_RESIDUAL`` compare radians with metres: a description in
-millimetres changes which poses count as singular. Scaling them by the model's length
-(``ftjam.regions.characteristic_length``) is not done yet.
+The singularity tests, the condition numbers and ``IK_RESIDUAL`` are independent of the unit
+of length: each is applied to pure numbers made with the model's length scale ``L``
+(``ParallelManipulator.length_scale``, the platform's radius of
+``ftjam.regions.characteristic_length``). A twist ``[omega; v]`` is compared as
+``[omega; v / L]`` and a prismatic joint's value or rate in units of ``L``, so a Jacobian
+``J`` (rows the twist, columns the joints: ``iJ``, ``J_a``) becomes ``D_t J D_q`` with
+``D_t = diag(I, I / L)`` and ``D_q`` the identity with ``L`` on the prismatic joints
+(``ftjam.screws.unit_free_jacobian``; ``unit_free_inverse`` for ``J^-1`` and ``J_a^-1``).
+The same manipulator in millimetres has the same singular and nearly singular poses and the
+same Newton stop. The checks of ``ftjam.jacobians`` on matrices given without a model
+(``sigma_min <= TOL max(sigma_max, 1)``: an exactly singular matrix) have no length to scale
+by; the model's ``parallel_jacobian`` hands them its unit-free matrices.
 
 Senses and ties
 ---------------

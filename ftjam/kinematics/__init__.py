@@ -41,13 +41,32 @@ every pose at once by Newton's method on the pose error, by continuation along t
 of poses from the home pose (in steps of at most :data:`STEP_ANGLE` degrees and
 :data:`STEP_LENGTH` times the size of the manipulator, the largest extent of its joints), to a
 residual below :data:`IK_RESIDUAL` followed by one more Newton step (the error squares). Each
-Newton step is at most 0.5 (radians or metres) in every joint; a branch that fails is tried once
-more with steps four times shorter. A branch of a pose is reported (never silently solved on
-another branch of solutions) when Newton's method does not converge (*unreachable*), when the
-solution is singular (its branch Jacobian has ``sigma_min <= sqrt(TOL) sigma_max``), or when the
-sign of the branch Jacobian's determinant differs from its sign at home (the branch crossed a
-singularity on the way: *another working mode*). So a pose is *reachable* when each branch
-reaches it from home along that path without a singularity.
+Newton step is at most 0.5 in every unit-free joint value (radians, or the length scale ``L``
+for a prismatic joint); a branch that fails is tried once more with steps four times shorter.
+A branch of a pose is reported (never silently solved on another branch of solutions) when
+Newton's method does not converge (*unreachable*), when the solution is singular (its unit-free
+branch Jacobian has ``sigma_min <= sqrt(TOL) sigma_max``), or when the sign of the branch
+Jacobian's determinant differs from its sign at home (the branch crossed a singularity on the
+way: *another working mode*). So a pose is *reachable* when each branch reaches it from home
+along that path without a singularity.
+
+**Units.** Every decision of the inverse kinematics is independent of the unit of length. With
+the model's length scale ``L`` (:attr:`ParallelManipulator.length_scale`, the platform's radius
+of :func:`ftjam.regions.characteristic_length`), Newton's method zeroes the pure-number error
+(:func:`pose_error`) and steps with the unit-free Jacobian
+(:func:`ftjam.screws.unit_free_jacobian`):
+
+.. math::
+
+    \mathbf{e} = \begin{bmatrix}\operatorname{rotvec}(R_t R^T) \\ (P_t - P)/L\end{bmatrix},
+    \qquad
+    \tilde J = D_t\,J\,D_q,\quad D_t = \operatorname{diag}(I, I/L),\quad
+    (D_q)_{kk} = 1\ \text{(R)},\ L\ \text{(P)},
+
+and the singularity test and the working-mode sign use ``J~`` (``det J~`` has the sign of
+``det J``). The same manipulator with every length multiplied by ``c`` has the same reachable
+poses, the same status per branch, the same revolute joint values and prismatic values times
+``c``.
 """
 
 from __future__ import annotations
@@ -72,6 +91,7 @@ from ._ik import (  # noqa: F401 (_rotation_error: tests)
     STEP_LENGTH,
     IKStatus,
     _rotation_error,
+    pose_error,
     sample_reachable,
 )
 from ._manipulator import ParallelManipulator
@@ -79,6 +99,7 @@ from ._manipulator import ParallelManipulator
 __all__ = [
     "IK_RESIDUAL",
     "SINGULAR_RCOND",
+    "pose_error",
     "IKStatus",
     "REASONS",
     "STEP_ANGLE",

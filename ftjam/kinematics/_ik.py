@@ -19,12 +19,14 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..checks import TOL
+from ..screws import unit_free_jacobian
 from ..workers import usable_cpus, worker_pool
 from ._forward import _as_poses, platform_rotation
 
 __all__ = [
     "IK_RESIDUAL",
     "SINGULAR_RCOND",
+    "pose_error",
     "IKStatus",
     "REASONS",
     "STEP_ANGLE",
@@ -33,16 +35,21 @@ __all__ = [
     "sample_reachable",
 ]
 
-#: Newton's method stops when the pose error (radians and metres, largest component) is below.
+#: Newton's method stops when the unit-free pose error (:func:`pose_error`: radians, and the
+#: platform point's error in units of the model's ``length_scale``; largest component) is
+#: below this.
 IK_RESIDUAL = 1e-11
-#: A branch is singular when ``sigma_min / sigma_max`` of its Jacobian is at most this.
+#: A branch is singular when ``sigma_min / sigma_max`` of its unit-free Jacobian
+#: (:func:`ftjam.screws.unit_free_jacobian` with the model's ``length_scale``) is at most this.
 SINGULAR_RCOND = float(np.sqrt(TOL))
 #: Largest change of a pose angle, degrees, per continuation step of the inverse kinematics.
 STEP_ANGLE = 10.0
 #: Largest move of the platform point per continuation step, as a fraction of the size.
 STEP_LENGTH = 0.1
 
-_MID_RESIDUAL = 1e-7  # intermediate continuation steps
+_MID_RESIDUAL = 1e-7  # intermediate continuation steps (the unit-free error, as IK_RESIDUAL)
+#: Largest change of a unit-free joint value per Newton step: radians, or ``length_scale``.
+_MAX_STEP = 0.5
 _MID_ITERATIONS = 10
 _FINAL_ITERATIONS = 30
 _MAX_STEPS = 64
@@ -59,7 +66,8 @@ class IKStatus(enum.IntEnum):
     UNREACHABLE
         Newton's method finds no configuration of the branch on the path from the home pose.
     SINGULAR
-        The branch Jacobian at the solution has ``sigma_min <= SINGULAR_RCOND sigma_max``.
+        The branch Jacobian at the solution, made unit-free by the model's length scale,
+        has ``sigma_min <= SINGULAR_RCOND sigma_max``.
     OTHER_MODE
         The branch Jacobian's determinant changed sign on the path: another working mode.
     """
@@ -84,7 +92,7 @@ REASONS = {
     IKStatus.UNREACHABLE: "unreachable: Newton's method finds no configuration of the branch "
     "on the path of poses from the home pose",
     IKStatus.SINGULAR: "singular: the branch Jacobian has no inverse "
-    "(sigma_min <= sqrt(TOL) sigma_max)",
+    "(sigma_min <= sqrt(TOL) sigma_max, unit-free)",
     IKStatus.OTHER_MODE: "another working mode: the branch Jacobian's determinant changed sign "
     "on the path from the home pose (the branch crossed a singularity)",
 }
@@ -103,6 +111,38 @@ def _rotation_error(R_target, R):
     if flat.shape[0] == 0:
         return np.zeros(E.shape[:-1])
     return Rotation.from_matrix(flat).as_rotvec().reshape(E.shape[:-1])
+
+
+def pose_error(R_target, P_target, R, P, length):
+    r"""The unit-free pose error ``[e_R; (P_t - P) / L]``, (..., 6), that Newton's method zeroes.
+
+    .. math::
+
+        \mathbf{e} = \begin{bmatrix} \operatorname{rotvec}(R_t R^{T}) \\
+        (P_t - P) / L \end{bmatrix}
+
+    The rotation error in radians and the platform point's error in lengths ``L`` (the model's
+    ``length_scale``): a pure number, unchanged when every length is multiplied by a factor,
+    so the stop ``max |e| < IK_RESIDUAL`` is the same in metres and in millimetres.
+
+    Parameters
+    ----------
+    R_target, R : numpy.ndarray, shape (..., 3, 3)
+    P_target, P : numpy.ndarray, shape (..., 3)
+    length : float
+        ``L``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 6)
+
+    Examples
+    --------
+    >>> e = pose_error(np.eye(3), np.array([0, 0, 0.5]), np.eye(3), np.array([0, 0, 0.4]), 0.2)
+    >>> np.round(e, 12) + 0.0  # 0.1 m short of the target, in platform radii of 0.2 m
+    array([0. , 0. , 0. , 0. , 0. , 0.5])
+    """
+    return np.concatenate([_rotation_error(R_target, R), (P_target - P) / length], axis=-1)
 
 
 def solve(model, poses):
@@ -142,7 +182,7 @@ def solve_block(model, poses):
         theta[again], status[again], J[again] = sub_t, sub_s, sub_J
     ok = status == IKStatus.OK
     if ok.any():
-        J = J[ok]  # at the solution before its last Newton step: the same to ~1e-11
+        J = J[ok]  # unit-free, at the solution before its last Newton step: the same to ~1e-11
         # |det J| = prod sigma <= sigma_min sigma_max^5, so |det J| / |J|_F^6 bounds
         # sigma_min / sigma_max from below: only the others need their singular values
         bound = np.abs(np.linalg.det(J)) / np.einsum("nij,nij->n", J, J) ** 3
@@ -177,7 +217,7 @@ def continuation(model, poses, scale):
     steps = np.clip(np.ceil(steps - 1e-12), 1, _MAX_STEPS / scale).astype(int)
     theta = np.zeros((M, nb, 6))
     status = np.full((M, nb), IKStatus.OK, dtype=np.int8)
-    J = np.zeros((M, nb, 6, 6))  # the Jacobian at the last solution of each problem
+    J = np.zeros((M, nb, 6, 6))  # the unit-free Jacobian at the last solution of each problem
     sign = np.broadcast_to(model._home_sign, (M, nb))
     for s in range(1, int(steps.max()) + 1):
         moving = s <= steps
@@ -204,8 +244,25 @@ def continuation(model, poses, scale):
 
 
 def newton(model, theta, b_idx, R_t, p_t, tol, n_it):
-    """Newton's method on flat branch problems: theta (n, 6) of branches ``b_idx``."""
+    r"""Newton's method on flat branch problems: theta (n, 6) of branches ``b_idx``.
+
+    In unit-free variables: with the model's length ``L``, the error :func:`pose_error` ``e``
+    and the unit-free Jacobian ``J~ = D_t J D_q`` (:func:`ftjam.screws.unit_free_jacobian`),
+    the step is
+
+    .. math::
+
+        \Delta\tilde\theta = \tilde J^{-1}\mathbf{e},\qquad
+        \Delta\theta = D_q\,\Delta\tilde\theta
+
+    (a prismatic value moves by ``L`` times its unit-free step), at most 0.5 (``_MAX_STEP``) in
+    every unit-free component. Every quantity is unchanged (prismatic values scaled) when the
+    model's lengths are multiplied by a factor. Returns the values, the status, the sign of
+    ``det J~`` (that of ``det J``) and ``J~`` at each converged problem.
+    """
     theta = theta.copy()
+    L = model.length_scale
+    col = np.where(model._prismatic[b_idx], L, 1.0)  # D_q of each problem, (n, 6)
     n = theta.shape[0]
     status = np.full(n, IKStatus.UNREACHABLE, dtype=np.int8)  # until converged
     det_sign = np.zeros(n)
@@ -216,9 +273,10 @@ def newton(model, theta, b_idx, R_t, p_t, tol, n_it):
             fk = {k: model._home_fk[k][b_idx] for k in ("axes", "points", "R", "P")}
         else:
             fk = model._fk(theta[todo], b_idx[todo], links=False)
-        err = np.concatenate([_rotation_error(R_t[todo], fk["R"]), p_t[todo] - fk["P"]], axis=-1)
+        err = pose_error(R_t[todo], p_t[todo], fk["R"], fk["P"], L)
         res = np.abs(err).max(axis=-1)
         J = model._jacobian_of(fk, b_idx=b_idx[todo])
+        J = unit_free_jacobian(J, L, model._prismatic[b_idx[todo]])
         done = res < tol[todo]
         if done.any():
             status[todo[done]] = IKStatus.OK
@@ -233,8 +291,8 @@ def newton(model, theta, b_idx, R_t, p_t, tol, n_it):
         except np.linalg.LinAlgError:
             step = np.einsum("nij,nj->ni", np.linalg.pinv(J), err)
         big = np.abs(step).max(axis=-1, keepdims=True)
-        step = step * np.minimum(1.0, 0.5 / np.maximum(big, 1e-300))  # at most 0.5 per step
-        theta[todo] += step  # a converged problem takes one more step: the error squares
+        step = step * np.minimum(1.0, _MAX_STEP / np.maximum(big, 1e-300))
+        theta[todo] += step * col[todo]  # a converged problem takes one more step: it squares
         todo = todo[~done]
         if todo.size == 0:
             break

@@ -19,7 +19,7 @@ from ..checks import TOL, check_array, check_index
 from ..description import ManipulatorDescription
 from ..jacobians import branch_jacobian, split_active_passive
 from ..jacobians import parallel_jacobian as _core_parallel_jacobian
-from ..screws import point_in_frame
+from ..screws import point_in_frame, unit_free_jacobian
 from . import _ik
 from ._forward import BranchChain, _as_poses, _chain, _poe, _twists, platform_rotation
 from ._ik import REASONS, IKStatus, sample_reachable
@@ -56,6 +56,17 @@ class ParallelManipulator:
     home_pose : numpy.ndarray, shape (6,)
     joint_types : tuple of tuple of str
         ``"R"`` or ``"P"`` for every joint of every branch.
+    size : float
+        The largest extent of the joints (the side of their bounding box), the scale of the
+        continuation steps of the inverse kinematics.
+    length_scale : float
+        The length ``L`` that makes every singularity test, condition number and Newton's stop
+        independent of the unit of length: the platform's radius,
+        ``ftjam.regions.characteristic_length(model)`` (``"platform"``), or :attr:`size` for a
+        platform whose points are all at P (:attr:`ManipulatorDescription.length_scale
+        <ftjam.description.ManipulatorDescription.length_scale>`). A twist ``[omega; v]`` is
+        compared as ``[omega; v / L]``, a prismatic joint value or rate in units of ``L``
+        (:func:`ftjam.screws.unit_free_jacobian`).
 
     Examples
     --------
@@ -66,6 +77,8 @@ class ParallelManipulator:
     >>> q = m.inverse_kinematics(m.home_pose + [5, -3, 2, 0.01, 0.02, -0.03])
     >>> q.shape
     (6, 6)
+    >>> round(m.length_scale, 6)  # the platform's radius, metres
+    0.3
     """
 
     n_joints = 6
@@ -92,8 +105,8 @@ class ParallelManipulator:
         self._M_p = self.home_pose[3:].copy()
         self.base_points = np.array([b.base_point for b in br])
         self._platform_points0 = np.array([b.platform_point for b in br])
-        spread = np.vstack([self._points0.reshape(-1, 3), self.base_points, self._M_p[None]])
-        self.size = float(max(np.ptp(spread, axis=0).max(), 1e-3))
+        self.size = description.size
+        self.length_scale = description.length_scale
         frames = {"base": (0, np.zeros((self.n_branches, 3)), np.tile(np.eye(3), (len(br), 1, 1)))}
         for name, (k, origins, rotations) in (link_frames or {}).items():
             k = check_index(k, self.n_joints + 1, f"link_frames[{name!r}] link")
@@ -583,6 +596,19 @@ class ParallelManipulator:
             On an unreachable pose, a singular branch, or singular stacked rows (an actuation
             singularity; for a batch, the first such pose is named).
 
+        Notes
+        -----
+        The actuation singularity is decided on the unit-free matrices
+        (:func:`ftjam.screws.unit_free_jacobian`, ``L`` = :attr:`length_scale`): ``J_a`` is
+        built from the branch Jacobians ``J~ = D_t J D_q``, which gives ``J~_a = D_t J_a D_a``
+        (``D_a`` the ``D_q`` of the active joints), its stacked rows are tested, and
+
+        .. math::
+
+            J_a = D_t^{-1}\,\tilde J_a\,D_a^{-1},
+
+        so the same manipulator in millimetres has the same actuation singularities.
+
         Examples
         --------
         >>> from ftjam.model import EXAMPLE_POSE, example_manipulator
@@ -591,18 +617,23 @@ class ParallelManipulator:
         -0.9196
         """
         Js = self.branch_jacobians(pose)
+        L = self.length_scale
+        Ju = unit_free_jacobian(Js, L, self._prismatic)
         if Js.ndim == 3:
-            return _core_parallel_jacobian(list(Js), self.active)
-        inv = np.linalg.inv(Js)
-        rows = np.concatenate([inv[:, i, list(act), :] for i, act in enumerate(self.active)], 1)
-        s = np.linalg.svd(rows, compute_uv=False)
-        bad = np.flatnonzero(s[:, -1] <= TOL * np.maximum(s[:, 0], 1.0))
-        if bad.size:
-            raise ValueError(
-                f"pose {int(bad[0])} of the batch: the stacked active rows (J_a^-1) are singular "
-                "(an actuation singularity)"
-            )
-        return np.linalg.inv(rows)
+            Ja = _core_parallel_jacobian(list(Ju), self.active)
+        else:
+            inv = np.linalg.inv(Ju)
+            rows = np.concatenate([inv[:, i, list(act), :] for i, act in enumerate(self.active)], 1)
+            s = np.linalg.svd(rows, compute_uv=False)
+            bad = np.flatnonzero(s[:, -1] <= TOL * np.maximum(s[:, 0], 1.0))
+            if bad.size:
+                raise ValueError(
+                    f"pose {int(bad[0])} of the batch: the stacked active rows (J_a^-1) are "
+                    "singular (an actuation singularity)"
+                )
+            Ja = np.linalg.inv(rows)
+        act = np.concatenate([self._prismatic[i, list(a)] for i, a in enumerate(self.active)])
+        return Ja * np.array([1.0, 1.0, 1.0, L, L, L])[:, None] / np.where(act, L, 1.0)
 
     def active_passive(self, pose):
         """The branch Jacobians split into active and passive columns, per branch.

@@ -34,23 +34,24 @@ point. By default it is the combined optimum ``s_opt`` of eqs. (13)-(18) of that
 location over the path's poses (:func:`ftjam.study.study_location`, through
 :func:`ftjam.combination.combine`).
 
-**After the jam** the new chain's inverse kinematics is solved at every later instant by
-Newton's method, by continuation from the jam configuration: each instant starts from the
-configuration of the last instant that was followed, along the straight line of poses between
-them, in steps of at most :data:`~ftjam.kinematics.STEP_ANGLE` degrees and
-:data:`~ftjam.kinematics.STEP_LENGTH` times the manipulator's size (four times shorter on a
-second try), to a residual below :data:`~ftjam.kinematics.IK_RESIDUAL` followed by one more
-step, never by restarting from the home pose. An instant that cannot be followed is reported
-with its reason (:class:`RecoveryStatus`): *unreachable* (Newton's method does not converge),
-*singular* (the new chain's Jacobian has ``sigma_min <= SINGULAR_RCOND sigma_max``, the model's
-criterion), *another working mode* (its determinant changed sign since the jam: the chain
-crossed a singularity), *actuation singular* (the stacked rows of ``J_a^{-1}`` of the
-manipulator in service are singular, the criterion of
-:meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`, or their determinant has
-the other sign than at the jam: the path crossed an actuation singularity, where the platform
-can move with every actuator locked, between the jam and that instant). A backup whose column is
-dependent on the other columns at the jam (ratio ``f = 0`` of eq. 12) is a *singular
-reconfiguration*: it is reported at every instant from the jam on, and nothing is solved.
+**After the jam** the new chain's inverse kinematics is solved at every later instant by Newton's
+method, by continuation from the jam configuration: each instant starts from the configuration of
+the last instant that was followed, along the straight line of poses between them, in steps of at
+most :data:`~ftjam.kinematics.STEP_ANGLE` degrees and :data:`~ftjam.kinematics.STEP_LENGTH` times
+the manipulator's size (four times shorter on a second try), to a unit-free residual below
+:data:`~ftjam.kinematics.IK_RESIDUAL` (the model's, :func:`~ftjam.kinematics.pose_error`: radians
+and lengths of the model's ``length_scale``) followed by one more step, never by restarting from the
+home pose. An instant that cannot be followed is reported with its reason (:class:`RecoveryStatus`):
+*unreachable* (Newton's method does not converge), *singular* (the new chain's unit-free Jacobian,
+:func:`ftjam.screws.unit_free_jacobian`, has ``sigma_min <= SINGULAR_RCOND sigma_max``, the model's
+criterion), *another working mode* (its determinant changed sign since the jam: the chain crossed a
+singularity), *actuation singular* (the stacked rows of ``J_a^{-1}`` of the manipulator in service,
+made unit-free, are singular, the criterion of
+:meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`, or their determinant has the other
+sign than at the jam: the path crossed an actuation singularity, where the platform can move with
+every actuator locked, between the jam and that instant). A backup whose column is dependent on the
+other columns at the jam (ratio ``f = 0`` of eq. 12) is a *singular reconfiguration*: it is reported
+at every instant from the jam on, and nothing is solved.
 
 **What is measured.** At every instant: the joint readings, the backup's angle, the rates of
 every joint (``iJ^{-1} xdot`` of each branch) and of the six actuated joints

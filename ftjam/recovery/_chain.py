@@ -23,12 +23,14 @@ from ..kinematics import (
     products_of_exponentials,
     twist_columns,
 )
+from ..screws import unit_free_jacobian
 
 __all__ = ["NEWTON_ITERATIONS", "MAX_NEWTON_STEP", "RETRY_FACTOR", "ReconfiguredBranch"]
 
 #: Newton iterations allowed per continuation step of the new chain (it usually needs 2-4).
 NEWTON_ITERATIONS = 30
-#: Largest change of a joint value per Newton step (radians or metres), as in the model's IK.
+#: Largest change of a unit-free joint value per Newton step (radians, or the model's
+#: ``length_scale`` for a prismatic joint), as in the model's IK.
 MAX_NEWTON_STEP = 0.5
 #: How many times shorter the continuation steps are on the second try of an instant.
 RETRY_FACTOR = 4
@@ -75,6 +77,11 @@ class ReconfiguredBranch:
         The branch's base point.
     size : float
         The manipulator's size (the largest extent of its joints), metres.
+    length_scale : float
+        The model's :attr:`~ftjam.kinematics.ParallelManipulator.length_scale` ``L``: Newton's
+        method works on the unit-free error ``[e_R; (P_t - P) / L]`` and Jacobian
+        (:func:`ftjam.screws.unit_free_jacobian`), so its stop (``IK_RESIDUAL``) and its
+        steps do not depend on the unit of length.
     """
 
     branch: int
@@ -90,6 +97,7 @@ class ReconfiguredBranch:
     frozen_point: np.ndarray
     base_point: np.ndarray
     size: float
+    length_scale: float
 
     @property
     def backup_position(self):
@@ -198,24 +206,34 @@ class ReconfiguredBranch:
         return J[0] if single else J
 
     def _newton(self, theta, R_t, p_t):
-        """Newton's method from ``theta`` to the pose ``(R_t, p_t)``; None if it fails."""
+        r"""Newton's method from ``theta`` to the pose ``(R_t, p_t)``; None if it fails.
+
+        Unit-free, as the model's (:func:`ftjam.kinematics.pose_error`): with
+        ``L = length_scale``, ``e = [rotvec(R_t R^T); (p_t - P) / L]``,
+        ``J~ = D_t J D_q`` and the step ``D_q J~^{-1} e`` (at most :data:`MAX_NEWTON_STEP` in
+        every unit-free component); it stops when ``max |e| < IK_RESIDUAL``. Returns the
+        values and the Jacobian ``J`` (in the model's units) there.
+        """
         theta = theta.copy()
+        L = float(self.length_scale)
+        col = np.where(self.prismatic, L, 1.0)
         for _ in range(NEWTON_ITERATIONS + 1):
             fk = self.kinematics(theta[None])
             rot = Rotation.from_matrix(R_t @ fk["R"][0].T).as_rotvec()
-            err = np.concatenate([rot, p_t - fk["P"][0]])
+            err = np.concatenate([rot, (p_t - fk["P"][0]) / L])
             res = float(np.abs(err).max())
             if not math.isfinite(res):
                 return None
             J = fk["J"][0]
+            Ju = unit_free_jacobian(J, L, self.prismatic)
             try:
-                step = np.linalg.solve(J, err)
+                step = np.linalg.solve(Ju, err)
             except np.linalg.LinAlgError:
-                step = np.linalg.lstsq(J, err, rcond=None)[0]
+                step = np.linalg.lstsq(Ju, err, rcond=None)[0]
             big = float(np.abs(step).max())
             if big > MAX_NEWTON_STEP:
                 step *= MAX_NEWTON_STEP / big
-            theta += step  # a converged solve takes one more step: the error squares
+            theta += step * col  # a converged solve takes one more step: the error squares
             if res < IK_RESIDUAL:
                 return theta, J
         return None

@@ -218,8 +218,11 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
         [[branch_jacobian([1, 1, 1], pts[k, i], P[k]) for i in range(3)] for k in range(T)]
     )
     rows_h = np.stack([_planar_rows(Js[k], robot.active) for k in range(T)])
-    if np.any(_actuation_singular(rows_h)):
-        k = int(np.flatnonzero(_actuation_singular(rows_h))[0])
+    # the singularity tests on unit-free matrices: twist [omega; v / L], L the platform radius
+    L = float(robot.platform_radius)
+    bad = np.flatnonzero(_actuation_singular(rows_h, L, angular=1))
+    if bad.size:
+        k = int(bad[0])
         raise ValueError(f"poses: pose {k} of the path is an actuation singularity of the robot")
     phi = np.radians(poses[:, 2])
     omega = CubicSpline(times, phi)(times, 1)
@@ -247,7 +250,7 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
     J_all = [branch_jacobian([1, 1, 1], pts_jam[i], jam_pose[:2]) for i in range(3)]
     rows_jam = _planar_rows(J_all, robot.active)
     l2 = float(robot.l2)
-    if _branch_singular(J0):
+    if _branch_singular(J0, L, angular=1):
         status[jam_index:] = RecoveryStatus.SINGULAR_RECONFIGURATION
     else:
         sign0 = np.sign(np.linalg.det(J0))
@@ -264,7 +267,7 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
             alpha = math.acos(np.clip((l1**2 + r**2 - l2**2) / (2 * l1 * r), -1.0, 1.0))
             E = Q + l1 * (_rot2(-side * alpha) @ (D / r))
             Jn = branch_jacobian([1, 1, 1], [Q, E, C], P[k])
-            if _branch_singular(Jn):
+            if _branch_singular(Jn, L, angular=1):
                 status[k] = RecoveryStatus.SINGULAR
                 continue
             if np.sign(np.linalg.det(Jn)) != sign0:
@@ -273,7 +276,7 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
             rows = rows_h[k].copy()
             inv_n = np.linalg.inv(Jn)
             rows[branch] = inv_n[0]
-            if _actuation_singular(rows) or np.sign(np.linalg.det(rows)) != sign_a:
+            if _actuation_singular(rows, L, angular=1) or np.sign(np.linalg.det(rows)) != sign_a:
                 status[k] = RecoveryStatus.ACTUATION_SINGULAR
                 continue
             status[k] = RecoveryStatus.FOLLOWED

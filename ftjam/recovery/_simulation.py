@@ -174,7 +174,11 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         raise ValueError(f"poses: the healthy manipulator cannot follow the path: {exc}") from None
     inv_h = np.linalg.inv(J_h)
     rows_h = _stacked_rows(inv_h, model.active)
-    bad = np.flatnonzero(_actuation_singular(rows_h))
+    L = model.length_scale
+    # the prismatic rows of J_a^-1 (healthy, and in service: the revolute backup's row in the
+    # jammed joint's slot), for the unit-free tests of singularity
+    act_h = np.concatenate([model._prismatic[i, list(a)] for i, a in enumerate(model.active)])
+    bad = np.flatnonzero(_actuation_singular(rows_h, L, act_h))
     if bad.size:
         raise ValueError(
             f"poses: pose {int(bad[0])} of the path is an actuation singularity of the healthy "
@@ -187,6 +191,8 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     active_h = np.einsum("tij,tj->ti", rows_h, twists)
     Ja_h = np.linalg.inv(rows_h)
     slot = sum(len(a) for a in model.active[:branch]) + model.active[branch].index(joint)
+    act_n = act_h.copy()
+    act_n[slot] = False
 
     # -- the jam and the new chain
     ch = model.chains(jam_pose)
@@ -217,6 +223,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         frozen_point=points_b[joint].copy(),
         base_point=model.base_points[branch].copy(),
         size=model.size,
+        length_scale=L,
     )
     J_jam = model.branch_jacobians(jam_pose)[branch]
     N = constraint_wrench(J_jam, joint)
@@ -227,7 +234,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     status = np.where(np.arange(T) < jam_index, RecoveryStatus.HEALTHY, 0).astype(np.int8)
     thetas = np.zeros((T, 6))
     J0 = chain.kinematics(np.zeros((1, 6)))["J"][0]
-    if _branch_singular(J0):
+    if _branch_singular(J0, L, c_prismatic):
         status[jam_index:] = RecoveryStatus.SINGULAR_RECONFIGURATION
     else:
         sign0 = np.sign(np.linalg.det(J0))
@@ -239,7 +246,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
                 status[k] = RecoveryStatus.UNREACHABLE
                 continue
             th, J = out
-            if _branch_singular(J):
+            if _branch_singular(J, L, c_prismatic):
                 status[k] = RecoveryStatus.SINGULAR
             elif np.sign(np.linalg.det(J)) != sign0:
                 status[k] = RecoveryStatus.WORKING_MODE
@@ -286,7 +293,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         inv_r = np.linalg.inv(J0)[None]
         rows_jam = _service_rows(inv_jam, inv_r, model.active, branch, joint, order)
         crossed = np.sign(np.linalg.det(rows_n)) != np.sign(np.linalg.det(rows_jam[0]))
-        singular = _actuation_singular(rows_n) | crossed
+        singular = _actuation_singular(rows_n, L, act_n) | crossed
         status[done[singular]] = RecoveryStatus.ACTUATION_SINGULAR
         keep = ~singular
         d_ok = done[keep]

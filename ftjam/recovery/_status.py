@@ -14,6 +14,7 @@ import numpy as np
 
 from ..checks import TOL
 from ..kinematics import SINGULAR_RCOND
+from ..screws import unit_free_inverse, unit_free_jacobian
 
 __all__ = ["RecoveryStatus", "REASONS"]
 
@@ -45,7 +46,7 @@ REASONS = {
     RecoveryStatus.UNREACHABLE: "unreachable: Newton's method finds no configuration of the "
     "reconfigured branch from the last configuration it followed",
     RecoveryStatus.SINGULAR: "singular: the reconfigured branch's Jacobian has no inverse "
-    "(sigma_min <= SINGULAR_RCOND sigma_max)",
+    "(sigma_min <= SINGULAR_RCOND sigma_max, unit-free)",
     RecoveryStatus.WORKING_MODE: "another working mode: the reconfigured branch's Jacobian "
     "changed the sign of its determinant since the jam (it crossed a singularity)",
     RecoveryStatus.ACTUATION_SINGULAR: "actuation singular: the stacked active rows J_a^-1 of "
@@ -57,11 +58,34 @@ REASONS = {
 }
 
 
-def _actuation_singular(rows):
-    s = np.linalg.svd(rows, compute_uv=False)
+def _actuation_singular(rows, length, prismatic=None, angular=3):
+    r"""Whether stacked active rows ``J_a^{-1}`` (..., n, n) are singular, unit-free.
+
+    The rows (joints) and columns (twist components) are made pure numbers by the length ``L``
+    (:func:`ftjam.screws.unit_free_inverse`: a prismatic row divided by ``L``, the velocity
+    columns multiplied by ``L``) before the test of
+    :meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`:
+
+    .. math::
+
+        \sigma_{\min}(\tilde J_a^{-1}) \le \mathrm{TOL}\,\max(\sigma_{\max}, 1) .
+
+    ``prismatic`` (..., n) marks the prismatic rows; ``angular`` is 3 in space, 1 in the plane.
+    """
+    s = np.linalg.svd(unit_free_inverse(rows, length, prismatic, angular), compute_uv=False)
     return s[..., -1] <= TOL * np.maximum(s[..., 0], 1.0)
 
 
-def _branch_singular(J):
-    s = np.linalg.svd(J, compute_uv=False)
+def _branch_singular(J, length, prismatic=None, angular=3):
+    r"""Whether branch Jacobians ``J`` (..., n, n) are singular: the model's criterion, unit-free.
+
+    .. math::
+
+        \sigma_{\min}(\tilde J) \le \mathrm{SINGULAR\_RCOND}\;\sigma_{\max}(\tilde J),
+        \qquad \tilde J = D_t\,J\,D_q
+
+    (:func:`ftjam.screws.unit_free_jacobian` with the length ``L``; ``prismatic`` (..., n)
+    marks the prismatic columns).
+    """
+    s = np.linalg.svd(unit_free_jacobian(J, length, prismatic, angular), compute_uv=False)
     return s[..., -1] <= SINGULAR_RCOND * s[..., 0]

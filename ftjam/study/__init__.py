@@ -7,7 +7,10 @@ represented by a large number of poses". This module runs it at that scale:
    description (:data:`DEFAULT_WORKSPACE` around the example pose for the paper's example;
    only poses that every branch reaches without a singularity are kept, by the model's
    reachability mask) or read from a CSV file (:func:`read_poses`). Poses whose branch
-   Jacobians or ``J_a`` are nearly singular (:data:`COND_MAX`) are left out and counted.
+   Jacobians or ``J_a`` are nearly singular (:data:`COND_MAX`, on the condition numbers of
+   the unit-free Jacobians of :func:`pose_conditions`: twist rows ``[omega; v / L]``,
+   prismatic columns times ``L``, with ``L`` the model's ``length_scale``, so the same
+   manipulator in millimetres leaves out the same poses) are left out and counted.
 2. **Failure cases, batched.** For branch ``i``, active joint ``j`` and backup location ``r``
    the pair ``(B, d)`` of eqs. (7)-(10) is built for all poses at once, with no Python loop
    over poses, by :func:`ftjam.failure.batched_failure_cases`: the one implementation of

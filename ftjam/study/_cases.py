@@ -21,6 +21,7 @@ from ..model import (
     ParallelManipulator,
     example_manipulator,  # noqa: F401 (the doctests' model)
 )
+from ..screws import unit_free_jacobian
 
 __all__ = [
     "CHUNK_COLUMNS",
@@ -38,7 +39,8 @@ __all__ = [
 CHUNK_COLUMNS = 64
 
 #: Largest condition number (2-norm, of each studied branch Jacobian ``iJ`` and of the parallel
-#: Jacobian ``J_a``, in radians and metres) of a pose that the study uses by default; poses above
+#: Jacobian ``J_a``, both made unit-free by the model's ``length_scale``: see
+#: :func:`pose_conditions`) of a pose that the study uses by default; poses above
 #: it are *nearly singular*, excluded and counted (``run_study(..., keep_near_singular=True)``
 #: keeps them). What such a pose does: as a branch nears a singularity, ``d = |N^T c_j|`` of a
 #: jammed joint falls like ``1 / kappa`` while ``N`` and ``B`` (of the five healthy columns) stay
@@ -60,13 +62,21 @@ COND_MAX = 1e4
 
 
 def pose_conditions(model, poses, branches=None, J=None):
-    r"""Condition numbers of the studied branch Jacobians and of ``J_a`` at every pose.
+    r"""Unit-free condition numbers of the studied branch Jacobians and of ``J_a`` at every pose.
 
     .. math::
 
-        \kappa_i = \frac{\sigma_{\max}({}^{i}J)}{\sigma_{\min}({}^{i}J)},\qquad
-        \kappa_a = \frac{\sigma_{\max}(J_a)}{\sigma_{\min}(J_a)},\qquad
+        \kappa_i = \frac{\sigma_{\max}({}^{i}\tilde J)}{\sigma_{\min}({}^{i}\tilde J)},\qquad
+        \kappa_a = \frac{\sigma_{\max}(\tilde J_a)}{\sigma_{\min}(\tilde J_a)},\qquad
         \kappa = \max\left(\max_i \kappa_i,\ \kappa_a\right)
+
+    with the unit-free Jacobians of :func:`ftjam.screws.unit_free_jacobian` and the model's
+    length ``L`` (:attr:`~ftjam.kinematics.ParallelManipulator.length_scale`):
+    ``iJ~ = D_t iJ D_q`` (twist rows ``[omega; v / L]``, prismatic columns times ``L``) and
+    ``J~_a = D_t J_a D_a``, whose inverse stacks the active rows of the ``iJ~^{-1}`` (eq. 6).
+    A condition number of ``iJ`` itself compares radians with metres and changes with the unit
+    of length; ``kappa`` does not: the same manipulator in millimetres has the same
+    nearly singular poses.
 
     Parameters
     ----------
@@ -75,7 +85,7 @@ def pose_conditions(model, poses, branches=None, J=None):
     branches : sequence of int, optional
         The branches whose Jacobians count (all if omitted).
     J : array_like, shape (c_t, n_branches, 6, 6), optional
-        The branch Jacobians, if already computed.
+        The branch Jacobians (in the model's units, not unit-free), if already computed.
 
     Returns
     -------
@@ -89,9 +99,10 @@ def pose_conditions(model, poses, branches=None, J=None):
     """
     poses = check_array(poses, "poses", shape=(None, 6))
     J = model.branch_jacobians(poses) if J is None else check_array(J, "J")
+    J = unit_free_jacobian(J, model.length_scale, model._prismatic)
     branches = list(range(model.n_branches)) if branches is None else list(branches)
     kappa_b = np.linalg.cond(J[:, branches]).max(axis=1)
-    # J_a^{-1} stacks the active rows of the branch inverses (eq. 6): the same condition number
+    # J~_a^{-1} stacks the active rows of the branch inverses (eq. 6): the same condition number
     Ja_inv = np.concatenate(
         [np.linalg.inv(J[:, i])[:, list(a)] for i, a in enumerate(model.active)], axis=1
     )
