@@ -202,7 +202,8 @@ class ManipulatorDescription:
     def size(self):
         """The largest side of the bounding box of the joint, base and home platform points, float.
 
-        In the description's unit of length (at least ``1e-3``).
+        In the description's unit of length: every length multiplied by ``c`` multiplies it
+        by ``c`` (1 if every point is the same point).
         """
         return _extent(self.branches, self.home_pose[3:])
 
@@ -275,7 +276,8 @@ def _extent(branches, home_P):
     spread = np.vstack(
         [np.concatenate([b.points for b in branches]), [b.base_point for b in branches], [home_P]]
     )
-    return float(max(np.ptp(spread, axis=0).max(), 1e-3))
+    extent = float(np.ptp(spread, axis=0).max())
+    return extent if extent > 0 else 1.0  # all at one point: any length (never a real model)
 
 
 def _length_scale(branches, home_P):

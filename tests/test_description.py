@@ -187,3 +187,40 @@ def test_prismatic_backups_go_through_the_pipeline():
 def test_a_backup_of_two_types_is_refused():
     with pytest.raises(ValueError, match="different types"):
         _ = manipulator_from_dict(_with_sliders(["P"] + ["R"] * 5)).backup_locations
+
+
+# -- the unit of length ---------------------------------------------------------------------
+
+
+def test_the_home_check_does_not_depend_on_the_unit_of_length():
+    """Every catalogue description with every length times 1e-3, 1e3 or 0.0254 is accepted:
+    the home Jacobian's ``sigma_min / sigma_max`` is taken unit-free (the Gough-Stewart
+    platform in millimetres has 4.6e-6 in radians and millimetres, below ``sqrt(TOL)``), and
+    the description's length scale and size are its own times the factor."""
+    from units_helpers import FACTORS, catalogue_data, scaled_data
+
+    data = {name: catalogue_data(name) for name in ftjam.builtin_manipulators()}
+    scaled = {
+        (name, factor): description_from_dict(scaled_data(d, factor))
+        for name, d in data.items()
+        for factor in FACTORS
+    }
+    for (name, factor), ds in scaled.items():
+        d = description_from_dict(data[name])
+        assert ds.length_scale == pytest.approx(factor * d.length_scale, rel=1e-12)
+        assert ds.size == pytest.approx(factor * d.size, rel=1e-12)
+
+
+def test_a_branch_singular_at_home_is_refused_in_every_unit():
+    """Two revolute joints of a branch on one line: singular at home in metres and in
+    millimetres alike."""
+    from units_helpers import FACTORS, catalogue_data, scaled_data
+
+    data = catalogue_data("6-rus")
+    crank, universal = data["branches"][0]["joints"][:2]  # R (active), U, S
+    assert (crank["type"], universal["type"]) == ("R", "U")
+    universal["point"] = list(crank["point"])
+    universal["axes"][0] = list(crank["axis"])  # the U's first axis on the crank's line
+    for factor in (1.0, *FACTORS):
+        with pytest.raises(ValueError, match="branch 0, field 'joints'.*singular at the home"):
+            description_from_dict(scaled_data(data, factor))

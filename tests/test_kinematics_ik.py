@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import ftjam
 import ftjam.workers
+from ftjam.kinematics import IKStatus
 
 CATALOGUE = {name: ftjam.builtin_manipulator(name) for name in ftjam.builtin_manipulators()}
 
@@ -98,3 +101,68 @@ def test_the_blocks_of_a_large_batch_solved_in_worker_processes_equal_the_serial
     assert ftjam.workers._POOL.get("size") == 2  # the blocks went to the pool
     np.testing.assert_array_equal(parallel[1], serial[1])
     np.testing.assert_allclose(parallel[0], serial[0], rtol=0, atol=1e-13)
+
+
+# -- the unit of length ---------------------------------------------------------------------
+
+
+def _same_ik_in_another_unit(name, factor, poses):
+    """The model in metres and with every length times ``factor``: the same decisions."""
+    from units_helpers import scaled_model, scaled_poses
+
+    model = CATALOGUE[name]
+    scaled = scaled_model(name, factor)
+    theta, status = model._solve(poses)
+    theta_c, status_c = scaled._solve(scaled_poses(poses, factor))
+    np.testing.assert_array_equal(status_c, status, err_msg=f"{name} x {factor:g}: status")
+    np.testing.assert_array_equal(
+        scaled.reachable(scaled_poses(poses, factor)), model.reachable(poses)
+    )
+    ok = status == IKStatus.OK
+    prismatic = np.broadcast_to(model._prismatic, theta.shape[:-1] + (6,))[ok]
+    # revolute values equal, prismatic values (lengths) scaled, to the Newton stop's rounding
+    expected = np.where(prismatic, factor * theta[ok], theta[ok])
+    L = scaled.length_scale
+    np.testing.assert_allclose(
+        np.where(prismatic, theta_c[ok] / L, theta_c[ok]),
+        np.where(prismatic, expected / L, expected),
+        rtol=0,
+        atol=1e-9,
+        err_msg=f"{name} x {factor:g}: joint values",
+    )
+
+
+@pytest.mark.parametrize("name", sorted(CATALOGUE))
+def test_the_inverse_kinematics_does_not_depend_on_the_unit_of_length(name):
+    """Every length times 1e-3, 1e3 or 0.0254 (description, workspace box, poses): the same
+    status per branch and pose, the same reachable mask, revolute values equal and prismatic
+    values scaled. Newton's stop and the singularity test compare radians with lengths of the
+    model's ``length_scale``, never with metres."""
+    from units_helpers import FACTORS, box_poses
+
+    poses = box_poses(CATALOGUE[name], 400, seed=3)  # reachable or not
+    for factor in FACTORS:
+        _same_ik_in_another_unit(name, factor, poses)
+
+
+@settings(max_examples=8, deadline=None)
+@example(name="6-rus", exponent=-4.0)
+@given(name=st.sampled_from(sorted(CATALOGUE)), exponent=st.floats(-4.0, 4.0))
+def test_the_inverse_kinematics_in_any_unit(name, exponent):
+    """The same for a drawn factor ``10**exponent`` of every length."""
+    from units_helpers import box_poses
+
+    _same_ik_in_another_unit(name, 10.0**exponent, box_poses(CATALOGUE[name], 60, seed=4))
+
+
+def test_the_pose_error_is_a_pure_number():
+    """The translation part of Newton's error is divided by the length scale: the same pose
+    error in metres and in millimetres."""
+    from ftjam.kinematics import pose_error
+
+    R = Rotation.from_euler("z", 3, degrees=True).as_matrix()
+    P_t, P = np.array([0.1, 0.2, 0.5]), np.array([0.1, 0.19, 0.52])
+    e_m = pose_error(R, P_t, np.eye(3), P, 0.2)
+    e_mm = pose_error(R, 1e3 * P_t, np.eye(3), 1e3 * P, 200.0)
+    np.testing.assert_allclose(e_mm, e_m, rtol=1e-12)
+    np.testing.assert_allclose(e_m[3:], (P_t - P) / 0.2, rtol=1e-12)

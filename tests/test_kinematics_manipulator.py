@@ -193,3 +193,41 @@ def test_a_link_frame_is_its_branch_of_the_chains_bit_for_bit(name):
             one = m.link_frame(poses[3], link, b)
             np.testing.assert_array_equal(one[0], ch.link_origins[link][3, b])
             np.testing.assert_array_equal(one[1], ch.link_rotations[link][3, b])
+
+
+# -- the unit of length ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ftjam.builtin_manipulators())
+def test_the_length_scale_is_the_platform_radius_and_scales_with_the_unit(name):
+    from units_helpers import FACTORS, scaled_model
+
+    from ftjam.regions import characteristic_length
+
+    model = ftjam.builtin_manipulator(name)
+    assert model.length_scale == pytest.approx(characteristic_length(model), rel=1e-15)
+    assert model.length_scale == pytest.approx(model.description.length_scale, rel=1e-15)
+    for factor in FACTORS:
+        scaled = scaled_model(name, factor)
+        assert scaled.length_scale == pytest.approx(factor * model.length_scale, rel=1e-12)
+
+
+def test_the_parallel_jacobian_in_another_unit():
+    """``J_a`` of each catalogue model with every length times ``c``:
+    ``diag(1, c) J_a diag(1 or 1/c)`` (velocities scale, prismatic rates scale), alone and in
+    a batch, and no pose becomes singular or an actuation singularity."""
+    from units_helpers import FACTORS, scaled_model, scaled_poses
+
+    for name in ftjam.builtin_manipulators():
+        model = ftjam.builtin_manipulator(name)
+        poses = model.sample_poses(5, seed=2)
+        Ja = model.parallel_jacobian(poses)
+        act = np.concatenate([model._prismatic[i, list(a)] for i, a in enumerate(model.active)])
+        for factor in FACTORS:
+            scaled = scaled_model(name, factor)
+            expected = Ja * np.array([1, 1, 1, factor, factor, factor])[:, None]
+            expected = expected / np.where(act, factor, 1)
+            got = scaled.parallel_jacobian(scaled_poses(poses, factor))
+            np.testing.assert_allclose(got, expected, rtol=1e-9, atol=0)
+            got = scaled.parallel_jacobian(scaled_poses(poses[0], factor))
+            np.testing.assert_allclose(got, expected[0], rtol=1e-9, atol=0)

@@ -129,3 +129,31 @@ def test_bad_input_is_refused():
         single_force_optimum(link_cases(MODEL, POSES, 0, "base"), ftjam.default_region(MODEL, 0))
     with pytest.raises(ValueError, match="s must be a nonzero"):
         log_ratio_sum(link_cases(MODEL, POSES, 0, "base"), [0, 0, 0], [0, 0, 0])
+
+
+# -- the unit of length ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["paper-3rrrs", "gough-stewart", "6-rus"])
+def test_link_cases_do_not_depend_on_the_unit_of_length(name):
+    """Every length times 1e-3, 1e3 or 0.0254: the same poses left out as nearly singular and
+    the same ratios of every case at a point of the base (divided by ``factor**e``, ``e`` the
+    exponent of the case's unit)."""
+    from units_helpers import FACTORS, scaled_model, scaled_poses, study_poses
+
+    from ftjam.regions import UNIT_EXPONENTS, characteristic_length
+
+    model = ftjam.builtin_manipulator(name)
+    poses = study_poses(model)
+    ref = link_cases(model, poses, 0, 0)
+    if name == "paper-3rrrs":
+        assert len(np.unique(ref.pose_index)) == len(poses) - 1  # one pose left out
+    L = characteristic_length(model)
+    x, s = 0.3 * L * np.array([1.0, -0.5, 0.2]), np.array([0.6, 0.0, 0.8])
+    f_ref = np.abs(ref.rows(x) @ s) / ref.d
+    e = np.array([UNIT_EXPONENTS[u] for u in ref.units])
+    for factor in FACTORS:
+        cases = link_cases(scaled_model(name, factor), scaled_poses(poses, factor), 0, 0)
+        np.testing.assert_array_equal(cases.pose_index, ref.pose_index)
+        f = np.abs(cases.rows(factor * x) @ s) / cases.d
+        np.testing.assert_allclose(f / factor**e, f_ref, rtol=1e-7)

@@ -75,3 +75,26 @@ def test_planar_bad_input():
         simulate_planar_jam(ROBOT, bad, times, at=1.0, point=[0, 0])
     with pytest.raises(ValueError, match="robot must be a Planar3RRR"):
         simulate_planar_jam(_M, poses, times, at=1.0, point=[0, 0])
+
+
+def test_the_planar_jam_does_not_depend_on_the_unit_of_length():
+    """Every length of the planar 3-RRR, of the path and of the backup's point times a factor:
+    the same status at every instant and the same backup angles. The singularity tests use
+    ``[omega; v / L]`` with ``L`` the platform radius (without it, ``sigma_min / sigma_max``
+    of a branch Jacobian in radians and lengths falls below ``SINGULAR_RCOND`` for a robot
+    measured in units a million times smaller than its size)."""
+    poses, times = PLANAR_PATH
+    Q = np.array([0.25, -0.05])
+    ref = simulate_planar_jam(ROBOT, poses, times, at=5.0, point=Q)
+    for factor in (1e-3, 1e3, 0.0254, 1e6):
+        robot = ftjam.Planar3RRR(
+            base_side=factor * ROBOT.base_side,
+            platform_radius=factor * ROBOT.platform_radius,
+            l1=factor * ROBOT.l1,
+            l2=factor * ROBOT.l2,
+        )
+        scaled = poses.copy()
+        scaled[:, :2] *= factor
+        sim = simulate_planar_jam(robot, scaled, times, at=5.0, point=factor * Q)
+        np.testing.assert_array_equal(sim.status, ref.status, err_msg=f"x {factor:g}")
+        np.testing.assert_allclose(sim.backup_angle, ref.backup_angle, atol=1e-9)

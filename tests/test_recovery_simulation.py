@@ -255,3 +255,32 @@ def test_a_path_the_healthy_manipulator_cannot_follow_is_refused():
         r"pose 4 of the batch",
     ):
         simulate_jam(_M, poses, _TIMES, branch=0, joint=0, at=5.0, location="A")
+
+
+# -- the unit of length ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_the_jam_does_not_depend_on_the_unit_of_length(name):
+    """Every length times 1e-3, 1e3 or 0.0254 (the description, the path, the backup): the same
+    status at every instant, the same backup angles and revolute joint values, prismatic
+    values scaled. The new chain's Newton stop and its singularity tests are unit-free."""
+    from units_helpers import FACTORS, scaled_model, scaled_poses
+
+    model = ftjam.builtin_manipulator(name)  # the catalogue's description, scaled below
+    poses, times = circle_path(model, n=13)
+    axis = np.array([0.6, 0.0, 0.8])
+    kw = dict(branch=0, joint=model.active[0][0], at=float(times[4]), axis=axis)
+    ref = simulate_jam(model, poses, times, location=RESTORABLE[name], **kw)
+    prismatic = model._prismatic[0]
+    for factor in FACTORS:
+        scaled = scaled_model(name, factor)
+        sim = simulate_jam(
+            scaled, scaled_poses(poses, factor), times, location=RESTORABLE[name], **kw
+        )
+        np.testing.assert_array_equal(sim.status, ref.status, err_msg=f"{name} x {factor:g}")
+        np.testing.assert_allclose(sim.backup_angle, ref.backup_angle, atol=1e-9)
+        q, q_ref = sim.joint_values[:, 0], ref.joint_values[:, 0]
+        np.testing.assert_allclose(
+            np.where(prismatic, q / factor, q), q_ref, atol=1e-9 * max(1.0, 1 / factor)
+        )
