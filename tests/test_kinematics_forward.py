@@ -41,3 +41,44 @@ def test_link_frames_move_rigidly_with_their_links():
         home = model.description.branches[2]
         np.testing.assert_allclose(axes[2, k], R @ home.axes[k], atol=1e-12)
         np.testing.assert_allclose(points[2, k], origin + R @ home.points[k], atol=1e-12)
+
+
+def _poe_of_chains(model, pose):
+    """``products_of_exponentials`` of the model's chains at ``pose`` as reference (theta = 0)."""
+    from ftjam.kinematics import products_of_exponentials
+
+    ch = model.chains(pose)
+    n = model.n_branches
+    prismatic = np.array([[t == "P" for t in types] for types in model.joint_types])
+    return products_of_exponentials(
+        np.zeros((n, 6)), ch.axes, ch.points, prismatic, ch.R[0], ch.P[0], model.base_points
+    ), ch
+
+
+@pytest.mark.parametrize("name", sorted(CATALOGUE))
+def test_the_products_of_exponentials_are_a_dataclass_of_the_chains(name):
+    from dataclasses import fields
+
+    from ftjam.kinematics import ChainKinematics
+
+    model = CATALOGUE[name]
+    fk, ch = _poe_of_chains(model, model.home_pose)
+    assert isinstance(fk, ChainKinematics)
+    assert [f.name for f in fields(fk)] == ["axes", "points", "R", "P", "link_R", "link_t"]
+    np.testing.assert_allclose(fk.P, ch.P, atol=1e-12)
+    np.testing.assert_allclose(fk.points, ch.points, atol=1e-12)
+    one = fk.take([1])
+    for f in fields(fk):
+        np.testing.assert_array_equal(getattr(one, f.name), getattr(fk, f.name)[[1]])
+    batch = fk.reshape((1, model.n_branches))
+    assert batch.link_R.shape == (1, model.n_branches, 7, 3, 3)
+    assert ChainKinematics(fk.axes, fk.points, fk.R, fk.P).take(0).link_t is None
+
+
+def test_the_old_dictionary_access_warns_and_gives_the_attribute():
+    model = CATALOGUE["paper-3rrrs"]
+    fk, _ = _poe_of_chains(model, model.home_pose)
+    with pytest.warns(DeprecationWarning, match=r"\.P"):
+        np.testing.assert_array_equal(fk["P"], fk.P)
+    with pytest.warns(DeprecationWarning), pytest.raises(KeyError, match="J"):
+        fk["J"]

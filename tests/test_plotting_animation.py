@@ -75,7 +75,7 @@ def test_the_pose_marks_the_jam_and_the_released_backup_only_after_the_jam():
     jammed = next(c for c in after.collections if c.get_gid() == "jammed joint")
     frozen = SIM.chain.kinematics(
         SIM.chain.theta(SIM.backup_angle[45:46], SIM.joint_values[45:46, 0])
-    )["frozen"][0]
+    ).frozen[0]
     np.testing.assert_allclose(np.ravel(jammed._offsets3d), frozen, atol=1e-12)
     # the trace is the platform point's path up to the instant
     trace = next(ln for ln in after.lines if ln.get_gid() == "trace")

@@ -100,9 +100,9 @@ def test_crossing_an_actuation_singularity_is_reported():
     last = first - 1
     th = sim.chain.theta(sim.backup_angle[last], sim.joint_values[last, 0])
     th_new, J_new = sim.chain.follow(th, poses[last], poses[first])
-    J_jam = sim.chain.kinematics(np.zeros((1, 6)))["J"][0]
+    J_jam = sim.chain.kinematics(np.zeros((1, 6))).J[0]
     sign_jam = np.sign(np.linalg.det(_rows_in_service(model, sim, sim.jam_pose, J_jam)))
-    J_new = sim.chain.kinematics(th_new[None])["J"][0]
+    J_new = sim.chain.kinematics(th_new[None]).J[0]
     assert np.sign(np.linalg.det(_rows_in_service(model, sim, poses[first], J_new))) != sign_jam
     J_last = sim.chain.jacobian(sim.backup_angle[last], sim.joint_values[last, 0])
     assert np.sign(np.linalg.det(_rows_in_service(model, sim, poses[last], J_last))) == sign_jam

@@ -77,6 +77,7 @@ from __future__ import annotations
 from ..backups import BackupLocation  # noqa: F401 (an old import path: ftjam.kinematics.BackupLocation)
 from ._forward import (
     BranchChain,
+    ChainKinematics,
     platform_rotation,
     pose_from_platform,
     products_of_exponentials,
@@ -111,5 +112,6 @@ __all__ = [
     "products_of_exponentials",
     "twist_columns",
     "BranchChain",
+    "ChainKinematics",
     "ParallelManipulator",
 ]

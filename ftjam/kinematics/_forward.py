@@ -8,7 +8,8 @@ columns of eq. (1) (:func:`twist_columns`) and the forward kinematics of a confi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import warnings
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -19,6 +20,7 @@ from ..screws import joint_twists, point_in_frame
 __all__ = [
     "platform_rotation",
     "pose_from_platform",
+    "ChainKinematics",
     "products_of_exponentials",
     "twist_columns",
     "BranchChain",
@@ -123,6 +125,97 @@ def _mm(A, B):
     return A[:, 0, None] * B[0][None] + A[:, 1, None] * B[1][None] + A[:, 2, None] * B[2][None]
 
 
+@dataclass(frozen=True)
+class ChainKinematics:
+    r"""The products of exponentials of chains: where every joint and the platform are.
+
+    What :func:`products_of_exponentials` returns, for ``N`` chains (the leading dimensions
+    are those of the batch; the model's own batches keep their pose and branch dimensions).
+
+    Attributes
+    ----------
+    axes, points : numpy.ndarray, shape (N, 6, 3)
+        Each joint's axis and a point on it, moved by the joints before it (a prismatic joint
+        repeats the point of the joint before it), world frame.
+    R : numpy.ndarray, shape (N, 3, 3)
+        The platform's rotation.
+    P : numpy.ndarray, shape (N, 3)
+        The platform point.
+    link_R : numpy.ndarray, shape (N, 7, 3, 3), or None
+        The rotation of the rigid motion ``X -> link_R X + link_t`` of the link after each
+        joint (entry 0: the first link, which does not move); None when not computed.
+    link_t : numpy.ndarray, shape (N, 7, 3), or None
+        Its translation.
+
+    Examples
+    --------
+    >>> from ftjam.model import example_manipulator
+    >>> ch = example_manipulator().chains(example_manipulator().home_pose)
+    >>> fk = products_of_exponentials(np.zeros((1, 6)), ch.axes[:1], ch.points[:1],
+    ...                               np.zeros((1, 6), bool), ch.R[0], ch.P[0])
+    >>> fk.P.shape, fk.link_R.shape
+    ((1, 3), (1, 7, 3, 3))
+    """
+
+    axes: np.ndarray
+    points: np.ndarray
+    R: np.ndarray
+    P: np.ndarray
+    link_R: np.ndarray | None = field(default=None, repr=False)
+    link_t: np.ndarray | None = field(default=None, repr=False)
+
+    def take(self, index):
+        """The chains ``index`` (any NumPy index of the leading dimension) of every array.
+
+        Parameters
+        ----------
+        index : int, slice or array_like
+
+        Returns
+        -------
+        ChainKinematics
+        """
+        return type(self)(**{f.name: _take(getattr(self, f.name), index) for f in fields(self)})
+
+    def reshape(self, batch):
+        """The same kinematics with the leading dimension reshaped to ``batch``.
+
+        Parameters
+        ----------
+        batch : tuple of int
+
+        Returns
+        -------
+        ChainKinematics
+        """
+        return type(self)(**{f.name: _reshape(getattr(self, f.name), batch) for f in fields(self)})
+
+    def __getitem__(self, key):
+        """Deprecated dictionary access (``fk["P"]``): use the attribute (``fk.P``).
+
+        Parameters
+        ----------
+        key : str
+        """
+        warnings.warn(
+            f"ChainKinematics[{key!r}] is deprecated; use the attribute .{key}",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        try:
+            return getattr(self, key)
+        except AttributeError:
+            raise KeyError(key) from None
+
+
+def _take(value, index):
+    return None if value is None else value[index]
+
+
+def _reshape(value, batch):
+    return None if value is None else value.reshape(tuple(batch) + value.shape[1:])
+
+
 def _poe(theta, axes0, points0, prismatic, base_points, M_R, M_p, links=True):
     r"""Products of exponentials (module notes) of flat joint values ``theta`` (N, 6).
 
@@ -170,16 +263,14 @@ def _poe(theta, axes0, points0, prismatic, base_points, M_R, M_p, links=True):
         RG = _mm(RG, Rk)
         if links:
             link_R[k + 1], link_t[k + 1] = RG, tG
-    out = {
-        "axes": np.transpose(axes, (2, 0, 1)),
-        "points": np.transpose(points, (2, 0, 1)),
-        "R": np.transpose(_mm(RG, M_R[:, :, None]), (2, 0, 1)),
-        "P": (_mv(RG, M_p[:, None]) + tG).T,
-    }
-    if links:
-        out["link_R"] = np.transpose(link_R, (3, 0, 1, 2))
-        out["link_t"] = np.transpose(link_t, (2, 0, 1))
-    return out
+    return ChainKinematics(
+        axes=np.transpose(axes, (2, 0, 1)),
+        points=np.transpose(points, (2, 0, 1)),
+        R=np.transpose(_mm(RG, M_R[:, :, None]), (2, 0, 1)),
+        P=(_mv(RG, M_p[:, None]) + tG).T,
+        link_R=np.transpose(link_R, (3, 0, 1, 2)) if links else None,
+        link_t=np.transpose(link_t, (2, 0, 1)) if links else None,
+    )
 
 
 #: Twist columns of eq. (1), batched (the one formula, :func:`ftjam.screws.joint_twists`).
@@ -219,11 +310,11 @@ def products_of_exponentials(theta, axes, points, prismatic, M_R, M_p, base_poin
 
     Returns
     -------
-    dict of str to numpy.ndarray
-        ``"axes"``, ``"points"`` (N, 6, 3): each joint's axis and point moved by the joints
+    ChainKinematics
+        ``axes``, ``points`` (N, 6, 3): each joint's axis and point moved by the joints
         before it (a prismatic joint repeats the point of the joint before it);
-        ``"R"`` (N, 3, 3) and ``"P"`` (N, 3): the platform; ``"link_R"`` (N, 7, 3, 3) and
-        ``"link_t"`` (N, 7, 3): the rigid motion ``X -> link_R X + link_t`` of the link after
+        ``R`` (N, 3, 3) and ``P`` (N, 3): the platform; ``link_R`` (N, 7, 3, 3) and
+        ``link_t`` (N, 7, 3): the rigid motion ``X -> link_R X + link_t`` of the link after
         each joint (entry 0: the first link, which does not move).
 
     Examples
@@ -233,7 +324,7 @@ def products_of_exponentials(theta, axes, points, prismatic, M_R, M_p, base_poin
     >>> ch = m.chains(m.home_pose)
     >>> fk = products_of_exponentials(np.zeros((1, 6)), ch.axes[:1], ch.points[:1],
     ...                               np.zeros((1, 6), bool), ch.R[0], ch.P[0])
-    >>> np.round(fk["P"], 9) + 0.0
+    >>> np.round(fk.P, 9) + 0.0
     array([[0.   , 0.   , 0.416]])
     """
     theta = check_array(theta, "theta", shape=(None, 6))
@@ -347,20 +438,20 @@ def _chain(fk, q, link_frames):
     is carried along by its link (:meth:`~ftjam.kinematics.ParallelManipulator.link_frame`).
     """
     origins, rotations = {}, {}
-    for k in range(fk["link_t"].shape[-2]):  # the base and the link after each joint
-        origins[k] = fk["link_t"][..., k, :]
-        rotations[k] = fk["link_R"][..., k, :, :]
+    for k in range(fk.link_t.shape[-2]):  # the base and the link after each joint
+        origins[k] = fk.link_t[..., k, :]
+        rotations[k] = fk.link_R[..., k, :, :]
     for name, (k, o0, F0) in link_frames.items():
-        RG, tG = fk["link_R"][..., k, :, :], fk["link_t"][..., k, :]
+        RG, tG = fk.link_R[..., k, :, :], fk.link_t[..., k, :]
         origins[name] = point_in_frame(RG, tG, o0)
         rotations[name] = RG @ F0
     return BranchChain(
         q=q,
-        axes=fk["axes"],
-        points=fk["points"],
-        centre=fk["points"][..., 5, :],
-        R=fk["R"],
-        P=fk["P"],
+        axes=fk.axes,
+        points=fk.points,
+        centre=fk.points[..., 5, :],
+        R=fk.R,
+        P=fk.P,
         link_origins=origins,
         link_rotations=rotations,
     )

@@ -270,10 +270,10 @@ def newton(model, theta, b_idx, R_t, p_t, tol, n_it):
     todo = np.arange(n)
     for it in range(n_it + 1):
         if it == 0 and not theta.any():  # all at home: the home chain is known
-            fk = {k: model._home_fk[k][b_idx] for k in ("axes", "points", "R", "P")}
+            fk = model._home_fk.take(b_idx)
         else:
             fk = model._fk(theta[todo], b_idx[todo], links=False)
-        err = pose_error(R_t[todo], p_t[todo], fk["R"], fk["P"], L)
+        err = pose_error(R_t[todo], p_t[todo], fk.R, fk.P, L)
         res = np.abs(err).max(axis=-1)
         J = model._jacobian_of(fk, b_idx=b_idx[todo])
         J = unit_free_jacobian(J, L, model._prismatic[b_idx[todo]])

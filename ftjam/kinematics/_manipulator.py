@@ -228,7 +228,7 @@ class ParallelManipulator:
     # -- forward kinematics ---------------------------------------------------------------
 
     def _fk(self, theta, b_idx=None, links=True):
-        """PoE of joint values ``theta`` from home: axes, points, links, R, P.
+        """PoE of joint values ``theta`` from home: a :class:`ChainKinematics`.
 
         ``theta`` is (..., nb, 6) for every branch, or (n, 6) of the branches ``b_idx`` (n,).
         """
@@ -250,12 +250,12 @@ class ParallelManipulator:
             self._M_p,
             links,
         )
-        return {k: v.reshape(batch + v.shape[1:]) for k, v in out.items()}
+        return out.reshape(batch)
 
     def _jacobian_of(self, fk, P=None, b_idx=None):
         """Twist columns ``[a; a x (P - A)]`` (R) and ``[0; a]`` (P): (..., nb, 6, 6)."""
         prismatic = self._prismatic if b_idx is None else self._prismatic[b_idx]
-        return _twists(fk["axes"], fk["points"], fk["P"] if P is None else P, prismatic)
+        return _twists(fk.axes, fk.points, fk.P if P is None else P, prismatic)
 
     def _chain_of(self, theta):
         """The :class:`BranchChain` of joint values ``theta`` from home, (..., nb, 6)."""
@@ -600,11 +600,11 @@ class ParallelManipulator:
         if single and not self._prismatic.any():
             return np.stack(
                 [
-                    branch_jacobian(fk["axes"][0, i], fk["points"][0, i], poses[0, 3:])
+                    branch_jacobian(fk.axes[0, i], fk.points[0, i], poses[0, 3:])
                     for i in range(self.n_branches)
                 ]
             )
-        J = self._jacobian_of(fk, np.broadcast_to(P, fk["P"].shape))
+        J = self._jacobian_of(fk, np.broadcast_to(P, fk.P.shape))
         return J[0] if single else J
 
     def parallel_jacobian(self, pose):
@@ -723,7 +723,7 @@ class ParallelManipulator:
         poses, single, theta = self._checked(pose)
         # forward kinematics of this branch only (row by row the same products as chains())
         fk = self._fk(theta[:, branch], np.full(theta.shape[0], branch))
-        origin, R = fk["link_t"][:, k], fk["link_R"][:, k]
+        origin, R = fk.link_t[:, k], fk.link_R[:, k]
         if isinstance(link, str):
             _, o0, F0 = self.link_frames[link]
             origin = point_in_frame(R, origin, o0[branch])

@@ -82,7 +82,13 @@ from __future__ import annotations
 # path's checks, twists and generators) and _chain (the reconfigured branch) <- _result (the
 # simulation's result) <- _simulation (simulate_jam); _planar_jam (the planar 3-RRR) uses
 # _status and _path.
-from ._chain import MAX_NEWTON_STEP, NEWTON_ITERATIONS, RETRY_FACTOR, ReconfiguredBranch
+from ._chain import (
+    MAX_NEWTON_STEP,
+    NEWTON_ITERATIONS,
+    RETRY_FACTOR,
+    ReconfiguredBranch,
+    ReconfiguredKinematics,
+)
 from ._path import circle_path, line_path, path_twists
 from ._planar_jam import PlanarJamSimulation, planar_circle_path, simulate_planar_jam
 from ._result import JamSimulation
@@ -99,6 +105,7 @@ __all__ = [
     "line_path",
     "circle_path",
     "ReconfiguredBranch",
+    "ReconfiguredKinematics",
     "JamSimulation",
     "simulate_jam",
     "PlanarJamSimulation",

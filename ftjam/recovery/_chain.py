@@ -8,7 +8,7 @@ Newton's method by continuation from the jam configuration (:meth:`ReconfiguredB
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -18,6 +18,7 @@ from ..kinematics import (
     IK_RESIDUAL,
     STEP_ANGLE,
     STEP_LENGTH,
+    ChainKinematics,
     platform_rotation,
     pose_from_platform,
     products_of_exponentials,
@@ -25,7 +26,13 @@ from ..kinematics import (
 )
 from ..screws import unit_free_jacobian
 
-__all__ = ["NEWTON_ITERATIONS", "MAX_NEWTON_STEP", "RETRY_FACTOR", "ReconfiguredBranch"]
+__all__ = [
+    "NEWTON_ITERATIONS",
+    "MAX_NEWTON_STEP",
+    "RETRY_FACTOR",
+    "ReconfiguredBranch",
+    "ReconfiguredKinematics",
+]
 
 #: Newton iterations allowed per continuation step of the new chain (it usually needs 2-4).
 NEWTON_ITERATIONS = 30
@@ -34,6 +41,27 @@ NEWTON_ITERATIONS = 30
 MAX_NEWTON_STEP = 0.5
 #: How many times shorter the continuation steps are on the second try of an instant.
 RETRY_FACTOR = 4
+
+
+@dataclass(frozen=True, kw_only=True)
+class ReconfiguredKinematics(ChainKinematics):
+    """The forward kinematics of a branch after the jam (:meth:`ReconfiguredBranch.kinematics`).
+
+    The :class:`~ftjam.kinematics.ChainKinematics` of the new chain, with its twist columns
+    and the jammed joint's point.
+
+    Attributes
+    ----------
+    axes, points, R, P, link_R, link_t : numpy.ndarray
+        Those of :class:`~ftjam.kinematics.ChainKinematics`, for the new chain.
+    J : numpy.ndarray, shape (N, 6, 6)
+        The twist columns of the moving joints in chain order (the new branch Jacobian).
+    frozen : numpy.ndarray, shape (N, 3)
+        The jammed joint's point, carried by its link.
+    """
+
+    J: np.ndarray
+    frozen: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -139,7 +167,7 @@ class ReconfiguredBranch:
 
         Returns
         -------
-        dict of str to numpy.ndarray
+        ReconfiguredKinematics
             That of :func:`ftjam.kinematics.products_of_exponentials` (``axes``, ``points``,
             ``R``, ``P``, ``link_R``, ``link_t``), with ``J`` (N, 6, 6): the twist columns of
             the moving joints in chain order, and ``frozen`` (N, 3): the jammed joint's point.
@@ -156,16 +184,16 @@ class ReconfiguredBranch:
             np.broadcast_to(self.base_point, (n, 3)),
         )
         prismatic = np.broadcast_to(self.prismatic, (n, 6))
-        fk["J"] = twist_columns(fk["axes"], fk["points"], fk["P"], prismatic)
         # the frozen joint moves with the link after the moving joints before it (the backup
         # is before it when it sits on a link up to the jammed joint's)
         before = sum(1 for k in self.order if 0 <= k < self.joint)
         before += int(self.link <= self.joint)
-        fk["frozen"] = (
-            np.einsum("nij,j->ni", fk["link_R"][:, before], self.frozen_point)
-            + fk["link_t"][:, before]
+        return ReconfiguredKinematics(
+            **{f.name: getattr(fk, f.name) for f in fields(fk)},
+            J=twist_columns(fk.axes, fk.points, fk.P, prismatic),
+            frozen=np.einsum("nij,j->ni", fk.link_R[:, before], self.frozen_point)
+            + fk.link_t[:, before],
         )
-        return fk
 
     def pose(self, backup_angle, joint_values):
         """The platform pose that the new chain reaches at a backup angle and joint readings.
@@ -185,7 +213,7 @@ class ReconfiguredBranch:
         th = self.theta(backup_angle, joint_values)
         single = th.ndim == 1
         fk = self.kinematics(th.reshape(-1, 6))
-        out = pose_from_platform(fk["R"], fk["P"])
+        out = pose_from_platform(fk.R, fk.P)
         return out[0] if single else out
 
     def jacobian(self, backup_angle, joint_values):
@@ -202,7 +230,7 @@ class ReconfiguredBranch:
         """
         th = self.theta(backup_angle, joint_values)
         single = th.ndim == 1
-        J = self.kinematics(th.reshape(-1, 6))["J"]
+        J = self.kinematics(th.reshape(-1, 6)).J
         return J[0] if single else J
 
     def _newton(self, theta, R_t, p_t):
@@ -219,12 +247,12 @@ class ReconfiguredBranch:
         col = np.where(self.prismatic, L, 1.0)
         for _ in range(NEWTON_ITERATIONS + 1):
             fk = self.kinematics(theta[None])
-            rot = Rotation.from_matrix(R_t @ fk["R"][0].T).as_rotvec()
-            err = np.concatenate([rot, (p_t - fk["P"][0]) / L])
+            rot = Rotation.from_matrix(R_t @ fk.R[0].T).as_rotvec()
+            err = np.concatenate([rot, (p_t - fk.P[0]) / L])
             res = float(np.abs(err).max())
             if not math.isfinite(res):
                 return None
-            J = fk["J"][0]
+            J = fk.J[0]
             Ju = unit_free_jacobian(J, L, self.prismatic)
             try:
                 step = np.linalg.solve(Ju, err)

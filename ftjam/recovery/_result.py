@@ -202,8 +202,8 @@ class JamSimulation:
                     rows = after & self.followed
                     moving = [k for k in self.chain.order if k >= 0]
                     where = [self.chain.order.index(k) for k in moving]
-                    pts[np.ix_(rows, moving)] = fk["points"][rows][:, where]
-                    pts[rows, self.joint] = fk["frozen"][rows]
+                    pts[np.ix_(rows, moving)] = fk.points[rows][:, where]
+                    pts[rows, self.joint] = fk.frozen[rows]
                 k = self.chain.link
                 pts = np.concatenate([pts[:, :k], self.backup_points[:, None], pts[:, k:]], 1)
             line = np.concatenate(

@@ -233,7 +233,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     # -- continuation after the jam
     status = np.where(np.arange(T) < jam_index, RecoveryStatus.HEALTHY, 0).astype(np.int8)
     thetas = np.zeros((T, 6))
-    J0 = chain.kinematics(np.zeros((1, 6)))["J"][0]
+    J0 = chain.kinematics(np.zeros((1, 6))).J[0]
     if _branch_singular(J0, L, c_prismatic):
         status[jam_index:] = RecoveryStatus.SINGULAR_RECONFIGURATION
     else:
@@ -273,7 +273,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     lost = np.flatnonzero(after & (status != RecoveryStatus.FOLLOWED))
     if done.size:
         fk = chain.kinematics(thetas[done])
-        Jn = fk["J"]
+        Jn = fk.J
         inv_n = np.linalg.inv(Jn)
         r_n = np.einsum("tij,tj->ti", inv_n, twists[done])
         moving = [k for k in order if k >= 0]
@@ -285,8 +285,8 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         joint_rates[done, branch, joint] = 0.0
         backup_angle[done] = thetas[done, pos_r]
         backup_rate[done] = r_n[:, pos_r]
-        backup_axes[done] = fk["axes"][:, pos_r]
-        backup_points[done] = fk["points"][:, pos_r]
+        backup_axes[done] = fk.axes[:, pos_r]
+        backup_points[done] = fk.points[:, pos_r]
         rows_n = _service_rows(inv_h[done], inv_n, model.active, branch, joint, order)
         # the sign of det J_a^-1 in service at the jam itself (theta = 0, the pose at `at`)
         inv_jam = np.linalg.inv(model.branch_jacobians(jam_pose))[None]
