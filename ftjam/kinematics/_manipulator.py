@@ -35,6 +35,23 @@ def _deprecated(old, new):
     )
 
 
+def _renamed(old, new, why):
+    """The method ``old`` of a pose, deprecated: it warns and returns ``new(pose)``."""
+
+    def method(self, pose):
+        _deprecated(old, new)
+        return getattr(self, new)(pose)
+
+    method.__name__ = old
+    method.__qualname__ = f"ParallelManipulator.{old}"
+    method.__doc__ = (
+        f"Deprecated name of :meth:`{new}` ({why}).\n\n"
+        f"Warns with a :class:`DeprecationWarning` and returns ``{new}(pose)``.\n\n"
+        "Parameters\n----------\npose : array_like, shape (6,) or (M, 6)\n"
+    )
+    return method
+
+
 class ParallelManipulator:
     r"""A parallel manipulator of branches of six one-DOF joints, from its description.
 
@@ -422,17 +439,9 @@ class ParallelManipulator:
         q = theta + self._home_q
         return q[0] if single else q
 
-    def joint_angles(self, pose):
-        """Deprecated name of :meth:`inverse_kinematics` (it returns metres for a prismatic joint).
-
-        Warns with a :class:`DeprecationWarning` and returns ``inverse_kinematics(pose)``.
-
-        Parameters
-        ----------
-        pose : array_like, shape (6,) or (M, 6)
-        """
-        _deprecated("joint_angles", "inverse_kinematics")
-        return self.inverse_kinematics(pose)
+    joint_angles = _renamed(
+        "joint_angles", "inverse_kinematics", "it returns metres for a prismatic joint"
+    )
 
     def chains(self, pose):
         """Forward kinematics of the inverse-kinematics solution of every branch.
@@ -545,17 +554,9 @@ class ParallelManipulator:
         poses, single = _as_poses(pose)
         return poses[0, 3:] if single else poses[:, 3:]
 
-    def platform_point(self, pose):
-        """Deprecated name of :meth:`platform_origin` (beside :meth:`platform_points`, it misled).
-
-        Warns with a :class:`DeprecationWarning` and returns ``platform_origin(pose)``.
-
-        Parameters
-        ----------
-        pose : array_like, shape (6,) or (M, 6)
-        """
-        _deprecated("platform_point", "platform_origin")
-        return self.platform_origin(pose)
+    platform_point = _renamed(
+        "platform_point", "platform_origin", "beside platform_points, it misled"
+    )
 
     # -- Jacobians ------------------------------------------------------------------------
 
