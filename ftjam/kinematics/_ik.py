@@ -13,9 +13,9 @@ the model's methods call them.
 Why a Newton loop of its own and not :func:`scipy.optimize.root`: SciPy solves one system at a
 time, and a study solves hundreds of thousands of 6x6 branch problems. Solving the 1,800 branch
 problems of 300 Gough-Stewart poses one by one with ``scipy.optimize.root`` (``hybr``, with
-the exact Jacobian) took about 480 times as long as :func:`solve` does for all of them at
-once, for solutions that agree to 3e-16; the loop here is the batched form of the same
-Newton step.
+the exact Jacobian, 29,493 evaluations of one problem each) took about 300 times as long as
+:func:`solve` does for all of them at once, for solutions that agree to 3e-16; the loop here
+is the batched form of the same Newton step.
 """
 
 from __future__ import annotations
