@@ -73,7 +73,8 @@ from __future__ import annotations
 
 # The package's parts, imported one way: _forward (the pose convention, products of
 # exponentials, twist columns, the chains) <- _ik (Newton's method, its cache and the sampler
-# of reachable poses) <- _manipulator (the model's class, which calls both).
+# of reachable poses), _jacobians (eqs. 1, 6 and 9 on solved poses) <- _manipulator (the
+# model's class, which calls them).
 from ..backups import BackupLocation  # noqa: F401 (an old import path: ftjam.kinematics.BackupLocation)
 from ._forward import (
     BranchChain,

@@ -3,8 +3,8 @@ r"""The model: :class:`ParallelManipulator`, a parallel manipulator read from it
 The class reads a :class:`~ftjam.description.ManipulatorDescription` into the home screws of
 its branches and answers, on one pose or a batch: the forward kinematics (products of
 exponentials, ``_forward``), the inverse kinematics (Newton's method by continuation, ``_ik``),
-the branch and parallel Jacobians of eqs. (1) and (6), the link frames of eq. (9) and the
-points that the figures draw. Its backup locations are assembled by
+the branch and parallel Jacobians of eqs. (1) and (6) and the link frames of eq. (9)
+(``_jacobians``), and the points that the figures draw. Its backup locations are assembled by
 :func:`ftjam.backups.locations_from_description`.
 """
 
@@ -16,12 +16,10 @@ from collections import OrderedDict
 import numpy as np
 
 from ..backups import locations_from_description
-from ..checks import TOL, check_array, check_index
+from ..checks import check_array, check_index
 from ..description import ManipulatorDescription
-from ..jacobians import branch_jacobian, split_active_passive
-from ..jacobians import parallel_jacobian as _core_parallel_jacobian
-from ..screws import point_in_frame, unit_free_jacobian
-from . import _ik
+from ..jacobians import split_active_passive
+from . import _ik, _jacobians
 from ._forward import BranchChain, _as_poses, _chain, _poe, _twists, platform_rotation
 from ._ik import REASONS, IKStatus, sample_reachable
 
@@ -595,18 +593,7 @@ class ParallelManipulator:
         >>> np.round(J[0, :, 0], 3) + 0.0
         array([ 0.   ,  1.   ,  0.   ,  0.316,  0.   , -0.3  ])
         """
-        poses, single, theta = self._checked(pose)
-        fk = self._fk(theta, links=False)  # the twists need no link frames
-        P = poses[:, None, 3:]
-        if single and not self._prismatic.any():
-            return np.stack(
-                [
-                    branch_jacobian(fk.axes[0, i], fk.points[0, i], poses[0, 3:])
-                    for i in range(self.n_branches)
-                ]
-            )
-        J = self._jacobian_of(fk, np.broadcast_to(P, fk.P.shape))
-        return J[0] if single else J
+        return _jacobians.branch_jacobians(self, *self._checked(pose))
 
     def parallel_jacobian(self, pose):
         r"""The Jacobian ``J_a`` of eq. (6), active joints :attr:`active`: (6, 6) or (M, 6, 6).
@@ -652,24 +639,7 @@ class ParallelManipulator:
         >>> round(float(np.linalg.det(J_a)), 4)
         -0.9196
         """
-        Js = self.branch_jacobians(pose)
-        L = self.length_scale
-        Ju = unit_free_jacobian(Js, L, self._prismatic)
-        if Js.ndim == 3:
-            Ja = _core_parallel_jacobian(list(Ju), self.active)
-        else:
-            inv = np.linalg.inv(Ju)
-            rows = np.concatenate([inv[:, i, list(act), :] for i, act in enumerate(self.active)], 1)
-            s = np.linalg.svd(rows, compute_uv=False)
-            bad = np.flatnonzero(s[:, -1] <= TOL * np.maximum(s[:, 0], 1.0))
-            if bad.size:
-                raise ValueError(
-                    f"pose {int(bad[0])} of the batch: the stacked active rows (J_a^-1) are "
-                    "singular (an actuation singularity)"
-                )
-            Ja = np.linalg.inv(rows)
-        act = np.concatenate([self._prismatic[i, list(a)] for i, a in enumerate(self.active)])
-        return Ja * np.array([1.0, 1.0, 1.0, L, L, L])[:, None] / np.where(act, L, 1.0)
+        return _jacobians.parallel_jacobian(self, self.branch_jacobians(pose))
 
     def active_passive(self, pose):
         """The branch Jacobians split into active and passive columns, per branch.
@@ -721,12 +691,4 @@ class ParallelManipulator:
         """
         k = self.link_index(link)
         branch = check_index(branch, self.n_branches, "branch")
-        poses, single, theta = self._checked(pose)
-        # forward kinematics of this branch only (row by row the same products as chains())
-        fk = self._fk(theta[:, branch], np.full(theta.shape[0], branch))
-        origin, R = fk.link_t[:, k], fk.link_R[:, k]
-        if isinstance(link, str):
-            _, o0, F0 = self.link_frames[link]
-            origin = point_in_frame(R, origin, o0[branch])
-            R = R @ F0[branch]
-        return (origin[0], R[0]) if single else (origin, R)
+        return _jacobians.link_frame(self, k, link, branch, *self._checked(pose)[1:])
