@@ -240,7 +240,9 @@ class ReconfiguredBranch:
         ``L = length_scale``, ``e = [rotvec(R_t R^T); (p_t - P) / L]``,
         ``J~ = D_t J D_q`` and the step ``D_q J~^{-1} e`` (at most :data:`MAX_NEWTON_STEP` in
         every unit-free component); it stops when ``max |e| < IK_RESIDUAL``. Returns the
-        values and the Jacobian ``J`` (in the model's units) there.
+        values and the Jacobian ``J`` (in the model's units) there. The step, its cap and the
+        stop are the model's, so that the new chain and the model's inverse kinematics decide
+        alike; ``scipy.optimize.root`` has neither this cap nor this stop.
         """
         theta = theta.copy()
         L = float(self.length_scale)
