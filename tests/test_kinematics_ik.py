@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import example, given, settings
+from hypothesis import example, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import ftjam
 import ftjam.workers
+from conftest import fewer_examples
 from ftjam.kinematics import IKStatus
 
 CATALOGUE = {name: ftjam.builtin_manipulator(name) for name in ftjam.builtin_manipulators()}
@@ -145,7 +146,7 @@ def test_the_inverse_kinematics_does_not_depend_on_the_unit_of_length(name):
         _same_ik_in_another_unit(name, factor, poses)
 
 
-@settings(max_examples=8, deadline=None)
+@fewer_examples(8)
 @example(name="6-rus", exponent=-4.0)
 @given(name=st.sampled_from(sorted(CATALOGUE)), exponent=st.floats(-4.0, 4.0))
 def test_the_inverse_kinematics_in_any_unit(name, exponent):
