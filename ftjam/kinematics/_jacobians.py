@@ -51,8 +51,9 @@ def parallel_jacobian(model, Js):
                 "singular (an actuation singularity)"
             )
         Ja = np.linalg.inv(rows)
-    act = np.concatenate([model._prismatic[i, list(a)] for i, a in enumerate(model.active)])
-    return Ja * np.array([1.0, 1.0, 1.0, L, L, L])[:, None] / np.where(act, L, 1.0)
+    return (
+        Ja * np.array([1.0, 1.0, 1.0, L, L, L])[:, None] / np.where(model._active_prismatic, L, 1.0)
+    )
 
 
 def link_frame(model, k, link, branch, single, theta):

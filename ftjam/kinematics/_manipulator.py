@@ -125,6 +125,10 @@ class ParallelManipulator:
         self._axes0 = np.array([b.axes for b in br])  # (nb, 6, 3)
         self._points0 = np.array([b.points for b in br])
         self._prismatic = np.array([[t == "P" for t in b.joint_types] for b in br])
+        # which actuated joints (branch by branch, the order of J_a) are prismatic
+        self._active_prismatic = np.concatenate(
+            [self._prismatic[i, list(a)] for i, a in enumerate(self.active)]
+        )
         self._home_q = np.array([b.home_joint_values for b in br])
         self._M_R = platform_rotation(*self.home_pose[:3])
         self._M_p = self.home_pose[3:].copy()

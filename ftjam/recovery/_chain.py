@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..checks import check_array
 from ..kinematics import (
@@ -20,6 +19,7 @@ from ..kinematics import (
     STEP_LENGTH,
     ChainKinematics,
     platform_rotation,
+    pose_error,
     pose_from_platform,
     products_of_exponentials,
     twist_columns,
@@ -249,8 +249,7 @@ class ReconfiguredBranch:
         col = np.where(self.prismatic, L, 1.0)
         for _ in range(NEWTON_ITERATIONS + 1):
             fk = self.kinematics(theta[None])
-            rot = Rotation.from_matrix(R_t @ fk.R[0].T).as_rotvec()
-            err = np.concatenate([rot, (p_t - fk.P[0]) / L])
+            err = pose_error(R_t, p_t, fk.R[0], fk.P[0], L)
             res = float(np.abs(err).max())
             if not math.isfinite(res):
                 return None

@@ -177,7 +177,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     L = model.length_scale
     # the prismatic rows of J_a^-1 (healthy, and in service: the revolute backup's row in the
     # jammed joint's slot), for the unit-free tests of singularity
-    act_h = np.concatenate([model._prismatic[i, list(a)] for i, a in enumerate(model.active)])
+    act_h = model._active_prismatic
     bad = np.flatnonzero(_actuation_singular(rows_h, L, act_h))
     if bad.size:
         raise ValueError(
