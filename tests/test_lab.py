@@ -2,7 +2,8 @@
 
 Every test starts the README's command, ``make lab``, with a free loopback port, a random token
 and ``--no-browser``, waits (bounded) until the server answers, and stops it through
-``/api/shutdown``, then checks that no process it started (server, kernels) is left. The server
+``/api/shutdown``, then checks that no process it started (server, kernels) is left and that
+the server's log shows no exception its handlers did not catch. The server
 tests open a notebook of ``notebooks/`` and every MyST chapter of ``book/`` through the contents
 API (a chapter must come back as a notebook: jupytext), run their cells in a kernel that the
 server started, talking to it over the kernel's websocket, and save a chapter back. The browser
@@ -11,6 +12,10 @@ application shell loads with no console error, opens a chapter as a double click
 a tiny ipywidgets notebook: the slider renders, follows the kernel, and a value typed into it
 reaches the kernel. It skips, saying why, when Chromium is missing. The lab runs with an empty
 home directory, which must stay empty.
+
+One server error is excused, and only as often as the server's log shows it: jupyter_server's
+race of listing a kernel in the instant it starts (a 500 of ``GET /api/kernels`` that the
+lab's next poll repairs; see ``_RACE_MESSAGES``).
 """
 
 from __future__ import annotations
@@ -46,6 +51,20 @@ SERVER_START, CELL, PAGE = 90, 120, 90
 
 _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
+#: The server's record of an exception no handler caught: its first line and indented block.
+_UNCAUGHT = re.compile(r"^\[E [^\]]*\] Uncaught exception (\S+) (\S+).*\n((?:[ \t].*\n?)*)", re.M)
+
+#: The one server error the lab may show. jupyter_server 2.x puts a kernel that has just
+#: started into its list one event-loop turn before it stamps the kernel's activity, so a
+#: ``GET /api/kernels`` in that turn reads ``last_activity`` unset in ``kernel_model`` and
+#: answers 500; the lab's next poll lists the kernel. Known upstream (jupyter/notebook#5345 for
+#: the same window in the culler, jupyter-server/enterprise_gateway#1395 for the listing) and
+#: not fixed in jupyter_server 2.21.3.
+_RACE_MESSAGES = (
+    "'last_activity' trait of a ServerKernelManager instance expected a datetime",
+    "object has no attribute 'last_activity'",
+)
+
 
 def _toc_chapters():
     """The MyST chapters of book/ in the order of ``_toc.yml`` (root first)."""
@@ -72,8 +91,8 @@ def _free_port():
 class Lab:
     """A running ``make lab``: its port, token, REST calls and the processes it started."""
 
-    def __init__(self, port, token, process):
-        self.port, self.token, self.process = port, token, process
+    def __init__(self, port, token, process, log_path):
+        self.port, self.token, self.process, self.log_path = port, token, process, log_path
         self.url = f"http://127.0.0.1:{port}"
         self.seen = {}  # pid -> psutil.Process of every descendant ever observed
         self.cmdlines = {}  # pid -> its command line, as first observed
@@ -89,6 +108,10 @@ class Lab:
         with urllib.request.urlopen(request, timeout=timeout) as response:
             text = response.read().decode()
         return json.loads(text) if text else None
+
+    def server_log(self):
+        """Everything the server has printed so far."""
+        return (self.log_path).read_text()
 
     def record_processes(self):
         try:
@@ -145,11 +168,11 @@ def running_lab(tmp_path):
         stderr=subprocess.STDOUT,
         start_new_session=True,
     )
-    lab = Lab(port, token, process)
+    lab = Lab(port, token, process, tmp_path / "lab.log")
 
     def server_log():
         log.flush()
-        return (tmp_path / "lab.log").read_text()[-4000:]
+        return lab.server_log()[-4000:]
 
     try:
         deadline = time.monotonic() + SERVER_START
@@ -175,6 +198,8 @@ def running_lab(tmp_path):
         except subprocess.TimeoutExpired:
             pytest.fail(f"make lab still runs 60 s after /api/shutdown:\n{server_log()}")
         assert process.returncode == 0, server_log()
+        uncaught = unexplained_server_errors(lab.server_log())
+        assert not uncaught, "the server raised:\n" + "\n".join(uncaught)
         deadline = time.monotonic() + 10
         while lab.alive() and time.monotonic() < deadline:
             time.sleep(0.2)
@@ -199,6 +224,46 @@ def running_lab(tmp_path):
             except psutil.NoSuchProcess:
                 pass
         log.close()
+
+
+def _is_kernel_list_race(method, path, block):
+    last_line = block.strip().splitlines()[-1] if block.strip() else ""
+    return (
+        (method, path.split("?")[0]) == ("GET", "/api/kernels")
+        and "in kernel_model" in block
+        and any(message in last_line for message in _RACE_MESSAGES)
+    )
+
+
+def kernel_list_races(log):
+    """How many times the server's log shows the upstream kernel-listing race (a 500)."""
+    return sum(_is_kernel_list_race(*record) for record in _UNCAUGHT.findall(log))
+
+
+def unexplained_server_errors(log):
+    """The uncaught exceptions of the server's log, but the upstream kernel-listing race."""
+    return [
+        f"{method} {path}:\n{block}"
+        for method, path, block in _UNCAUGHT.findall(log)
+        if not _is_kernel_list_race(method, path, block)
+    ]
+
+
+def console_errors(errors, lab):
+    """The browser's console errors, but the 500s of the upstream kernel-listing race: as many
+    failed ``GET /api/kernels`` as the server's log shows that race, and no more."""
+    failed_list = re.compile(
+        r"log: Failed to load resource: the server responded with a status of 500 "
+        rf"\(Internal Server Error\) {re.escape(lab.url)}/api/kernels(\?\d+)?$"
+    )
+    allowed = kernel_list_races(lab.server_log())
+    left = []
+    for error in errors:
+        if allowed and failed_list.match(error):
+            allowed -= 1
+        else:
+            left.append(error)
+    return left
 
 
 class Kernel:
@@ -327,6 +392,63 @@ def test_widget_and_jupytext_lab_extensions_are_enabled():
         line = re.search(rf"^\s*{re.escape(name)} v\S+ (.*)$", listing, re.M)
         assert line is not None, f"{name} is not installed:\n{listing}"
         assert line.group(1).split()[:2] == ["enabled", "OK"], line.group(0)
+
+
+# --------------------------------------------------------------------------------------
+# The server's errors.
+# --------------------------------------------------------------------------------------
+
+#: The server's record of the upstream kernel-listing race, as jupyter_server 2.21 prints it
+#: (paths shortened; the KeyError the TraitError was raised from left out).
+_RACE_RECORD = """\
+[E 2026-12-20 02:40:37.143 ServerApp] Uncaught exception GET /api/kernels?1797733855846 (127.0.0.1)
+    HTTPServerRequest(protocol='http', host='127.0.0.1:59311', method='GET', uri='/api/kernels')
+    Traceback (most recent call last):
+      File "jupyter_server/services/kernels/handlers.py", line 41, in get
+        kernels = await ensure_async(km.list_kernels())
+      File "jupyter_server/services/kernels/kernelmanager.py", line 559, in list_kernels
+        model = self.kernel_model(kernel_id)
+      File "jupyter_server/services/kernels/kernelmanager.py", line 545, in kernel_model
+        "last_activity": isoformat(kernel.last_activity),
+      File "traitlets/traitlets.py", line 849, in error
+        raise TraitError(e)
+    traitlets.traitlets.TraitError: The 'last_activity' trait of a ServerKernelManager instance \
+expected a datetime, not the NoneType None.
+[W 2026-12-20 02:40:37.160 ServerApp] wrote error: 'Unhandled error'
+[E 2026-12-20 02:40:37.160 ServerApp] 500 GET /api/kernels (127.0.0.1) 29.30ms referer=None
+"""
+
+
+def test_only_the_upstream_kernel_listing_race_is_excused():
+    """The server-log and console checks excuse the kernel-listing race, as many times as the
+    log shows it, and nothing else: another exception, another handler, another status."""
+    other = _RACE_RECORD.replace("expected a datetime", "expected a bool")
+    elsewhere = _RACE_RECORD.replace("GET /api/kernels?", "GET /api/sessions?")
+    assert kernel_list_races(_RACE_RECORD) == 1
+    assert unexplained_server_errors(_RACE_RECORD) == []
+    assert kernel_list_races(_RACE_RECORD * 2) == 2
+    for log in (other, elsewhere, _RACE_RECORD + other):
+        assert len(unexplained_server_errors(log)) == 1, log
+
+    class FakeLab:
+        url = "http://127.0.0.1:51531"
+
+        def __init__(self, log):
+            self.log = log
+
+        def server_log(self):
+            return self.log
+
+    failed = (
+        "log: Failed to load resource: the server responded with a status of 500 "
+        "(Internal Server Error) http://127.0.0.1:51531/api/kernels?1797733855846"
+    )
+    not_found = failed.replace("500", "404")
+    widget = "console.error: a widget failed"
+    assert console_errors([failed, widget], FakeLab(_RACE_RECORD)) == [widget]
+    assert console_errors([failed, failed], FakeLab(_RACE_RECORD)) == [failed]
+    assert console_errors([failed], FakeLab(other)) == [failed]
+    assert console_errors([not_found], FakeLab(_RACE_RECORD)) == [not_found]
 
 
 # --------------------------------------------------------------------------------------
@@ -645,7 +767,13 @@ def test_lab_page_loads_in_chromium_and_a_widget_renders_and_responds(chromium, 
 
             time.sleep(1)  # let late console messages arrive
             browser.evaluate("1")
-            assert not browser.errors, "console errors:\n" + "\n".join(browser.errors)
+            errors = console_errors(browser.errors, lab)
+            assert not errors, (
+                "console errors:\n"
+                + "\n".join(errors)
+                + "\nserver log:\n"
+                + lab.server_log()[-4000:]
+            )
         finally:
             if kernel is not None:
                 kernel.close()
