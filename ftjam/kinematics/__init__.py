@@ -87,6 +87,7 @@ from ._forward import (
 from ._ik import (  # noqa: F401 (_rotation_error: tests)
     DRAWS_PER_REACHABLE,
     IK_RESIDUAL,
+    MAX_NEWTON_STEP,
     REASONS,
     SINGULAR_RCOND,
     STEP_ANGLE,
@@ -100,6 +101,7 @@ from ._manipulator import ParallelManipulator
 
 __all__ = [
     "IK_RESIDUAL",
+    "MAX_NEWTON_STEP",
     "SINGULAR_RCOND",
     "pose_error",
     "IKStatus",

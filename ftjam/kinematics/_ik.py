@@ -32,6 +32,7 @@ from ._forward import _as_poses, platform_rotation
 
 __all__ = [
     "IK_RESIDUAL",
+    "MAX_NEWTON_STEP",
     "SINGULAR_RCOND",
     "pose_error",
     "IKStatus",
@@ -55,8 +56,9 @@ STEP_ANGLE = 10.0
 STEP_LENGTH = 0.1
 
 _MID_RESIDUAL = 1e-7  # intermediate continuation steps (the unit-free error, as IK_RESIDUAL)
-#: Largest change of a unit-free joint value per Newton step: radians, or ``length_scale``.
-_MAX_STEP = 0.5
+#: Largest change of a unit-free joint value per Newton step: radians, or ``length_scale``
+#: for a prismatic joint (the model's IK and the recovery's new chain).
+MAX_NEWTON_STEP = 0.5
 _MID_ITERATIONS = 10
 _FINAL_ITERATIONS = 30
 _MAX_STEPS = 64
@@ -262,10 +264,11 @@ def newton(model, theta, b_idx, R_t, p_t, tol, n_it):
         \Delta\tilde\theta = \tilde J^{-1}\mathbf{e},\qquad
         \Delta\theta = D_q\,\Delta\tilde\theta
 
-    (a prismatic value moves by ``L`` times its unit-free step), at most 0.5 (``_MAX_STEP``) in
-    every unit-free component. Every quantity is unchanged (prismatic values scaled) when the
-    model's lengths are multiplied by a factor. Returns the values, the status, the sign of
-    ``det J~`` (that of ``det J``) and ``J~`` at each converged problem.
+    (a prismatic value moves by ``L`` times its unit-free step), at most
+    :data:`MAX_NEWTON_STEP` in every unit-free component. Every quantity is unchanged
+    (prismatic values scaled) when the model's lengths are multiplied by a factor. Returns the
+    values, the status, the sign of ``det J~`` (that of ``det J``) and ``J~`` at each converged
+    problem.
     """
     theta = theta.copy()
     L = model.length_scale
@@ -298,7 +301,7 @@ def newton(model, theta, b_idx, R_t, p_t, tol, n_it):
         except np.linalg.LinAlgError:
             step = np.einsum("nij,nj->ni", np.linalg.pinv(J), err)
         big = np.abs(step).max(axis=-1, keepdims=True)
-        step = step * np.minimum(1.0, _MAX_STEP / np.maximum(big, 1e-300))
+        step = step * np.minimum(1.0, MAX_NEWTON_STEP / np.maximum(big, 1e-300))
         theta[todo] += step * col[todo]  # a converged problem takes one more step: it squares
         todo = todo[~done]
         if todo.size == 0:

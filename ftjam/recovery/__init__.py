@@ -82,8 +82,9 @@ from __future__ import annotations
 # path's checks, twists and generators) and _chain (the reconfigured branch) <- _result (the
 # simulation's result) <- _simulation (simulate_jam); _planar_jam (the planar 3-RRR) uses
 # _status and _path.
+# The Newton step's cap is the model's IK's, written once there; still importable from here.
+from ..kinematics import MAX_NEWTON_STEP  # noqa: F401
 from ._chain import (
-    MAX_NEWTON_STEP,
     NEWTON_ITERATIONS,
     RETRY_FACTOR,
     ReconfiguredBranch,
@@ -97,7 +98,6 @@ from ._status import REASONS, RecoveryStatus
 
 __all__ = [
     "NEWTON_ITERATIONS",
-    "MAX_NEWTON_STEP",
     "RETRY_FACTOR",
     "RecoveryStatus",
     "REASONS",

@@ -15,6 +15,7 @@ import numpy as np
 from ..checks import check_array
 from ..kinematics import (
     IK_RESIDUAL,
+    MAX_NEWTON_STEP,
     STEP_ANGLE,
     STEP_LENGTH,
     ChainKinematics,
@@ -28,7 +29,6 @@ from ..screws import unit_free_jacobian
 
 __all__ = [
     "NEWTON_ITERATIONS",
-    "MAX_NEWTON_STEP",
     "RETRY_FACTOR",
     "ReconfiguredBranch",
     "ReconfiguredKinematics",
@@ -36,9 +36,6 @@ __all__ = [
 
 #: Newton iterations allowed per continuation step of the new chain (it usually needs 2-4).
 NEWTON_ITERATIONS = 30
-#: Largest change of a unit-free joint value per Newton step (radians, or the model's
-#: ``length_scale`` for a prismatic joint), as in the model's IK.
-MAX_NEWTON_STEP = 0.5
 #: How many times shorter the continuation steps are on the second try of an instant.
 RETRY_FACTOR = 4
 
@@ -238,11 +235,12 @@ class ReconfiguredBranch:
 
         Unit-free, as the model's (:func:`ftjam.kinematics.pose_error`): with
         ``L = length_scale``, ``e = [rotvec(R_t R^T); (p_t - P) / L]``,
-        ``J~ = D_t J D_q`` and the step ``D_q J~^{-1} e`` (at most :data:`MAX_NEWTON_STEP` in
-        every unit-free component); it stops when ``max |e| < IK_RESIDUAL``. Returns the
-        values and the Jacobian ``J`` (in the model's units) there. The step, its cap and the
-        stop are the model's, so that the new chain and the model's inverse kinematics decide
-        alike; ``scipy.optimize.root`` has neither this cap nor this stop.
+        ``J~ = D_t J D_q`` and the step ``D_q J~^{-1} e`` (at most
+        :data:`ftjam.kinematics.MAX_NEWTON_STEP` in every unit-free component); it stops when
+        ``max |e| < IK_RESIDUAL``. Returns the values and the Jacobian ``J`` (in the model's
+        units) there. The step, its cap and the stop are the model's, so that the new chain
+        and the model's inverse kinematics decide alike; ``scipy.optimize.root`` has neither
+        this cap nor this stop.
         """
         theta = theta.copy()
         L = float(self.length_scale)
