@@ -27,6 +27,7 @@ __all__ = [
     "branch_inverse",
     "check_branches",
     "parallel_jacobian_inverse",
+    "actuation_singular",
     "parallel_jacobian",
     "replace_column",
 ]
@@ -356,6 +357,34 @@ def parallel_jacobian_inverse(branch_jacobians, active):
     return Jinv
 
 
+def actuation_singular(Jinv):
+    r"""Whether stacked active rows ``J_a^{-1}`` of eq. (6) are singular: an actuation singularity.
+
+    .. math::
+
+        \sigma_{\min}(J_a^{-1}) \le \mathrm{TOL}\,\max\big(\sigma_{\max}(J_a^{-1}), 1\big)
+
+    The test of :func:`parallel_jacobian`, for one matrix or a stack. The model and the jam
+    simulation apply it to unit-free rows (:func:`ftjam.screws.unit_free_inverse`).
+
+    Parameters
+    ----------
+    Jinv : array_like, shape (..., m, m)
+        Stacked active rows of the branch inverses (:func:`parallel_jacobian_inverse`).
+
+    Returns
+    -------
+    bool or numpy.ndarray of bool, shape (...)
+
+    Examples
+    --------
+    >>> bool(actuation_singular(np.eye(6))), bool(actuation_singular(np.diag([1.0] * 5 + [0.0])))
+    (False, True)
+    """
+    s = np.linalg.svd(np.asarray(Jinv, dtype=float), compute_uv=False)
+    return s[..., -1] <= TOL * np.maximum(s[..., 0], 1.0)
+
+
 def parallel_jacobian(branch_jacobians, active):
     r"""The Jacobian ``J_a`` of the parallel manipulator, eq. (6).
 
@@ -390,8 +419,7 @@ def parallel_jacobian(branch_jacobians, active):
     True
     """
     Jinv = parallel_jacobian_inverse(branch_jacobians, active)
-    s = np.linalg.svd(Jinv, compute_uv=False)
-    if s[-1] <= TOL * max(s[0], 1.0):
+    if actuation_singular(Jinv):
         raise ValueError(
             "the stacked active rows (J_a^-1) are singular: the actuators do not control the "
             "platform at this configuration"

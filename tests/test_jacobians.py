@@ -88,6 +88,43 @@ def test_parallel_jacobian_errors():
         ftjam.parallel_jacobian([], [])
 
 
+def test_actuation_singular_is_relative_above_one_and_absolute_below():
+    """sigma_min <= TOL max(sigma_max, 1): just below the bound it is singular, just above it
+    it is not (1% either side, so that no rounding of the SVD decides)."""
+    from ftjam.checks import TOL
+    from ftjam.jacobians import actuation_singular
+
+    def diag(s_max, s_min):
+        return np.diag([s_max] * 5 + [s_min])
+
+    assert actuation_singular(diag(10.0, 0.99 * 10 * TOL))
+    assert not actuation_singular(diag(10.0, 1.01 * 10 * TOL))
+    assert actuation_singular(diag(1e-3, 0.99 * TOL))  # a small matrix: TOL is absolute
+    assert not actuation_singular(diag(1e-3, 1.01 * TOL))
+    stack = np.stack([diag(10.0, 0.99 * 10 * TOL), diag(10.0, 1.01 * 10 * TOL)])
+    assert actuation_singular(stack).tolist() == [True, False]
+
+
+@given(branch_jacobians(), branch_jacobians())
+def test_parallel_jacobian_refuses_exactly_what_actuation_singular_flags(J1, J2):
+    """One test of the actuation singularity: parallel_jacobian raises on a matrix, or a matrix
+    of a stack, that actuation_singular flags, and succeeds on the others."""
+    from ftjam.jacobians import actuation_singular
+
+    cases = [([J1, J2], [[0, 1, 2], [3, 4, 5]]), ([J1, J2], [[0, 1, 2], [0, 1, 2]])]
+    cases.append(([J1, J1], [[0, 1, 2], [0, 4, 5]]))  # a row twice: singular
+    rows = np.stack([ftjam.parallel_jacobian_inverse(Js, act) for Js, act in cases])
+    flags = actuation_singular(rows)
+    assert flags.shape == (3,) and bool(flags[2])
+    for (Js, act), M, flag in zip(cases, rows, flags, strict=True):
+        assert bool(actuation_singular(M)) == bool(flag)
+        if flag:
+            with pytest.raises(ValueError, match="J_a\\^-1"):
+                ftjam.parallel_jacobian(Js, act)
+        else:
+            np.testing.assert_allclose(ftjam.parallel_jacobian(Js, act) @ M, np.eye(6), atol=1e-6)
+
+
 @pytest.mark.parametrize("branches, active", [(5, [[0]]), (None, [[0]]), ([np.eye(6)], 3)])
 def test_parallel_jacobian_rejects_non_sequences(branches, active):
     with pytest.raises(ValueError, match="must be a sequence"):

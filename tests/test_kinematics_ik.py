@@ -35,6 +35,32 @@ def test_unreachable_poses_are_reported_per_branch():
         model.inverse_kinematics([model.home_pose, far])
 
 
+def test_branch_singular_is_the_inverse_kinematics_test_at_its_bound():
+    """sigma_min <= SINGULAR_RCOND sigma_max of the unit-free Jacobian, one or a stack (1% either
+    side of the bound); the solved branches of reachable poses pass it, a branch with two equal
+    columns does not."""
+    from ftjam.kinematics import SINGULAR_RCOND, branch_singular
+
+    def diag(s_max, s_min):
+        return np.diag([s_max] * 5 + [s_min])
+
+    assert branch_singular(diag(3.0, 0.99 * 3 * SINGULAR_RCOND))
+    assert not branch_singular(diag(3.0, 1.01 * 3 * SINGULAR_RCOND))
+    assert branch_singular(diag(1e-3, 0.99e-3 * SINGULAR_RCOND))  # relative at every scale
+    assert not branch_singular(diag(1e-3, 1.01e-3 * SINGULAR_RCOND))
+    model = CATALOGUE["gough-stewart"]
+    poses = model.sample_poses(8, seed=3)
+    Ju = ftjam.screws.unit_free_jacobian(
+        model.branch_jacobians(poses), model.length_scale, model._prismatic
+    )
+    assert branch_singular(Ju).shape == (8, 6)
+    assert not branch_singular(Ju).any()
+    twin = Ju[0, 0].copy()
+    twin[:, 5] = twin[:, 4]
+    assert branch_singular(twin)
+    assert branch_singular(np.stack([Ju[0, 0], twin])).tolist() == [False, True]
+
+
 def test_rotation_error_of_a_half_turn_is_pi_not_zero():
     """Newton's method must see a platform turned by 180 degrees as far from its target: the
     skew part of ``R_target R^T`` vanishes at a half turn, the rotation vector does not."""

@@ -94,6 +94,7 @@ from ._ik import (  # noqa: F401 (_rotation_error: tests)
     STEP_LENGTH,
     IKStatus,
     _rotation_error,
+    branch_singular,
     pose_error,
     sample_reachable,
 )
@@ -103,6 +104,7 @@ __all__ = [
     "IK_RESIDUAL",
     "MAX_NEWTON_STEP",
     "SINGULAR_RCOND",
+    "branch_singular",
     "pose_error",
     "IKStatus",
     "REASONS",

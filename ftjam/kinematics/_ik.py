@@ -34,6 +34,7 @@ __all__ = [
     "IK_RESIDUAL",
     "MAX_NEWTON_STEP",
     "SINGULAR_RCOND",
+    "branch_singular",
     "pose_error",
     "IKStatus",
     "REASONS",
@@ -122,6 +123,35 @@ def _rotation_error(R_target, R):
     return Rotation.from_matrix(flat).as_rotvec().reshape(E.shape[:-1])
 
 
+def branch_singular(J):
+    r"""Whether unit-free branch Jacobians are singular: the inverse kinematics' test.
+
+    .. math::
+
+        \sigma_{\min}(\tilde J) \le \mathrm{SINGULAR\_RCOND}\;\sigma_{\max}(\tilde J)
+
+    on ``J~ = D_t J D_q`` (:func:`ftjam.screws.unit_free_jacobian` with the model's
+    ``length_scale``), so that the same branch in millimetres is singular where it is in metres.
+    The model's inverse kinematics and the jam simulation's new chain decide with it.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., n, n)
+        Unit-free branch Jacobians.
+
+    Returns
+    -------
+    bool or numpy.ndarray of bool, shape (...)
+
+    Examples
+    --------
+    >>> bool(branch_singular(np.eye(6))), bool(branch_singular(np.diag([1.0] * 5 + [1e-6])))
+    (False, True)
+    """
+    s = np.linalg.svd(np.asarray(J, dtype=float), compute_uv=False)
+    return s[..., -1] <= SINGULAR_RCOND * s[..., 0]
+
+
 def pose_error(R_target, P_target, R, P, length):
     r"""The unit-free pose error ``[e_R; (P_t - P) / L]``, (..., 6), that Newton's method zeroes.
 
@@ -198,8 +228,7 @@ def solve_block(model, poses):
         singular = np.zeros(J.shape[0], dtype=bool)
         check = np.flatnonzero(bound <= SINGULAR_RCOND)
         if check.size:
-            sv = np.linalg.svd(J[check], compute_uv=False)
-            singular[check] = sv[:, -1] <= SINGULAR_RCOND * sv[:, 0]
+            singular[check] = branch_singular(J[check])
         sub = status[ok]
         sub[singular] = IKStatus.SINGULAR
         status[ok] = sub

@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import TOL
-from ..jacobians import branch_jacobian
+from ..jacobians import actuation_singular, branch_jacobian
 from ..jacobians import parallel_jacobian as _core_parallel_jacobian
 from ..screws import point_in_frame, unit_free_jacobian
 
@@ -43,8 +42,7 @@ def parallel_jacobian(model, Js):
     else:
         inv = np.linalg.inv(Ju)
         rows = np.concatenate([inv[:, i, list(act), :] for i, act in enumerate(model.active)], 1)
-        s = np.linalg.svd(rows, compute_uv=False)
-        bad = np.flatnonzero(s[:, -1] <= TOL * np.maximum(s[:, 0], 1.0))
+        bad = np.flatnonzero(actuation_singular(rows))
         if bad.size:
             raise ValueError(
                 f"pose {int(bad[0])} of the batch: the stacked active rows (J_a^-1) are "

@@ -10,10 +10,8 @@ from __future__ import annotations
 
 import enum
 
-import numpy as np
-
-from ..checks import TOL
-from ..kinematics import SINGULAR_RCOND
+from ..jacobians import actuation_singular
+from ..kinematics import branch_singular
 from ..screws import unit_free_inverse, unit_free_jacobian
 
 __all__ = ["RecoveryStatus", "REASONS"]
@@ -59,33 +57,22 @@ REASONS = {
 
 
 def _actuation_singular(rows, length, prismatic=None, angular=3):
-    r"""Whether stacked active rows ``J_a^{-1}`` (..., n, n) are singular, unit-free.
+    """Whether stacked active rows ``J_a^{-1}`` (..., n, n) are singular, unit-free.
 
     The rows (joints) and columns (twist components) are made pure numbers by the length ``L``
     (:func:`ftjam.screws.unit_free_inverse`: a prismatic row divided by ``L``, the velocity
-    columns multiplied by ``L``) before the test of
-    :meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`:
-
-    .. math::
-
-        \sigma_{\min}(\tilde J_a^{-1}) \le \mathrm{TOL}\,\max(\sigma_{\max}, 1) .
-
-    ``prismatic`` (..., n) marks the prismatic rows; ``angular`` is 3 in space, 1 in the plane.
+    columns multiplied by ``L``), then tested by :func:`ftjam.jacobians.actuation_singular`,
+    as :meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian` does. ``prismatic``
+    (..., n) marks the prismatic rows; ``angular`` is 3 in space, 1 in the plane.
     """
-    s = np.linalg.svd(unit_free_inverse(rows, length, prismatic, angular), compute_uv=False)
-    return s[..., -1] <= TOL * np.maximum(s[..., 0], 1.0)
+    return actuation_singular(unit_free_inverse(rows, length, prismatic, angular))
 
 
 def _branch_singular(J, length, prismatic=None, angular=3):
-    r"""Whether branch Jacobians ``J`` (..., n, n) are singular: the model's criterion, unit-free.
+    """Whether branch Jacobians ``J`` (..., n, n) are singular: the model's criterion, unit-free.
 
-    .. math::
-
-        \sigma_{\min}(\tilde J) \le \mathrm{SINGULAR\_RCOND}\;\sigma_{\max}(\tilde J),
-        \qquad \tilde J = D_t\,J\,D_q
-
-    (:func:`ftjam.screws.unit_free_jacobian` with the length ``L``; ``prismatic`` (..., n)
-    marks the prismatic columns).
+    Made pure numbers by the length ``L`` (:func:`ftjam.screws.unit_free_jacobian`;
+    ``prismatic`` (..., n) marks the prismatic columns), then tested by
+    :func:`ftjam.kinematics.branch_singular`, as the model's inverse kinematics does.
     """
-    s = np.linalg.svd(unit_free_jacobian(J, length, prismatic, angular), compute_uv=False)
-    return s[..., -1] <= SINGULAR_RCOND * s[..., 0]
+    return branch_singular(unit_free_jacobian(J, length, prismatic, angular))
