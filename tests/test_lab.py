@@ -48,6 +48,8 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK = "notebooks/screws.ipynb"
 #: Seconds allowed for the server to answer, a cell to run, the lab page to load.
 SERVER_START, CELL, PAGE = 90, 120, 90
+#: Characters of the server's log that a failure shows (its end).
+LOG_TAIL = 4000
 
 _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
@@ -111,7 +113,11 @@ class Lab:
 
     def server_log(self):
         """Everything the server has printed so far."""
-        return (self.log_path).read_text()
+        return self.log_path.read_text()
+
+    def log_tail(self):
+        """The end of the server's log (:data:`LOG_TAIL` characters), as a failure shows it."""
+        return self.server_log()[-LOG_TAIL:]
 
     def record_processes(self):
         try:
@@ -170,23 +176,19 @@ def running_lab(tmp_path):
     )
     lab = Lab(port, token, process, tmp_path / "lab.log")
 
-    def server_log():
-        log.flush()
-        return lab.server_log()[-4000:]
-
     try:
         deadline = time.monotonic() + SERVER_START
         while True:
             if process.poll() is not None:
                 pytest.fail(
-                    f"make lab exited ({process.returncode}) before answering:\n{server_log()}"
+                    f"make lab exited ({process.returncode}) before answering:\n{lab.log_tail()}"
                 )
             try:
                 status = lab.api("GET", "/api/status", timeout=5)
                 break
             except (urllib.error.URLError, ConnectionError, TimeoutError):
                 if time.monotonic() > deadline:
-                    pytest.fail(f"the lab did not answer in {SERVER_START} s:\n{server_log()}")
+                    pytest.fail(f"the lab did not answer in {SERVER_START} s:\n{lab.log_tail()}")
                 time.sleep(0.3)
         assert "started" in status
         lab.record_processes()
@@ -196,8 +198,8 @@ def running_lab(tmp_path):
         try:
             process.wait(timeout=60)
         except subprocess.TimeoutExpired:
-            pytest.fail(f"make lab still runs 60 s after /api/shutdown:\n{server_log()}")
-        assert process.returncode == 0, server_log()
+            pytest.fail(f"make lab still runs 60 s after /api/shutdown:\n{lab.log_tail()}")
+        assert process.returncode == 0, lab.log_tail()
         uncaught = unexplained_server_errors(lab.server_log())
         assert not uncaught, "the server raised:\n" + "\n".join(uncaught)
         deadline = time.monotonic() + 10
@@ -769,10 +771,7 @@ def test_lab_page_loads_in_chromium_and_a_widget_renders_and_responds(chromium, 
             browser.evaluate("1")
             errors = console_errors(browser.errors, lab)
             assert not errors, (
-                "console errors:\n"
-                + "\n".join(errors)
-                + "\nserver log:\n"
-                + lab.server_log()[-4000:]
+                "console errors:\n" + "\n".join(errors) + "\nserver log:\n" + lab.log_tail()
             )
         finally:
             if kernel is not None:
