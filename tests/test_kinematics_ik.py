@@ -125,7 +125,7 @@ def test_the_blocks_of_a_large_batch_solved_in_worker_processes_equal_the_serial
     monkeypatch.setattr(ik, "usable_cpus", lambda: 2)  # two workers even on one processor
     ftjam.workers.shutdown_workers()
     parallel = ik.solve(fresh, poses)
-    assert ftjam.workers._POOL.get("size") == 2  # the blocks went to the pool
+    assert ftjam.workers._STATE["size"] == 2  # the blocks went to the pool
     np.testing.assert_array_equal(parallel[1], serial[1])
     np.testing.assert_allclose(parallel[0], serial[0], rtol=0, atol=1e-13)
 

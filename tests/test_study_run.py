@@ -274,6 +274,45 @@ def test_the_pairs_in_worker_processes_give_the_serial_study():
     assert parallel.timing["worker_peak_mb"] > 0 or not Path("/proc/self/status").exists()
 
 
+def test_a_study_in_workers_whose_moving_links_need_the_ik_in_workers_too(monkeypatch):
+    """The study's pairs in three workers; each moving-link pair's frames need the inverse
+    kinematics of the kept poses, which (its thresholds lowered here) asks for two workers
+    while the study's batch is in progress. The old code shut the study's pool down ("cannot
+    schedule new futures after shutdown"); the one pool now serves both, and the study is the
+    serial one."""
+    import ftjam.kinematics._ik as ik
+    from ftjam.study import pose_conditions
+
+    monkeypatch.setattr(ik, "PARALLEL_IK_FROM", 40)
+    monkeypatch.setattr(ik, "_IK_BLOCK", 16)
+    monkeypatch.setattr(ik, "usable_cpus", lambda: 2)  # a pool of another size than 3
+    poses = sample_poses(120, seed=3)
+    cond_max = float(np.median(pose_conditions(example_manipulator(), poses)))
+    moving = [loc for loc in LOCATIONS if loc.link not in (0, "base")]
+    assert len(moving) == 4
+    runs = {
+        workers: run_study(
+            poses,
+            model=example_manipulator(),
+            locations=moving,
+            cond_max=cond_max,
+            workers=workers,
+        )  # fmt: skip
+        for workers in (1, 3)
+    }
+    serial, parallel = runs[1], runs[3]
+    assert 0 < serial.poses.shape[0] < 120  # the median excluded about half of the poses
+    assert parallel.timing["workers"] == 3 and list(parallel.results) == list(serial.results)
+    a, b = _result_arrays(serial), _result_arrays(parallel)
+    for key in a:
+        for x, y in zip(a[key], b[key], strict=True):
+            if x.dtype.kind in "biu":
+                np.testing.assert_array_equal(x, y)
+            else:
+                np.testing.assert_allclose(x, y, rtol=1e-13, atol=1e-15)
+    assert [parallel.ranking(b) for b in range(3)] == [serial.ranking(b) for b in range(3)]
+
+
 def test_workers_default_to_one_for_a_small_study_and_are_checked(poses):
     assert run_study(poses, branches=[0], locations=[LOCATION_A]).timing["workers"] == 1
     for bad in (0, -1, 1.5, True, "2"):

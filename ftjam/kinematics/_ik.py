@@ -27,7 +27,7 @@ from scipy.spatial.transform import Rotation
 
 from ..checks import TOL
 from ..screws import unit_free_jacobian
-from ..workers import usable_cpus, worker_pool
+from ..workers import count_from_environment, map_in_workers, usable_cpus
 from ._forward import _as_poses, platform_rotation
 
 __all__ = [
@@ -94,8 +94,10 @@ class IKStatus(enum.IntEnum):
 _IK_BLOCK = 1024
 
 #: Poses from which :func:`solve` spreads its blocks over the shared worker processes
-#: (:mod:`ftjam.workers`); below it, starting them costs more than they save. Speed only.
-PARALLEL_IK_FROM = 20_000
+#: (:mod:`ftjam.workers`); below it, starting them costs more than they save. Speed only: the
+#: blocks are the same either way. The environment variable ``FTJAM_PARALLEL_IK_FROM`` sets
+#: it (read on import; :mod:`ftjam.workers`).
+PARALLEL_IK_FROM = count_from_environment("FTJAM_PARALLEL_IK_FROM", 20_000)
 
 #: The text of each status code of a branch at a pose but :attr:`IKStatus.OK`.
 REASONS = {
@@ -192,11 +194,9 @@ def solve(model, poses):
         return model._cache[key]
     blocks = [poses[m0 : m0 + _IK_BLOCK] for m0 in range(0, len(poses), _IK_BLOCK)]
     workers = min(usable_cpus(), len(blocks)) if len(poses) >= PARALLEL_IK_FROM else 1
-    if workers > 1:
-        # the blocks are independent: the same function on the same blocks in worker processes
-        parts = list(worker_pool(workers).map(solve_block, [model] * len(blocks), blocks))
-    else:
-        parts = [solve_block(model, block) for block in blocks]
+    # the blocks are independent: the same function on the same blocks in worker processes
+    # (a batch of the one pool of ftjam.workers, also when a study's batch is in progress)
+    parts = map_in_workers(solve_block, [model] * len(blocks), blocks, workers=workers)
     theta = np.concatenate([t for t, _ in parts]) if parts else np.zeros((0, model.n_branches, 6))
     status = (
         np.concatenate([s for _, s in parts])

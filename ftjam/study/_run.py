@@ -23,7 +23,13 @@ from ..model import (
     ParallelManipulator,
     example_manipulator,
 )
-from ..workers import peak_memory_kb, usable_cpus, worker_pool
+from ..workers import (
+    WorkerBatch,
+    available_workers,
+    count_from_environment,
+    peak_memory_kb,
+    usable_cpus,
+)
 from ._cases import (
     CHUNK_COLUMNS,
     COND_MAX,
@@ -104,17 +110,20 @@ def _pair_worker(Jb, active, p, R, backup_type):
 
 #: Poses times (branch, location) pairs from which :func:`run_study` spreads the pairs over
 #: worker processes by default (below it, starting the workers costs more than they save).
-PARALLEL_FROM = 200_000
+#: The environment variable ``FTJAM_PARALLEL_FROM`` sets it (read on import;
+#: :mod:`ftjam.workers`).
+PARALLEL_FROM = count_from_environment("FTJAM_PARALLEL_FROM", 200_000)
 
 
 def _check_workers(workers, c_t, n_pairs):
+    """The worker processes of a study: 1 when this process cannot use them (it warns)."""
     if workers is None:
         if c_t * n_pairs < PARALLEL_FROM:
             return 1
-        return max(1, min(usable_cpus(), n_pairs))
+        return available_workers(max(1, min(usable_cpus(), n_pairs)))
     if isinstance(workers, bool) or not isinstance(workers, int | np.integer) or workers < 1:
         raise ValueError(f"workers must be a positive integer or None, got {workers!r}")
-    return int(min(workers, n_pairs))
+    return available_workers(int(min(workers, n_pairs)))
 
 
 def run_study(
@@ -162,6 +171,10 @@ def run_study(
         does not depend on it beyond the last bit: each pair is computed by the same
         functions whichever process runs it, and the decisions (senses, ties, restored cases,
         ranking) are the same (tested); warnings raised in a worker are raised again here.
+        When the main script cannot be imported by spawned workers (no
+        ``if __name__ == "__main__":``, or read from standard input), the study runs in this
+        process with a :class:`~ftjam.workers.WorkersWarning` (``timing["workers"]`` is
+        then 1); a worker that dies is replaced and its pairs run again (:mod:`ftjam.workers`).
 
     Returns
     -------
@@ -256,28 +269,30 @@ def _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show):
     """The pairs of :func:`run_study` over ``workers`` spawned processes, in order.
 
     This process computes each pair's backup geometry (``p_r``, ``R_r``: forward kinematics,
-    which needs the model's inverse kinematics of the poses) and sends it with the branch's
-    Jacobians; a worker builds the cases and combines them (:func:`_pair_worker`). Returns the
-    results and each worker's peak memory in kB.
+    which needs the model's inverse kinematics of the poses, itself a batch of the same pool
+    for many poses) and sends it with the branch's Jacobians; a worker builds the cases and
+    combines them (:func:`_pair_worker`). Returns the results and each worker's peak memory
+    in kB.
     """
     results, peaks, jobs = {}, {}, []
-    pool = worker_pool(workers)
-    # the shared pool of ftjam.workers stays for the next batch
-    for b, loc in pairs:
-        g0 = time.perf_counter()
-        p, R = loc.p_r_and_R_r(model, poses, design_pose, b)
-        geometry = time.perf_counter() - g0
-        args = (J[:, b], model.active[b], p, R, loc.type)
-        jobs.append((b, loc, geometry, pool.submit(_pair_worker, *args)))
-    for b, loc, geometry, job in _progress(jobs, show):
-        B, d, restorable, combined, raised, seconds, pid, peak = job.result()
-        for category, message in raised:
-            warnings.warn(message, category, stacklevel=3)
-        peaks[pid] = max(peaks.get(pid, 0.0), peak) if np.isfinite(peak) else peaks.get(pid, 0.0)
-        cases = _failure_cases_of(model, b, loc, B, d, poses.shape[0])
-        results[b, loc.name] = LocationResult(
-            b, loc, cases, combined, restorable, geometry + seconds
-        )
+    with WorkerBatch(workers) as batch:  # one batch of the shared pool of ftjam.workers
+        for b, loc in pairs:
+            g0 = time.perf_counter()
+            p, R = loc.p_r_and_R_r(model, poses, design_pose, b)
+            geometry = time.perf_counter() - g0
+            batch.submit(_pair_worker, J[:, b], model.active[b], p, R, loc.type)
+            jobs.append((b, loc, geometry))
+        for (b, loc, geometry), out in zip(_progress(jobs, show), batch.results(), strict=True):
+            B, d, restorable, combined, raised, seconds, pid, peak = out
+            for category, message in raised:
+                warnings.warn(message, category, stacklevel=3)
+            peaks[pid] = (
+                max(peaks.get(pid, 0.0), peak) if np.isfinite(peak) else peaks.get(pid, 0.0)
+            )
+            cases = _failure_cases_of(model, b, loc, B, d, poses.shape[0])
+            results[b, loc.name] = LocationResult(
+                b, loc, cases, combined, restorable, geometry + seconds
+            )
     return results, peaks
 
 
