@@ -39,8 +39,11 @@ A main script that the workers cannot import again.
     script in the workers, and use them. A batch inside a worker process runs in that process
     (no pool inside a pool).
 
-Environment variables (speed only: they decide where the workers are used, not the result)
--------------------------------------------------------------------------------------------
+Environment variables
+---------------------
+Speed only: they decide where the workers are used, not the result (the tests lower them to
+reach the workers with a small case).
+
 ``FTJAM_PARALLEL_IK_FROM``
     The poses from which the inverse kinematics spreads its blocks over the workers
     (:data:`ftjam.kinematics.PARALLEL_IK_FROM`, 20,000 by default; the blocks hold 1,024
@@ -239,10 +242,15 @@ def _main_reason():
         if not os.path.isabs(full):
             full = os.path.join(multiprocessing.process.ORIGINAL_DIR or os.getcwd(), full)
         if not os.path.isfile(full):
+            where = (
+                "was read from standard input (`python -`)"
+                if path == "<stdin>"
+                else f"{path} is not a file"
+            )
             return (
-                f"the main script ({path}, read from standard input?) cannot be read again by "
-                "the spawned worker processes. To use them, save the script in a file, put its "
-                'work under `if __name__ == "__main__":` and run `python file.py`'
+                f"the main script {where}, and the spawned worker processes cannot read it "
+                "again. To use the worker processes, save the script in a file, put its work "
+                'under `if __name__ == "__main__":` and run `python file.py`'
             )
         path = full
     if path is None:
@@ -253,8 +261,8 @@ def _main_reason():
     return (
         f"the main script {path} runs this call from line {line}, outside "
         '`if __name__ == "__main__":`, and each spawned worker process would run it again '
-        "when it imports the script. To use them, put the script's work under `if __name__ == "
-        '"__main__":`'
+        "when it imports the script. To use the worker processes, put the script's work "
+        'under `if __name__ == "__main__":`'
     )
 
 
@@ -434,7 +442,15 @@ class WorkerBatch:
         return False
 
     def submit(self, fn, *args):
-        """Queue ``fn(*args)`` (``fn`` and ``args`` picklable for a worker)."""
+        """Queue ``fn(*args)``.
+
+        Parameters
+        ----------
+        fn : callable
+            A function a worker can import (defined at the top level of a module).
+        *args
+            Its arguments (picklable).
+        """
         if not self._entered:
             raise RuntimeError("submit within `with WorkerBatch(...) as batch:`")
         self._tasks.append((fn, args))

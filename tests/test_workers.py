@@ -238,7 +238,7 @@ def test_a_script_the_workers_cannot_import_runs_serially_with_one_warning(how, 
         got, err = _run_script(["-"], tmp_path, stdin=SCRIPT)
         assert "standard input" in err
     assert err.count("WorkersWarning") == 1, err
-    assert "To use them" in err and 'if __name__ == "__main__":' in err
+    assert "To use the worker processes" in err and 'if __name__ == "__main__":' in err
     assert int(got["workers"]) == 1
     _same(got, serial, exact=True)
 
