@@ -71,14 +71,13 @@ def _assert_guarantee(B, d, r, warned):
     """
     assert r.restores_all == bool(np.all(r.f_opt > 0))
     np.testing.assert_allclose(r.f_opt, ftjam.optimal_ratios(B, d, r.s_opt))
-    if r.restores_all:
-        return
-    mm = max_min_method(B, d)
-    assert not mm.min_f > 0, (
-        f"s_opt restores {int(np.count_nonzero(r.f_opt))} of {r.K} cases while the max-min "
-        f"axis {mm.axis} restores all of them (worst ratio {mm.min_f:.3g})"
-    )
-    assert warned or "proves" in r.reasons[-1]
+    if not r.restores_all:
+        mm = max_min_method(B, d)
+        assert not mm.min_f > 0, (
+            f"s_opt restores {int(np.count_nonzero(r.f_opt))} of {r.K} cases while the max-min "
+            f"axis {mm.axis} restores all of them (worst ratio {mm.min_f:.3g})"
+        )
+        assert warned or "proves" in r.reasons[-1]
 
 
 def _paper_senses(S, log_w, weights, senses, fragile, order, tol, forced=None):

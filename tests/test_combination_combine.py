@@ -16,7 +16,7 @@ from combination_helpers import (
     _shown,
     cases_with_permutation,
 )
-from hypothesis import assume, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
 import ftjam
@@ -183,6 +183,78 @@ def test_the_guarantee_alone_restores_every_case_when_the_senses_cancel(case):
     if np.any(r.paper_f_opt == 0):
         assert r.fallback in ("best_single", "max_min")
         assert "restores every case and is returned instead" in r.reasons[-1]
+
+
+#: The issue's set: the realigned axis restores 4 of 5 cases and the guarantee returns the
+#: max-min axis (0, 0, 1); the old result kept the abandoned resultant's S_aligned, its
+#: ambiguous choices (1, 2) and a restores_all set to True without a computation.
+FALLBACK_B = np.array([[1, 0, -1], [1, 0, 1], [0, -1, -1], [-1, -1, 1], [0, -1, -1]], float)
+
+
+def _assert_fields_describe_s_opt(B, d, r):
+    """Every field of a result describes the axis it returns (fallback or not)."""
+    from ftjam.checks import TOL, canonical_sign
+    from ftjam.failure import axis_ratios, log_weight
+
+    f = axis_ratios(B, d, r.s_opt)  # the zero rule of ftjam.failure, recomputed here
+    np.testing.assert_array_equal(r.f_opt, f)
+    assert r.restores_all == bool(np.all(f > 0))
+    assert r.log_w_opt == pytest.approx(float(log_weight(B, d, r.s_opt)), rel=1e-12, abs=0)
+    senses = np.sign(np.sum(r.S_aligned * r.S, axis=0))
+    assert np.all(np.abs(senses) == 1)  # each candidate, in one of its two senses
+    np.testing.assert_allclose(r.S_aligned, r.S * senses, rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(r.alternatives[0], r.s_opt)
+    assert r.tie == (len(r.alternatives) > 1)
+    assert set(r.ambiguous) <= set(range(r.K))
+    if r.fallback is None:
+        # s_opt is the resultant of S_aligned (eq. 18: the plain or the weighted sum)
+        top = float(r.log_w.max())
+        w = np.exp(r.log_w - top) if r.weighted and np.isfinite(top) else np.ones(r.K)
+        total = (r.S_aligned * w).sum(axis=1)
+        assert np.linalg.norm(total) > 0
+        np.testing.assert_allclose(
+            r.s_opt, canonical_sign(total / np.linalg.norm(total)), rtol=0, atol=1e-9
+        )
+    else:
+        assert r.restores_all and r.best_alternative is None
+        assert r.ambiguous == () and not r.tie and len(r.alternatives) == 1
+        assert np.all(r.s_opt @ r.S_aligned >= -TOL)  # every candidate turned towards s_opt
+
+
+@example(case=(FALLBACK_B, np.ones(5)), weighted=False)
+@given(TIE_PRONE_SETS, st.booleans())
+def test_every_field_of_the_result_describes_the_returned_axis(case, weighted):
+    B, d = case
+    r, _ = _combine_and_record(B, d, weighted=weighted)
+    _assert_fields_describe_s_opt(B, d, r)
+
+
+def test_after_the_fallback_the_result_describes_the_fallback_axis():
+    r, warned = _combine_and_record(FALLBACK_B, np.ones(5))
+    assert r.fallback == "max_min" and not warned
+    np.testing.assert_allclose(r.s_opt, [0, 0, 1], atol=1e-12)
+    assert r.ambiguous == () and not r.tie and r.restores_all
+    assert np.all(r.S_aligned[2] > 0)  # every candidate turned towards (0, 0, 1)
+    assert "restored 4 of 5 cases" in r.reasons[-1]
+    _assert_fields_describe_s_opt(FALLBACK_B, np.ones(5), r)
+
+
+def test_restores_all_after_the_fallback_is_computed_from_its_ratios():
+    """A fallback axis whose ratios the zero rule calls zero is not said to restore all."""
+    from types import SimpleNamespace
+
+    B = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    d = np.ones(3)
+    almost = np.array([1e-13, 1.0, 0.0])  # orthogonal to the first two rows within TOL
+    almost /= np.linalg.norm(almost)
+    claims = SimpleNamespace(axis=almost, min_f=1e-13, upper_bound=None)
+    with (
+        mock.patch.object(ftjam.combination._combine, "_robust_senses", _paper_senses),
+        mock.patch("ftjam.combination._combine.max_min_method", return_value=claims),
+    ):
+        r, _ = _combine_and_record(B, d)
+    assert r.fallback == "max_min"
+    assert not r.restores_all and np.count_nonzero(r.f_opt == 0) == 2
 
 
 def test_the_guarantee_checks_can_fail():

@@ -49,9 +49,12 @@ cancel in eq. (18): the paper's ``s_opt`` restores none of the cases they came f
    the zero rule) while an axis exists that restores every case, that axis is returned
    instead: the best single-case axis when its weight is nonzero, else the max-min axis of the
    certified search (:func:`ftjam.methods.max_min_method`); ``fallback`` names it and
-   ``reasons`` says why. If no axis is found that restores every case, the result says so
-   (``restores_all`` is false, a :class:`UserWarning` unless the search proved that none
-   exists).
+   ``reasons`` says why. Every field then describes that axis: ``f_opt``, ``log_w_opt`` and
+   ``restores_all`` are its own (the zero rule of :func:`ftjam.failure.axis_ratios`),
+   ``S_aligned`` holds the candidates turned towards it, ``ambiguous`` is empty and
+   ``alternatives`` holds it alone. If no axis is found that restores every case, the result
+   says so (``restores_all`` is false, a :class:`UserWarning` unless the search proved that
+   none exists).
 
 The zero rule: a ratio with ``|cos(B_g, s)| <= TOL`` is exactly 0 (the case is not restored).
 

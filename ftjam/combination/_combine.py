@@ -73,8 +73,10 @@ class CombineResult:
     u1 : numpy.ndarray, shape (3,)
         Principal direction of ``S_w``; zero when undetermined.
     S_aligned : numpy.ndarray, shape (3, K)
-        The realigned axes that ``s_opt`` is the resultant of (the paper's realignment unless
-        it was fragile, see the module notes).
+        The candidate axes in the senses that describe ``s_opt``: the realigned axes whose
+        resultant it is (the paper's realignment unless it was fragile, see the module notes),
+        or, when the guarantee returned another axis (``fallback``), each axis in its sense
+        towards ``s_opt`` (as given where it is orthogonal to ``s_opt`` within ``tol``).
     s_opt : numpy.ndarray, shape (3,)
         The combined backup axis (eq. 18; robust realignment and guarantee of the module notes),
         in the canonical sense.
@@ -101,14 +103,17 @@ class CombineResult:
         from the robust realignment.
     ambiguous : tuple of int
         Candidates whose sense the robust realignment found orthogonal to the resultant and
-        kept as given (a true tie: the example's mirror twins).
+        kept as given (a true tie: the example's mirror twins); empty when the guarantee
+        returned another axis (``fallback``: no sense choice decides that axis).
     alternatives : tuple of numpy.ndarray
         ``s_opt`` first, then the axes of the other resolutions of the ambiguous choices
-        (canonical sense, distinct lines, at most :data:`MAX_ALTERNATIVES`).
+        (canonical sense, distinct lines, at most :data:`MAX_ALTERNATIVES`); ``s_opt`` alone
+        after a ``fallback``.
     fallback : str or None
         ``"best_single"`` or ``"max_min"`` when the guarantee replaced the realigned axis.
     restores_all : bool
-        Whether ``s_opt`` restores every case (no ratio zero by the zero rule).
+        Whether ``s_opt`` restores every case: no ratio of ``f_opt`` is zero by the zero rule
+        (:func:`ftjam.failure.axis_ratios`), computed for the axis returned, fallback or not.
     best_alternative : numpy.ndarray or None, shape (3,)
         When the guarantee could not be met (``restores_all`` false): the best alternative the
         guarantee found, the max-min axis of the certified search (the largest worst-case
@@ -273,6 +278,18 @@ def _robust_senses(S, log_w, weights, senses, fragile, order, tol, forced=None):
             senses[k] = 1.0 if dot > 0 else -1.0
         partial = partial + senses[k] * w[k] * S[:, k]
     return senses, ambiguous
+
+
+def _restores_every_case(f_opt):
+    """Whether no ratio ``f_opt`` (of :func:`ftjam.failure.axis_ratios`, the zero rule applied)
+    is zero: the axis restores every case."""
+    return bool(np.all(f_opt > 0))
+
+
+def _senses_towards(S, s, tol):
+    """The senses (+-1) that turn each column of ``S`` towards ``s`` (+1 within ``tol`` of
+    orthogonal: the sense given)."""
+    return np.where(s @ S < -tol, -1.0, 1.0)
 
 
 def _restoring_alternative(B, d, log_w, S):
@@ -469,7 +486,7 @@ def combine(
     # -- the guarantee ----------------------------------------------------------------------
     f_opt = optimal_ratios(B, d, s_opt)
     fallback = best_alternative = None
-    restores_all = bool(np.all(f_opt > 0))
+    restores_all = _restores_every_case(f_opt)
     if guarantee and not restores_all:
         axis, name, proved_none, best_found = _restoring_alternative(B, d, log_w, S)
         if axis is not None:
@@ -479,9 +496,12 @@ def combine(
                 f"{name.replace('_', ' ')} axis restores every case and is returned instead"
             )
             s_opt, fallback = axis, name
+            # every field now describes the axis returned: its ratios, the candidates in
+            # their senses towards it, no ambiguous sense choice and no alternative
             f_opt = optimal_ratios(B, d, s_opt)
-            alternatives = [s_opt]
-            restores_all = True
+            restores_all = _restores_every_case(f_opt)
+            S_opt_aligned = S * _senses_towards(S, s_opt, tol) + 0.0  # no -0.0
+            ambiguous, alternatives = [], [s_opt]
         elif proved_none:
             reasons.append("no axis restores every case (the certified search proves it)")
         else:
