@@ -35,6 +35,7 @@ def test_batched_over_poses_equals_pose_by_pose():
 
 def test_a_description_builds_its_locations_here():
     model = builtin_manipulator("gough-stewart")
+    assert len(model.backup_locations) > 0
     assert all(isinstance(loc, BackupLocation) for loc in model.backup_locations)
     assert isinstance(LOCATION_A, BackupLocation)
 

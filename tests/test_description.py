@@ -133,7 +133,7 @@ def test_joint_expansion_of_the_catalogue():
     np.testing.assert_allclose(b.axes[3:], np.eye(3))  # S axes default to world x, y, z
     g = read_description(resources.files("ftjam.manipulators").joinpath("gough-stewart.toml"))
     assert g.branches[0].joint_types == ("R", "R", "P", "R", "R", "R")
-    assert all(b.active == (2,) for b in g.branches)
+    assert [b.active for b in g.branches] == [(2,)] * 6
 
 
 def test_the_paper_file_is_the_description_built_from_the_geometry():

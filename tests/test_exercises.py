@@ -184,7 +184,9 @@ def test_no_solution_output_is_visible_outside_its_toggle(built_book, doc):
         assert _in_folded_solution(cell), f"{doc}: solution code outside its folded solution"
     solutions = main.select("div.solution.admonition")
     assert len(solutions) == len(_exercises(doc))
-    assert all("dropdown" in s["class"] for s in solutions), f"{doc}: unfolded solution"
+    assert solutions and all("dropdown" in s["class"] for s in solutions), (
+        f"{doc}: unfolded solution"
+    )
     section = main.find("section", id="exercises")
     assert section is not None, f"{doc}: no Exercises section"
     outputs = section.select("div.cell_output")

@@ -69,13 +69,11 @@ KINDS = st.sampled_from(["segment", "box", "polygon"])
        rotations, KINDS, arrays((2, 3), -0.5, 0.5))  # fmt: skip
 def test_one_pure_force_the_search_finds_the_closed_form(X, u, P, d, o, R, kind, ends):
     if kind == "segment":
-        if np.linalg.norm(ends[1] - ends[0]) < 0.05:
-            return
+        assume(np.linalg.norm(ends[1] - ends[0]) >= 0.05)
         region = segment_region(*ends)
     elif kind == "box":
         lo, hi = np.minimum(*ends), np.maximum(*ends)
-        if np.min(hi - lo) < 0.02:
-            return
+        assume(np.min(hi - lo) >= 0.02)
         region = box_region_3d(lo, hi)
     else:
         c, r = ends[0], 0.05 + abs(ends[1, 0])

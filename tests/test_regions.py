@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import ftjam
@@ -19,8 +19,7 @@ MODEL = ftjam.example_manipulator()
 
 @given(arrays(3), arrays(3), st.integers(2, 9))
 def test_segment_samples_lie_on_the_segment_and_hold_both_ends(a, b, n):
-    if np.linalg.norm(b - a) < 1e-3:
-        return
+    assume(np.linalg.norm(b - a) >= 1e-3)
     r = segment_region(a, b)
     X = r.point(r.sample(n))
     np.testing.assert_allclose(X[0], a, atol=1e-15)

@@ -20,7 +20,7 @@ def test_single_case_lagrange_gives_the_normalized_row():
     assert r.proved
     lams = sorted(sp.simplify(sol[r.lam] ** 2) for sol in r.solutions)
     norm2 = sum(x**2 for x in r.B)
-    assert all(sp.simplify(v - norm2) == 0 for v in lams)
+    assert len(lams) == 2 and all(sp.simplify(v - norm2) == 0 for v in lams)  # lambda = +-|B|
 
 
 # -- Ref. [4]: the Lagrange baseline -------------------------------------------------------

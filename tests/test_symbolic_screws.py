@@ -12,7 +12,7 @@ def test_moment_matrix_is_derived_and_matches_the_paper():
     d = S.derive_moment_matrix()
     assert d.proved
     assert d.C_derived == d.C_paper
-    assert all(s.is_real for s in d.column.free_symbols)
+    assert d.column.free_symbols and all(s.is_real for s in d.column.free_symbols)
 
 
 def test_column_derivation_detects_a_wrong_c():
