@@ -46,7 +46,7 @@ reach the workers with a small case).
 
 ``FTJAM_PARALLEL_IK_FROM``
     The poses from which the inverse kinematics spreads its blocks over the workers
-    (:data:`ftjam.kinematics.PARALLEL_IK_FROM`, 20,000 by default; the blocks hold 1,024
+    (``PARALLEL_IK_FROM`` of the inverse kinematics, 20,000 by default; the blocks hold 1,024
     poses, so at least 2,049 poses are needed for two blocks).
 ``FTJAM_PARALLEL_FROM``
     Poses times (branch, location) pairs from which a study uses the workers by default
@@ -61,6 +61,7 @@ from __future__ import annotations
 import ast
 import atexit
 import multiprocessing
+import numbers
 import os
 import sys
 import threading
@@ -414,9 +415,9 @@ class WorkerBatch:
     """
 
     def __init__(self, workers):
-        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
             raise ValueError(f"workers must be a positive integer, got {workers!r}")
-        self.workers = available_workers(workers)
+        self.workers = available_workers(int(workers))
         self._pool = None
         self._serial = self.workers < 2
         self._tasks, self._futures = [], []
