@@ -35,6 +35,8 @@ A main script that the workers cannot import again.
     runs in this process, and one :class:`WorkersWarning`, given before any process starts,
     says how to get the workers: put the script's work under
     ``if __name__ == "__main__":`` (and, for standard input, save the script in a file).
+    Once found, this holds for the rest of the process (the work outside the guard would run
+    again in every worker, even for a later call from inside the guard).
     ``python -c``, ``python -m ftjam``, the interactive interpreter and Jupyter import no
     script in the workers, and use them. A batch inside a worker process runs in that process
     (no pool inside a pool).
@@ -86,8 +88,9 @@ _LOCK = threading.RLock()
 _STATE = {"pool": None, "size": 0, "batches": 0}
 #: Set in each worker process by the pool's initializer.
 _IN_WORKER = False
-#: Whether this process has given its warning about a main script the workers cannot import.
-_WARNED = {"main": False}
+#: Whether this process has given its warning about a main script the workers cannot import,
+#: and why they cannot (kept once found).
+_WARNED = {"main": False, "reason": None}
 _PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 _GUARD_LINES = {}
 
@@ -271,7 +274,10 @@ def serial_reason():
     """Why this process cannot use the worker processes now, or ``None`` when it can.
 
     A main script that the spawned workers cannot import again (module notes), or this
-    process is a worker itself (or is importing its main script as one).
+    process is a worker itself (or is importing its main script as one). Once the main
+    script is found so, the answer stays for the life of the process: a script with work
+    outside its ``__main__`` guard would run that work again in every worker, even when a
+    later call comes from inside the guard.
 
     Returns
     -------
@@ -284,7 +290,9 @@ def serial_reason():
     """
     if _IN_WORKER or getattr(multiprocessing.current_process(), "_inheriting", False):
         return "this process is a worker process (a batch there runs in it)"
-    return _main_reason()
+    if _WARNED.get("reason") is None:
+        _WARNED["reason"] = _main_reason()
+    return _WARNED["reason"]
 
 
 def _user_stacklevel():

@@ -224,7 +224,14 @@ def _same(got, serial, exact):
             np.testing.assert_allclose(got[key], serial[key], rtol=1e-13, atol=1e-15)
 
 
-@pytest.mark.parametrize("how", ["file", "stdin"])
+def _half_guarded(script):
+    """The inverse kinematics at module level, the study under ``if __name__ == "__main__":``
+    (the workers would still run the inverse kinematics again when they import it)."""
+    head, rest = script.split("study = ", 1)
+    return head + "if __name__ == '__main__':\n" + textwrap.indent("study = " + rest, "    ")
+
+
+@pytest.mark.parametrize("how", ["file", "stdin", "half"])
 def test_a_script_the_workers_cannot_import_runs_serially_with_one_warning(how, tmp_path, serial):
     """Without ``if __name__ == "__main__":`` (the old code: multiprocessing's bootstrapping
     error in the workers, then ``BrokenProcessPool``) and piped to ``python -`` (the old code:
@@ -234,9 +241,13 @@ def test_a_script_the_workers_cannot_import_runs_serially_with_one_warning(how, 
         (tmp_path / "plain.py").write_text(SCRIPT)
         got, err = _run_script(["plain.py"], tmp_path)
         assert 'outside `if __name__ == "__main__":`' in err
-    else:
+    elif how == "stdin":
         got, err = _run_script(["-"], tmp_path, stdin=SCRIPT)
         assert "standard input" in err
+    else:  # the study under the guard, asking for workers after the warning: none
+        (tmp_path / "half.py").write_text(_half_guarded(SCRIPT))
+        got, err = _run_script(["half.py"], tmp_path)
+        assert "from line 7, outside" in err
     assert err.count("WorkersWarning") == 1, err
     assert "To use the worker processes" in err and 'if __name__ == "__main__":' in err
     assert int(got["workers"]) == 1
