@@ -9,7 +9,9 @@ degrees, the platform point in metres, ``R = R_z(theta_z) R_y(theta_y) R_x(theta
   a seed by ``sample_poses``, which keeps the poses that every branch of the model reaches
   without a singularity (:func:`ftjam.kinematics.sample_reachable`, the one sampler of the
   package, with its give-up rule :data:`~ftjam.kinematics.DRAWS_PER_REACHABLE`);
-* a CSV file of poses (``read_poses``).
+* a CSV file of poses (``read_poses``, which can give each pose's line in the file), whose
+  poses the model may not reach: ``unreachable_poses`` finds them and says why, branch by
+  branch, and ``skip_unreachable`` keeps the others.
 
 Poses come after the model (they need its reachability) and before the failure cases, which
 the study builds at every pose. The study re-exports these names, and they are documented
@@ -40,6 +42,9 @@ __all__ = [
     "sample_reachable",
     "sample_poses",
     "read_poses",
+    "UnreachablePose",
+    "unreachable_poses",
+    "skip_unreachable",
 ]
 
 #: Column names of a pose, in order (angles in degrees, lengths in metres).
@@ -159,7 +164,7 @@ def sample_poses(c_t, seed=0, model=None, workspace=None):
     return sample_reachable(model, low, high, c_t, seed)
 
 
-def read_poses(path):
+def read_poses(path, lines=False):
     """Read task poses from a CSV file: one pose per row, six numbers.
 
     Columns are ``theta_x, theta_y, theta_z`` (degrees) and ``p_x, p_y, p_z`` (metres). An
@@ -171,11 +176,16 @@ def read_poses(path):
     ----------
     path : str or path-like
         The CSV file (UTF-8 text).
+    lines : bool, optional
+        Also return the line of the file each pose was read from (default False).
 
     Returns
     -------
-    numpy.ndarray, shape (M, 6)
+    poses : numpy.ndarray, shape (M, 6)
         One pose per row, in the order of the file.
+    line_numbers : numpy.ndarray of int, shape (M,)
+        Only with ``lines=True``: the 1-based line of each pose in the file (a text editor's
+        line numbers; the header, comments and blank lines count).
 
     Raises
     ------
@@ -201,13 +211,13 @@ def read_poses(path):
         ) from exc
     except OSError as exc:
         raise ValueError(f"poses file {str(path)!r} cannot be read: {exc.strerror}") from exc
-    lines = [(lineno, line.strip()) for lineno, line in enumerate(text.splitlines(), start=1)]
-    lines = [(lineno, line) for lineno, line in lines if line and not line.startswith("#")]
+    held = [(lineno, line.strip()) for lineno, line in enumerate(text.splitlines(), start=1)]
+    held = [(lineno, line) for lineno, line in held if line and not line.startswith("#")]
     # one reader for the whole file, fed the lines that hold data: one record per line
-    reader = csv.reader((line for _, line in lines), skipinitialspace=True)
-    rows = []
+    reader = csv.reader((line for _, line in held), skipinitialspace=True)
+    rows, numbers = [], []
     for k, record in enumerate(reader):
-        lineno, stripped = lines[k]
+        lineno, stripped = held[k]
         if reader.line_num != k + 1:  # an open quote ran on into the next line
             raise ValueError(f"{path.name}, line {lineno}: a quote is not closed in {stripped!r}")
         fields = [f.strip() for f in record]
@@ -230,9 +240,150 @@ def read_poses(path):
         if not all(math.isfinite(v) for v in values):
             raise ValueError(f"{path.name}, line {lineno}: poses must be finite, got {stripped!r}")
         rows.append(values)
+        numbers.append(lineno)
     if not rows:
         raise ValueError(f"poses file {path.name!r} holds no pose")
+    if lines:
+        return np.array(rows), np.array(numbers, dtype=int)
     return np.array(rows)
+
+
+@dataclass(frozen=True)
+class UnreachablePose:
+    """A task pose that the healthy manipulator cannot be studied at, and why.
+
+    Attributes
+    ----------
+    index : int
+        The pose's 0-based row in the poses given.
+    line : int or None
+        Its 1-based line in the poses file, if known.
+    pose : tuple of float
+        ``[theta_x, theta_y, theta_z, p_x, p_y, p_z]`` (degrees, metres).
+    branches : tuple of (int, str)
+        Every failing branch (0-based) with its reason
+        (:meth:`ftjam.kinematics.ParallelManipulator.branch_status`).
+    """
+
+    index: int
+    line: int | None
+    pose: tuple
+    branches: tuple
+
+    def where(self):
+        """``"line 7"`` when the file's line is known, else ``"pose 5"`` (0-based row), str."""
+        return f"line {self.line}" if self.line is not None else f"pose {self.index}"
+
+    def reason(self):
+        """The failing branches and their reasons, e.g. ``"branches 2, 3 unreachable: ..."``.
+
+        Branches that fail for the same reason are named together, in the order of the first
+        of them; str.
+        """
+        groups = {}
+        for i, why in self.branches:
+            groups.setdefault(why, []).append(i)
+        return "; ".join(
+            f"branch{'es' if len(idx) > 1 else ''} {', '.join(map(str, idx))} {why}"
+            for why, idx in groups.items()
+        )
+
+    def to_dict(self):
+        """A JSON-ready dict: ``index``, ``line``, ``pose``, ``branches`` (branch, reason)."""
+        return {
+            "index": self.index,
+            "line": self.line,
+            "pose": list(self.pose),
+            "branches": [{"branch": i, "reason": why} for i, why in self.branches],
+        }
+
+
+def unreachable_poses(model, poses, lines=None):
+    """The poses that some branch of the model cannot reach without a singularity.
+
+    Parameters
+    ----------
+    model : ParallelManipulator
+    poses : array_like, shape (M, 6)
+    lines : array_like of int, shape (M,), optional
+        The poses' lines in their file (:func:`read_poses` with ``lines=True``).
+
+    Returns
+    -------
+    tuple of UnreachablePose
+        In the order of ``poses``; empty when every pose is reachable.
+
+    Raises
+    ------
+    ValueError
+        If ``poses`` is not of shape (M, 6) and finite, or ``lines`` not of shape (M,).
+
+    Examples
+    --------
+    >>> m = example_manipulator()
+    >>> (bad,) = unreachable_poses(m, [[0, 0, 0, 0, 0, 0.416], [0, 0, 0, 0, 0, 2.0]], [2, 3])
+    >>> bad.where(), bad.index, [i for i, _ in bad.branches]
+    ('line 3', 1, [0, 1, 2])
+    """
+    poses = check_array(poses, "poses", shape=(None, 6))
+    if lines is not None:
+        lines = np.asarray(lines)
+        if lines.shape != (poses.shape[0],):
+            raise ValueError(f"lines must have shape ({poses.shape[0]},), got {lines.shape}")
+    ok = model.reachable(poses, per_branch=True)
+    bad = np.flatnonzero(~ok.all(axis=-1))
+    if bad.size == 0:
+        return ()
+    status = model.branch_status(poses[bad])
+    return tuple(
+        UnreachablePose(
+            index=int(m),
+            line=None if lines is None else int(lines[m]),
+            pose=tuple(float(x) for x in np.round(poses[m], 6)),
+            branches=tuple((int(i), str(status[k, i])) for i in np.flatnonzero(~ok[m])),
+        )
+        for k, m in enumerate(bad)
+    )
+
+
+def skip_unreachable(model, poses, lines=None):
+    """The reachable poses of a set, and the ones left out (:func:`unreachable_poses`).
+
+    Parameters
+    ----------
+    model : ParallelManipulator
+    poses : array_like, shape (M, 6)
+    lines : array_like of int, shape (M,), optional
+        The poses' lines in their file.
+
+    Returns
+    -------
+    kept : numpy.ndarray, shape (M - len(skipped), 6)
+        The reachable poses, in their order.
+    skipped : tuple of UnreachablePose
+
+    Raises
+    ------
+    ValueError
+        As :func:`unreachable_poses`, and if no pose is reachable.
+
+    Examples
+    --------
+    >>> kept, skipped = skip_unreachable(example_manipulator(), [[0, 0, 0, 0, 0, 0.416],
+    ...                                                          [0, 0, 0, 0, 0, 2.0]])
+    >>> kept.shape, [s.index for s in skipped]
+    ((1, 6), [1])
+    """
+    poses = check_array(poses, "poses", shape=(None, 6))
+    skipped = unreachable_poses(model, poses, lines)
+    if len(skipped) == poses.shape[0]:
+        raise ValueError(
+            f"no pose of the {poses.shape[0]} given is reachable by {model.name} (the first: "
+            f"{skipped[0].where()}, {skipped[0].reason()})"
+        )
+    keep = np.ones(poses.shape[0], dtype=bool)
+    keep[[s.index for s in skipped]] = False
+    return poses[keep], skipped
 
 
 def _is_number(text):

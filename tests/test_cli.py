@@ -33,7 +33,7 @@ def test_library_modules_hold_no_argparse_and_no_printing(path):
 
 def test_the_check_finds_argparse_where_it_is():
     # the test above can fail: the command-line package itself imports argparse
-    for path in (PACKAGE / "cli" / "study.py", PACKAGE / "cli" / "__init__.py"):
+    for path in (PACKAGE / "cli" / "study.py", PACKAGE / "cli" / "_command.py"):
         tree = ast.parse(path.read_text(encoding="utf-8"))
         names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
         assert "argparse" in names
@@ -50,6 +50,7 @@ def test_every_command_is_registered_in_its_own_module():
         "simulate",
         "bench",
         "models",
+        "describe",
     ]
     for module in ftjam.cli.COMMANDS:
         assert module.__name__.startswith("ftjam.cli.")
@@ -73,6 +74,50 @@ def test_the_console_script_runs_a_command():
     )
     assert done.returncode == 2
     assert "argument --poses: must be a positive integer, got 0" in done.stderr
+    # named as it was invoked, after one short usage line
+    assert done.stderr.splitlines() == [
+        "usage: ftjam study [options]   (ftjam study --help lists them)",
+        "ftjam study: error: argument --poses: must be a positive integer, got 0",
+    ]
+
+
+def test_python_m_ftjam_names_itself_so():
+    done = subprocess.run(
+        [sys.executable, "-m", "ftjam", "describe", "no-such-model"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 2 and done.stderr.count("usage:") == 1
+    assert done.stderr.splitlines()[-1].startswith(
+        "python -m ftjam describe: error: argument MODEL_OR_FILE: 'no-such-model' is neither"
+    )
+
+
+def test_one_numbering_in_the_command_line_and_the_figures(capsys):
+    """A branch is 0-based in the command line's input and output and in a figure's title;
+    for the paper's example both add the paper's 1-based number."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ftjam.cli import main
+    from ftjam.plotting.study import branch_label, plot_location_ranking
+    from ftjam.study import run_study, sample_poses
+
+    assert main(["study", "--poses", "3", "--branches", "1", "--locations", "A", "base_mid",
+                 "--no-progress"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    label = branch_label(1, "paper-3rrrs")
+    assert label == "branch 1 (the paper's branch 2)"
+    assert f"\n{label}:" in out  # the heading of the branch given as --branches 1
+    result = run_study(sample_poses(3, seed=0), branches=[1])
+    ax = plot_location_ranking(result, 1)
+    assert ax.get_title() == f"paper-3rrrs, {label}: backup locations ranked by eq. (20)"
+    plt.close("all")
+    assert main(["describe", "paper-3rrrs", "--branches", "1"]) == 0
+    assert f"\n{label} (RRRS" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("name", ftjam.builtin_manipulators())
@@ -95,7 +140,48 @@ def test_study_refuses_an_unknown_search_link(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["study", "--poses", "2", "--search-location", "elbow"])
     assert exc.value.code == 2
-    assert "--search-location" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "argument --search-location: 'elbow' is not a link of paper-3rrrs; its links are " in err
+    assert "0 (base), 1 (link1), 2, 3 (forearm), 4, 5, 6 (platform)" in err
+
+
+@pytest.mark.parametrize(("link", "message"), [
+    ("7", "'7' is not a link of 6-rus; its links are 0 (base), 1, 2, 3, 4, 5, 6 (platform)"),
+    ("2", "link 2 of branch 0 of 6-rus, inside the U joint, between its axes 0 and 1, has no "
+     "region to search"),
+])  # fmt: skip
+def test_study_names_the_links_it_can_search(link, message, capsys):
+    from ftjam.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["study", "--model", "6-rus", "--poses", "2", "--search-location", link])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err and "out of range for 7 joints" not in err
+    assert "the links with a region on every studied branch are 0 (base), 1, 3, 6 (platform)" in err
+
+
+def test_study_skips_the_unreachable_poses_of_a_file_when_asked(tmp_path, capsys):
+    from ftjam.cli import main
+
+    path = tmp_path / "poses.csv"
+    path.write_text("theta_x,theta_y,theta_z,p_x,p_y,p_z\n0,0,0,0,0,0.416\n0,0,0,0,0,2.0\n"
+                    "2,0,0,0,0,0.416\n0,0,0,0,0,3.0\n")  # fmt: skip
+    argv = ["study", "--poses-file", str(path), "--branches", "0", "--locations", "A"]
+    with pytest.raises(SystemExit) as exc:
+        main([*argv, "--no-progress"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "poses.csv, line 3 (pose 1, counting from 0)" in err and "branches 0, 1, 2" in err
+    assert "2 of the file's 4 poses cannot (lines 3, 5); --skip-unreachable studies the" in err
+    assert main([*argv, "--skip-unreachable", "--json", "--no-progress"]) == 0
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert out["c_t"] == 2
+    assert [s["line"] for s in out["skipped_unreachable"]] == [3, 5]
+    assert "skipped 2 of the 4 poses of poses.csv that paper-3rrrs cannot reach (lines 3, 5)" in (
+        captured.err
+    )
 
 
 def test_the_cli_page_prints_the_options_of_study():

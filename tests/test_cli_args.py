@@ -174,4 +174,107 @@ def test_print_json_and_write_json(capsys, tmp_path):
 def test_refused_reports_on_stderr_and_returns_2(capsys):
     assert _args.refused("study", ValueError("no pose is reachable")) == 2
     captured = capsys.readouterr()
-    assert captured.err == "study: error: no pose is reachable\n" and not captured.out
+    # the program's name as it was invoked: python -m ftjam here (the console script: ftjam)
+    assert captured.err == "python -m ftjam study: error: no pose is reachable\n"
+    assert not captured.out
+
+
+# -- links --------------------------------------------------------------------------------------
+
+GOUGH = ftjam.builtin_manipulator("gough-stewart")
+
+
+def test_links_are_labelled_by_index_and_name():
+    model = ftjam.example_manipulator()
+    labels = [_args.link_label(model, k) for k in range(7)]
+    assert labels == ["0 (base)", "1 (link1)", "2", "3 (forearm)", "4", "5", "6 (platform)"]
+    assert [_args.link_label(GOUGH, k) for k in (0, 2, 6)] == ["0 (base)", "2", "6 (platform)"]
+    # every named link frame is labelled with the index the model gives it
+    for name, (k, _, _) in model.link_frames.items():
+        assert name in _args.link_label(model, k) and model.link_index(name) == k
+
+
+def test_a_link_lies_between_the_joints_that_count_it():
+    # the Gough-Stewart's U is one-DOF joints 0 and 1, its P joint 2, its S joints 3-5
+    assert [_args.joint_part(GOUGH, 0, j) for j in range(6)] == [
+        "U, axis 0", "U, axis 1", "P", "S, axis 0", "S, axis 1", "S, axis 2"
+    ]  # fmt: skip
+    between = [_args.link_between(GOUGH, 0, k) for k in range(7)]
+    assert between == [
+        "the base",
+        "inside the U joint, between its axes 0 and 1",
+        "between joint 1 (U, axis 1) and joint 2 (P)",
+        "between joint 2 (P) and joint 3 (S, axis 0)",
+        "inside the S joint, between its axes 0 and 1",
+        "inside the S joint, between its axes 1 and 2",
+        "the platform",
+    ]
+    # the links with a region to search are those with an extent
+    assert _args.region_links(GOUGH, range(6)) == [0, 2, 3, 6]
+    assert _args.region_links(ftjam.example_manipulator(), [0]) == [0, 1, 3, 6]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        # a link index out of range is a link, not a joint, and the links are listed
+        ("7", "'7' is not a link of gough-stewart; its links are 0 (base), 1, 2, 3, 4, 5, "
+         "6 (platform) (0 the base, k the link between joints k - 1 and k, 6 the platform); "
+         "the links with a region on every studied branch are 0 (base), 2, 3, 6 (platform)"),
+        ("forearm", "'forearm' is not a link of gough-stewart"),
+        # a link without a region says why and offers the links that have one
+        ("1", "link 1 of branch 0 of gough-stewart, inside the U joint, between its axes 0 and "
+         "1, has no region to search"),
+    ],
+)  # fmt: skip
+def test_search_link_refuses_a_link_and_lists_the_valid_ones(parser, text, message):
+    with pytest.raises(_Refused) as exc:
+        _args.search_link(parser, GOUGH, text)
+    assert str(exc.value).startswith("argument --search-location: ")
+    assert message in str(exc.value)
+    assert "0 (base), 2, 3, 6 (platform)" in str(exc.value)
+
+
+def test_search_link_takes_an_index_or_a_name(parser):
+    assert _args.search_link(parser, GOUGH, "2") == 2
+    assert _args.search_link(parser, ftjam.example_manipulator(), "forearm") == "forearm"
+
+
+# -- poses a model cannot reach -----------------------------------------------------------------
+
+
+def _poses_file(tmp_path):
+    path = tmp_path / "poses.csv"
+    path.write_text("# two good poses and a pose too high\n0,0,0,0,0,0.416\n0,0,0,0,0,2.0\n"
+                    "\n1,0,0,0,0,0.416\n")  # fmt: skip
+    return path
+
+
+def test_an_unreachable_pose_names_its_line_and_branches_and_the_way_out(parser, tmp_path):
+    model = ftjam.example_manipulator()
+    with pytest.raises(_Refused) as exc:
+        _args.read_reachable_poses(parser, model, str(_poses_file(tmp_path)), "--poses-file")
+    message = str(exc.value)
+    assert message.startswith("argument --poses-file: poses.csv, line 3 (pose 1, counting from 0)")
+    assert "cannot be studied: branches 0, 1, 2 unreachable" in message
+    assert message.endswith("1 of the file's 3 poses cannot (line 3); --skip-unreachable studies "
+                            "the others")  # fmt: skip
+
+
+def test_skip_unreachable_studies_the_others_and_lists_the_skipped(parser, tmp_path, capsys):
+    model = ftjam.example_manipulator()
+    path = str(_poses_file(tmp_path))
+    poses, skipped = _args.read_reachable_poses(parser, model, path, "--poses-file", skip=True)
+    np.testing.assert_array_equal(poses, [[0, 0, 0, 0, 0, 0.416], [1, 0, 0, 0, 0, 0.416]])
+    assert [(s["line"], s["index"]) for s in skipped] == [(3, 1)]
+    err = capsys.readouterr().err
+    assert "skipped 1 of the 3 poses of poses.csv that paper-3rrrs cannot reach (line 3)" in err
+    assert "line 3: branches 0, 1, 2 unreachable" in err
+    # the first poses only (--poses), and the memory check sees their number before any solve
+    seen = []
+    poses, skipped = _args.read_reachable_poses(
+        parser, model, path, "--poses-file", skip=True, count=1, check=seen.append
+    )
+    assert poses.shape == (1, 6) and skipped == [] and seen == [1]
+    with pytest.raises(_Refused, match="argument --poses: 4 asks for more poses"):
+        _args.read_reachable_poses(parser, model, path, "--poses-file", count=4)

@@ -66,3 +66,48 @@ def test_every_command_module_is_wired_by_its_command():
         assert isinstance(command, _command.Command)
         assert module.register == command.register and module.main == command.main
         assert module.add_arguments is command.add_arguments
+
+
+@pytest.mark.parametrize(
+    ("argv0", "name"),
+    [
+        ("/home/u/.venv/bin/ftjam", "ftjam"),  # the console script
+        ("ftjam", "ftjam"),
+        ("C:\\Python\\Scripts\\ftjam.exe", "ftjam"),
+        ("/src/ftjam/__main__.py", "python -m ftjam"),  # what Python reports for -m
+        ("/home/u/.venv/bin/pytest", "python -m ftjam"),  # ftjam.cli.main in-process
+        ("", "python -m ftjam"),
+    ],
+)
+def test_the_program_is_named_as_it_was_invoked(argv0, name, monkeypatch):
+    assert _command.program_name(argv0) == name
+    monkeypatch.setattr("sys.argv", [argv0, "study"])
+    assert _command.program_name() == name
+    assert ftjam.cli.build_parser().prog == name
+
+
+def test_an_error_prints_one_short_usage_line_and_the_message(capsys, monkeypatch):
+    monkeypatch.setattr("sys.argv", ["/usr/bin/ftjam", "study"])
+    with pytest.raises(SystemExit) as exc:
+        ftjam.cli.main(["study", "--poses", "0"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.splitlines() == [
+        "usage: ftjam study [options]   (ftjam study --help lists them)",
+        "ftjam study: error: argument --poses: must be a positive integer, got 0",
+    ]
+    # the full usage is still what --help prints
+    with pytest.raises(SystemExit) as exc:
+        ftjam.cli.main(["study", "--help"])
+    assert exc.value.code == 0
+    assert capsys.readouterr().out.startswith("usage: ftjam study [-h] [--model NAME_OR_FILE]")
+
+
+def test_a_command_alone_has_the_short_usage_too(capsys):
+    command = _command_under_test([])
+    with pytest.raises(SystemExit):
+        command.main(["--n", "x"])
+    assert capsys.readouterr().err.splitlines() == [
+        "usage: python -m ftjam demo [options]   (python -m ftjam demo --help lists them)",
+        "python -m ftjam demo: error: argument --n: invalid int value: 'x'",
+    ]

@@ -107,3 +107,24 @@ def test_a_method_line_has_the_methods_style_and_the_axes_are_finished_alike():
         "a measure",
     )
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["paper", "someone's"]
+
+
+def test_titles_and_labels_number_branches_and_joints_from_0():
+    """The command line's numbering: `--branches 0` is the figure's "branch 0"."""
+    from ftjam.plotting import plot_location_ranking, plot_workspace_ratio_map
+    from ftjam.plotting.study import branch_label
+
+    assert branch_label(0) == "branch 0"
+    assert branch_label(0, "paper-3rrrs") == "branch 0 (the paper's branch 1)"
+    assert branch_label(np.int64(4), "gough-stewart") == "branch 4"
+    ax = plot_workspace_ratio_map(RESULT, POSES, joint=0)
+    assert ax.get_title() == "branch 0, location A"
+    (bar,) = [a for a in ax.figure.axes if a is not ax]
+    assert bar.get_ylabel() == "ratio at s_opt, joint 0 jammed"  # --jam 0 0
+    ax = plot_binned_ratio_map(RESULT, POSES, bins=3)
+    assert ax.get_title().startswith("branch 0, location A: 3 x 3 cells")
+    study = run_study(POSES[:3], branches=[2], locations=[LOCATION_A])
+    title = plot_location_ranking(study, 2).get_title()
+    assert title == (
+        "paper-3rrrs, branch 2 (the paper's branch 3): backup locations ranked by eq. (20)"
+    )

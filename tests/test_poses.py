@@ -4,7 +4,15 @@ import numpy as np
 import pytest
 
 from ftjam.model import example_manipulator
-from ftjam.poses import DEFAULT_WORKSPACE, POSE_COLUMNS, Workspace, read_poses, sample_poses
+from ftjam.poses import (
+    DEFAULT_WORKSPACE,
+    POSE_COLUMNS,
+    Workspace,
+    read_poses,
+    sample_poses,
+    skip_unreachable,
+    unreachable_poses,
+)
 
 MODEL = example_manipulator()
 
@@ -103,3 +111,56 @@ def test_a_quote_left_open_names_its_line(tmp_path):
     f.write_text('0,0,0,0,0,0.4\n0,0,0,0,0,"0.4\n0,0,0,0,0,0.4\n')
     with pytest.raises(ValueError, match="line 2: a quote is not closed"):
         read_poses(f)
+
+
+# -- the poses a model cannot reach --------------------------------------------------------
+
+
+def _file_with_unreachable_rows(tmp_path, poses):
+    """A poses file with a header, a comment, a blank line and two unreachable rows."""
+    far = [0, 0, 0, 0, 0, 2.0]
+    rows = [",".join(POSE_COLUMNS), "# two poses, a pose too high, a blank line"]
+    rows += [",".join(map(repr, poses[0].tolist())), ",".join(map(repr, far)), ""]
+    rows += [",".join(map(repr, poses[1].tolist())), ",".join(map(repr, far))]
+    path = tmp_path / "poses.csv"
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+def test_read_poses_gives_each_poses_line_in_the_file(tmp_path, poses):
+    path = _file_with_unreachable_rows(tmp_path, poses)
+    read, lines = read_poses(path, lines=True)
+    np.testing.assert_array_equal(read, read_poses(path))
+    # the header (1), the comment (2) and the blank line (5) count, as a text editor counts
+    assert lines.tolist() == [3, 4, 6, 7]
+    assert path.read_text().splitlines()[lines[1] - 1].endswith(",2.0")
+
+
+def test_unreachable_poses_name_their_line_and_every_failing_branch(tmp_path, poses):
+    path = _file_with_unreachable_rows(tmp_path, poses)
+    read, lines = read_poses(path, lines=True)
+    bad = unreachable_poses(MODEL, read, lines)
+    assert [(b.index, b.line) for b in bad] == [(1, 4), (3, 7)]
+    per_branch = MODEL.reachable(read, per_branch=True)
+    for b in bad:
+        assert [i for i, _ in b.branches] == np.flatnonzero(~per_branch[b.index]).tolist()
+        assert b.where() == f"line {b.line}" and b.pose == (0.0, 0.0, 0.0, 0.0, 0.0, 2.0)
+        # branches failing for one reason are named together
+        assert b.reason().startswith("branches 0, 1, 2 unreachable")
+    doc = bad[0].to_dict()
+    assert doc["line"] == 4 and [d["branch"] for d in doc["branches"]] == [0, 1, 2]
+    assert unreachable_poses(MODEL, read[[0, 2]]) == ()
+    (no_line,) = unreachable_poses(MODEL, read[:2])
+    assert no_line.line is None and no_line.where() == "pose 1"
+
+
+def test_skip_unreachable_keeps_the_others_in_order(tmp_path, poses):
+    path = _file_with_unreachable_rows(tmp_path, poses)
+    read, lines = read_poses(path, lines=True)
+    kept, skipped = skip_unreachable(MODEL, read, lines)
+    np.testing.assert_array_equal(kept, read[[0, 2]])
+    assert [s.line for s in skipped] == [4, 7]
+    with pytest.raises(ValueError, match="no pose of the 2 given is reachable by paper-3rrrs"):
+        skip_unreachable(MODEL, read[[1, 3]], lines[[1, 3]])
+    with pytest.raises(ValueError, match=r"lines must have shape \(4,\)"):
+        unreachable_poses(MODEL, read, lines[:2])

@@ -6,23 +6,25 @@ sub-parser and sets ``func`` to the callable that runs it and returns the exit c
 with the parsed arguments and the sub-parser, which reports bad arguments):
 :mod:`ftjam.cli.reproduce` (``reproduce``), :mod:`ftjam.cli.verify`
 (``verify-derivations``), :mod:`ftjam.cli.study` (``study``), :mod:`ftjam.cli.simulate`
-(``simulate``), :mod:`ftjam.cli.bench` (``bench``) and :mod:`ftjam.cli.models` (``models``).
+(``simulate``), :mod:`ftjam.cli.bench` (``bench``), :mod:`ftjam.cli.models` (``models``) and
+:mod:`ftjam.cli.describe` (``describe``).
 The library modules (:mod:`ftjam.reproduction`, :mod:`ftjam.verify`, :mod:`ftjam.study`,
 :mod:`ftjam.recovery`, :mod:`ftjam.bench`)
 compute and format; only these modules parse arguments and print. Bad arguments are refused
-before any work, with a message naming the argument and exit status 2. What several commands
+before any work, with a message naming the argument and exit status 2, after one short usage
+line (:class:`ftjam.cli._command.Parser`), under the program's name as it was invoked
+(``ftjam`` or ``python -m ftjam``, :func:`ftjam.cli._command.program_name`). What several commands
 share is written once: the argument types, options and checks in ``ftjam.cli._args``, the
 wiring of a command (``register``, and ``main`` to run it alone) in ``ftjam.cli._command``.
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Sequence
 
-from . import bench, models, reproduce, simulate, study, verify
-from ._command import PROG, run
+from . import bench, describe, models, reproduce, simulate, study, verify
+from ._command import Parser, program_name, run
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
@@ -48,7 +50,7 @@ class _Modules(Sequence):
 
 
 #: The command modules, in the order ``--help`` lists them.
-COMMANDS = _Modules((reproduce, verify, study, simulate, bench, models))
+COMMANDS = _Modules((reproduce, verify, study, simulate, bench, models, describe))
 
 
 def build_parser():
@@ -58,10 +60,11 @@ def build_parser():
     -------
     argparse.ArgumentParser
     """
-    parser = argparse.ArgumentParser(
-        prog=PROG,
+    parser = Parser(
+        prog=program_name(),
         description=(
-            "Fault tolerance to joint jam: reproduce, verify, study, simulate and benchmark."
+            "Fault tolerance to joint jam: reproduce, verify, study, simulate and benchmark; "
+            "list and describe the manipulators."
         ),
     )
     sub = parser.add_subparsers(dest="command", required=True)

@@ -291,6 +291,163 @@ def check_instants(parser, n):
         parser.error(f"argument --instants: a path needs at least 2 instants, got {n}")
 
 
+# -- links: their indices, names and where they lie ----------------------------------------------
+
+
+def _group(model, branch, joint):
+    """The description's joint that a one-DOF joint belongs to: ``(type, its first index)``."""
+    from ..description import JOINT_TYPES
+
+    for kind, first in model.description.branches[branch].groups:
+        if first <= joint < first + JOINT_TYPES[kind]:
+            return kind, first
+    raise ValueError(f"joint must be 0..{model.n_joints - 1}, got {joint!r}")  # pragma: no cover
+
+
+def joint_part(model, branch, joint):
+    """The description's joint that a one-DOF joint belongs to, e.g. ``"P"`` or ``"U, axis 1"``.
+
+    Parameters
+    ----------
+    model : ftjam.kinematics.ParallelManipulator
+    branch, joint : int
+        0-based; ``joint`` counts the branch's one-DOF joints (0-5, a U is two, an S three).
+
+    Returns
+    -------
+    str
+    """
+    kind, first = _group(model, branch, joint)
+    return kind if kind in ("R", "P") else f"{kind}, axis {joint - first}"
+
+
+def link_label(model, link):
+    """A link's index with its names: ``"0 (base)"``, ``"3 (forearm)"``, ``"6 (platform)"``.
+
+    Parameters
+    ----------
+    model : ftjam.kinematics.ParallelManipulator
+    link : int
+        0 the base, ``k`` the link between the one-DOF joints ``k - 1`` and ``k`` (0-based),
+        ``model.n_joints`` the platform.
+
+    Returns
+    -------
+    str
+    """
+    names = [n for n, (k, _, _) in model.link_frames.items() if k == link]
+    if link == model.n_joints and "platform" not in names:
+        names.append("platform")
+    return f"{link} ({', '.join(names)})" if names else str(link)
+
+
+def link_between(model, branch, link):
+    """Where a link of a branch lies, in the joints' 0-based indices, str.
+
+    ``"the base"``, ``"the platform"``, ``"between joint 1 (R) and joint 2 (U, axis 0)"`` or,
+    inside a U or S joint (a link without extent), ``"inside the S joint, between its axes 0
+    and 1"``.
+
+    Parameters
+    ----------
+    model : ftjam.kinematics.ParallelManipulator
+    branch, link : int
+    """
+    if link == 0:
+        return "the base"
+    if link == model.n_joints:
+        return "the platform"
+    (kind, first), (_, first_after) = _group(model, branch, link - 1), _group(model, branch, link)
+    if first == first_after:
+        a = link - 1 - first
+        return f"inside the {kind} joint, between its axes {a} and {a + 1}"
+    before, after = joint_part(model, branch, link - 1), joint_part(model, branch, link)
+    return f"between joint {link - 1} ({before}) and joint {link} ({after})"
+
+
+def region_links(model, branches):
+    """The links with a region to search on every given branch (``ftjam.default_region``).
+
+    Parameters
+    ----------
+    model : ftjam.kinematics.ParallelManipulator
+    branches : sequence of int
+        0-based branches.
+
+    Returns
+    -------
+    list of int
+        The link indices, 0 to ``model.n_joints``.
+    """
+    from ..regions import default_region
+
+    links = []
+    for k in range(model.n_joints + 1):
+        try:
+            for b in branches:
+                default_region(model, k, b)
+        except ValueError:
+            continue
+        links.append(k)
+    return links
+
+
+def search_link(parser, model, text, branches=None, option="--search-location"):
+    """A link to search (an index or a link name) that has a region on every studied branch.
+
+    A link that the model does not have, or that has no region on a studied branch (a link
+    inside a U or S joint, a link after a prismatic first joint), is refused with exit 2, with
+    the links that can be searched listed by index and name.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        Reports the error.
+    model : ftjam.kinematics.ParallelManipulator
+    text : str
+        The option's value: a link index or a link name.
+    branches : sequence of int, optional
+        The studied branches (every branch if None).
+    option : str, optional
+        The option, for the message.
+
+    Returns
+    -------
+    int or str
+        The link, as :func:`ftjam.search_location` takes it.
+    """
+    from ..regions import default_region
+
+    branches = range(model.n_branches) if branches is None else branches
+    usable = region_links(model, branches)
+    offer = (
+        f"the links with a region on every studied branch are "
+        f"{', '.join(link_label(model, k) for k in usable)}"
+        if usable
+        else "no link has a region on every studied branch (give a region in code: "
+        "ftjam.search_location)"
+    )
+    link = int(text) if text.isdigit() else text
+    try:
+        k = model.link_index(link)
+    except ValueError:
+        every = ", ".join(link_label(model, k) for k in range(model.n_joints + 1))
+        parser.error(
+            f"argument {option}: {text!r} is not a link of {model.name}; its links are {every} "
+            f"(0 the base, k the link between joints k - 1 and k, {model.n_joints} the platform); "
+            f"{offer}"
+        )
+    for b in branches:
+        try:
+            default_region(model, link, b)
+        except ValueError as exc:
+            parser.error(
+                f"argument {option}: link {link_label(model, k)} of branch {b} of {model.name}, "
+                f"{link_between(model, b, k)}, has no region to search ({exc}); {offer}"
+            )
+    return link
+
+
 def backup_locations(model):
     """The candidate backup locations of a model by name, in the model's order.
 
@@ -327,6 +484,104 @@ def read_poses_file(parser, path, option):
         return read_poses(path)
     except ValueError as exc:
         parser.error(f"argument {option}: {exc}")
+
+
+def add_skip_unreachable(p):
+    """Add the flag ``--skip-unreachable`` (for a command that reads a poses file) to a parser.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    """
+    p.add_argument(
+        "--skip-unreachable",
+        action="store_true",
+        help="with --poses-file: leave out the poses that a branch cannot reach (they are "
+        "counted and listed by their line in the file) instead of refusing the file",
+    )
+
+
+def read_reachable_poses(parser, model, path, option, skip=False, count=None, check=None):
+    """The poses of a CSV file that the model reaches; an unreachable one exits with 2.
+
+    Every pose of the file is checked (:func:`ftjam.poses.unreachable_poses`). Without
+    ``skip``, an unreachable pose is refused with its line in the file, the failing branches
+    and their reasons, the number of such poses and the option that skips them. With
+    ``skip``, they are left out: the count and their lines are printed on stderr.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        Reports the error, naming ``option``.
+    model : ftjam.kinematics.ParallelManipulator
+    path : str
+        The file.
+    option : str
+        The option that named it, e.g. ``"--poses-file"``.
+    skip : bool, optional
+        Leave the unreachable poses out (``--skip-unreachable``) instead of refusing the file.
+    count : int, optional
+        Read only the first ``count`` poses of the file (``--poses``); more than the file
+        holds is refused.
+    check : callable, optional
+        ``check(n)``, called with the number of poses before any is solved (a memory check).
+
+    Returns
+    -------
+    poses : numpy.ndarray, shape (N, 6)
+        The poses studied.
+    skipped : list of dict
+        The poses left out (:meth:`ftjam.poses.UnreachablePose.to_dict`), empty without ``skip``.
+    """
+    from ..poses import read_poses, skip_unreachable, unreachable_poses
+
+    try:
+        poses, lines = read_poses(path, lines=True)
+    except ValueError as exc:
+        parser.error(f"argument {option}: {exc}")
+    if count is not None:
+        if count > poses.shape[0]:
+            parser.error(
+                f"argument --poses: {count} asks for more poses than {path!r} holds "
+                f"({poses.shape[0]})"
+            )
+        poses, lines = poses[:count], lines[:count]
+    if check is not None:
+        check(poses.shape[0])
+    name = Path(path).name
+    if not skip:
+        bad = unreachable_poses(model, poses, lines)
+        if bad:
+            first = bad[0]
+            lines_text = _lines_text(bad)
+            parser.error(
+                f"argument {option}: {name}, line {first.line} (pose {first.index}, counting "
+                f"from 0) {list(first.pose)} cannot be studied: {first.reason()}; "
+                f"{len(bad)} of the file's {poses.shape[0]} poses cannot ({lines_text}); "
+                "--skip-unreachable studies the others"
+            )
+        return poses, []
+    try:
+        kept, skipped = skip_unreachable(model, poses, lines)
+    except ValueError as exc:
+        parser.error(f"argument {option}: {name}: {exc}")
+    if skipped:
+        print(
+            f"{parser.prog}: skipped {len(skipped)} of the {poses.shape[0]} poses of {name} "
+            f"that {model.name} cannot reach ({_lines_text(skipped)}):",
+            file=sys.stderr,
+        )
+        for s in skipped:
+            print(f"  line {s.line}: {s.reason()}", file=sys.stderr)
+    return kept, [s.to_dict() for s in skipped]
+
+
+def _lines_text(bad, most=10):
+    """``"lines 3, 7, 9"`` (the first ``most``, then how many more)."""
+    shown = ", ".join(str(b.line) for b in bad[:most])
+    more = f" and {len(bad) - most} more" if len(bad) > most else ""
+    return f"line{'s' if len(bad) > 1 else ''} {shown}{more}"
 
 
 def first_unreachable(model, poses):
@@ -404,5 +659,7 @@ def refused(command, exc):
     int
         2.
     """
-    print(f"{command}: error: {exc}", file=sys.stderr)
+    from ._command import program_name
+
+    print(f"{program_name()} {command}: error: {exc}", file=sys.stderr)
     return 2

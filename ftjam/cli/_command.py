@@ -8,9 +8,68 @@ function that adds its options and the one that runs it); :func:`run` parses and
 from __future__ import annotations
 
 import argparse
+import sys
 
-#: The program name of the command line, the start of every usage line.
+#: The program name of the command line when it runs as ``python -m ftjam`` (or in-process).
 PROG = "python -m ftjam"
+
+#: The console script's name (``pip install`` writes it: ``ftjam study ...``).
+SCRIPT = "ftjam"
+
+
+def program_name(argv0=None):
+    """The program's name as the user invoked it: ``ftjam`` or ``python -m ftjam``.
+
+    Parameters
+    ----------
+    argv0 : str, optional
+        The program path (``sys.argv[0]`` if omitted).
+
+    Returns
+    -------
+    str
+        :data:`SCRIPT` when the console script runs (``ftjam``, ``ftjam.exe``,
+        ``ftjam-script.py``), else :data:`PROG` (``python -m ftjam``, which Python reports
+        as ``.../ftjam/__main__.py``, and a call of :func:`ftjam.cli.main` in-process).
+
+    Examples
+    --------
+    >>> program_name("/usr/local/bin/ftjam"), program_name("/src/ftjam/__main__.py")
+    ('ftjam', 'python -m ftjam')
+    """
+    argv0 = sys.argv[0] if argv0 is None else argv0
+    stem = (argv0 or "").replace("\\", "/").rsplit("/", 1)[-1]  # either separator
+    for end in (".exe", "-script.py", "-script.pyw"):
+        stem = stem.removesuffix(end)
+    return SCRIPT if stem == SCRIPT else PROG
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose error is two short lines, not the full usage.
+
+    ``argparse`` prints a command's whole usage (four lines and more for ``study``) before
+    every error; this parser prints one short usage line that says where the options are
+    listed, then ``PROG COMMAND: error: MESSAGE``, and exits with status 2. The sub-parsers
+    that :meth:`Command.register` adds are of the same class.
+    """
+
+    def error(self, message):
+        """Print a short usage line and the error; exit with status 2.
+
+        Parameters
+        ----------
+        message : str
+            What is wrong, naming the argument.
+
+        Raises
+        ------
+        SystemExit
+            With status 2.
+        """
+        self.exit(
+            2, f"usage: {self.prog} [options]   ({self.prog} --help lists them)\n"
+            f"{self.prog}: error: {message}\n"
+        )  # fmt: skip
 
 
 def run(parser, argv=None):
@@ -99,4 +158,5 @@ class Command:
         int
             The exit code.
         """
-        return run(self._wire(argparse.ArgumentParser(prog=f"{PROG} {self.name}")), argv)
+        parser = Parser(prog=f"{program_name()} {self.name}", description=self.description)
+        return run(self._wire(parser), argv)

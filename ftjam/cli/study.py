@@ -19,13 +19,14 @@ from ._args import (
     add_model,
     add_no_progress,
     add_seed,
+    add_skip_unreachable,
     backup_locations,
     check_branch,
     distinct,
-    first_unreachable,
     print_json,
-    read_poses_file,
+    read_reachable_poses,
     refused,
+    search_link,
 )
 from ._command import Command
 
@@ -57,6 +58,7 @@ def add_arguments(p):
         metavar="F",
         help="CSV file of poses (theta_x,theta_y,theta_z in degrees, p_x,p_y,p_z in metres)",
     )
+    add_skip_unreachable(p)
     p.add_argument(
         "--locations",
         nargs="+",
@@ -137,14 +139,9 @@ def _length(text):
     return value
 
 
-def _search_link(parser, text, model):
+def _search_link(parser, text, model, branches=None):
     """``--search-location``: a link index or a link name of the model."""
-    link = int(text) if text.isdigit() else text
-    try:
-        model.link_index(link)
-    except ValueError as exc:
-        parser.error(f"argument --search-location: {exc}")
-    return link
+    return search_link(parser, model, text, branches)
 
 
 def _available_memory():
@@ -194,7 +191,8 @@ def study_from_args(args, parser):
 
     Arguments are checked first (exit 2 through ``parser.error``): repeated branches or
     locations, unknown locations, a study too large for the memory, a poses file that cannot
-    be read or holds an unreachable pose.
+    be read or holds an unreachable pose (unless ``--skip-unreachable``: then the others are
+    studied and the skipped ones listed, :func:`ftjam.cli._args.read_reachable_poses`).
 
     Parameters
     ----------
@@ -216,22 +214,11 @@ def study_from_args(args, parser):
     branches = tuple(range(model.n_branches)) if args.branches is None else tuple(args.branches)
     n_pairs = len(branches) * len(locations)
     if args.poses_file is not None:
-        poses = read_poses_file(parser, args.poses_file, "--poses-file")
-        if args.poses is not None:
-            if args.poses > poses.shape[0]:
-                parser.error(
-                    f"argument --poses: {args.poses} asks for more poses than "
-                    f"{args.poses_file!r} holds ({poses.shape[0]})"
-                )
-            poses = poses[: args.poses]
-        _check_memory(parser, poses.shape[0], n_pairs)
-        unreachable = first_unreachable(model, poses)
-        if unreachable is not None:
-            bad, reason = unreachable
-            parser.error(
-                f"argument --poses-file: pose {bad} of {args.poses_file!r} "
-                f"({poses[bad].tolist()}) cannot be studied: {reason}"
-            )
+        poses, args.skipped_unreachable = read_reachable_poses(
+            parser, model, args.poses_file, "--poses-file",
+            getattr(args, "skip_unreachable", False), args.poses,
+            check=lambda n: _check_memory(parser, n, n_pairs),
+        )  # fmt: skip
     else:
         c_t = DEFAULT_POSES if args.poses is None else args.poses
         _check_memory(parser, c_t, n_pairs)
@@ -268,7 +255,7 @@ def run_command(args, parser):
     """
     link = None
     if getattr(args, "search_location", None) is not None:
-        link = _search_link(parser, args.search_location, args.model)
+        link = _search_link(parser, args.search_location, args.model, args.branches)
     try:
         result = study_from_args(args, parser)
         length = characteristic_length(args.model, getattr(args, "length", "platform"))
@@ -292,6 +279,7 @@ def run_command(args, parser):
         summary["location_search"] = [s.to_dict() for s in searches]
     summary["seed"] = None if args.poses_file else args.seed
     summary["poses_file"] = args.poses_file
+    summary["skipped_unreachable"] = getattr(args, "skipped_unreachable", [])
     if args.json:
         return print_json(summary)
     print(

@@ -235,14 +235,18 @@ class ParallelManipulator:
         >>> m.link_index("forearm"), m.link_index(2)
         (3, 2)
         """
+        n = self.n_joints
+        what = (
+            f"an index 0..{n} or one of {tuple(self.link_frames)} (link 0: the base, k: the "
+            f"link between the one-DOF joints k - 1 and k, {n}: the platform)"
+        )
         if isinstance(link, str):
             if link not in self.link_frames:
-                raise ValueError(
-                    f"link must be an index 0..{self.n_joints} or one of "
-                    f"{tuple(self.link_frames)}, got {link!r}"
-                )
+                raise ValueError(f"link must be {what}, got {link!r}")
             return self.link_frames[link][0]
-        return check_index(link, self.n_joints + 1, "link")
+        if isinstance(link, bool) or not isinstance(link, int | np.integer) or not 0 <= link <= n:
+            raise ValueError(f"link must be {what}, got {link!r}")
+        return int(link)
 
     # -- forward kinematics ---------------------------------------------------------------
 

@@ -13,6 +13,11 @@ The comparison and scaling plots take the rows of :func:`ftjam.bench.run_compari
 the JSON file it writes): dicts with ``c_t``, ``K``, ``method``, ``status``, ``log_w``,
 ``min_f``, ``seconds`` and, for the global maximum, ``upper_bound``.
 
+Titles and labels number branches and joints from 0, as the command line does
+(:func:`branch_label`: ``branch 0``, and for the paper's example also the paper's number,
+``branch 0 (the paper's branch 1)``), so that a figure and the output of ``python -m ftjam
+study`` name a branch alike.
+
 Every ``plot_*`` takes ``ax=None``: it creates its figure and axes when none is given and
 returns the Axes it drew on; matplotlib is imported inside the functions and no helper calls
 ``plt.show()``. Drawn groups carry a ``gid`` so that a figure can be inspected.
@@ -35,7 +40,39 @@ __all__ = [
     "plot_method_comparison",
     "plot_scaling",
     "plot_location_ranking",
+    "PAPER_MODEL",
+    "branch_label",
 ]
+
+#: The name of the paper's example in the catalogue: its branches are also given the paper's
+#: 1-based numbers.
+PAPER_MODEL = "paper-3rrrs"
+
+
+def branch_label(branch, model_name=""):
+    """A branch as titles and the command line name it: 0-based, with the paper's number.
+
+    Parameters
+    ----------
+    branch : int
+        The 0-based branch index (the command line's ``--branches``, ``--jam BRANCH ...``).
+    model_name : str, optional
+        The manipulator's name; for the paper's example (:data:`PAPER_MODEL`) the paper's
+        1-based number follows in parentheses.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> branch_label(0, "paper-3rrrs"), branch_label(2, "gough-stewart")
+    ("branch 0 (the paper's branch 1)", 'branch 2')
+    """
+    branch = int(branch)
+    paper = f" (the paper's branch {branch + 1})" if model_name == PAPER_MODEL else ""
+    return f"branch {branch}{paper}"
+
 
 #: Colour and marker of each method in the comparison plots.
 METHOD_STYLES = {
@@ -70,8 +107,8 @@ def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=Non
     x, y : str, optional
         Pose coordinates for the axes, names of :data:`ftjam.study.POSE_COLUMNS`.
     joint : int, optional
-        Colour by the ratio of this active joint's jam (0-based joint index); by default the
-        worst active joint at each pose.
+        Colour by the ratio of this active joint's jam (0-based joint index, as the colour
+        bar's label gives it); by default the worst active joint at each pose.
     cmap : str, optional
 
     Returns
@@ -107,7 +144,7 @@ def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=Non
     ax.figure.colorbar(sc, ax=ax, label=label)
     ax.set_xlabel(f"{x} [{_UNITS[x]}]")
     ax.set_ylabel(f"{y} [{_UNITS[y]}]")
-    ax.set_title(f"branch {result.branch + 1}, location {result.location.name}")
+    ax.set_title(f"{branch_label(result.branch)}, location {result.location.name}")
     return ax
 
 
@@ -198,7 +235,7 @@ def _pose_values(result, poses, joint, coordinates=None):
         return ratios.min(axis=1), "worst-case ratio at s_opt"
     if joint not in active:
         raise ValueError(f"joint must be an active joint of the branch {active}, got {joint}")
-    return ratios[:, active.index(joint)], f"ratio at s_opt, joint {joint + 1} jammed"
+    return ratios[:, active.index(joint)], f"ratio at s_opt, joint {joint} jammed"
 
 
 def plot_binned_ratio_map(
@@ -267,7 +304,7 @@ def plot_binned_ratio_map(
     ax.set_xlabel(f"{x} [{_UNITS[x]}]", fontsize=11)
     ax.set_ylabel(f"{y} [{_UNITS[y]}]", fontsize=11)
     ax.set_title(
-        f"branch {result.branch + 1}, location {result.location.name}: "
+        f"{branch_label(result.branch)}, location {result.location.name}: "
         f"{bins} x {bins} cells, other coordinates pooled",
         fontsize=11,
     )
@@ -459,5 +496,8 @@ def plot_location_ranking(result, branch=0, model=None, pose=EXAMPLE_POSE, ax=No
     seg = np.column_stack([points[0] - 0.12 * s, points[0] + 0.12 * s])
     (ln,) = ax.plot(*seg, color="red", linewidth=2.5, label=f"s_opt at {best.location.name}")
     ln.set_gid("best_axis")
-    ax.set_title(f"backup locations of branch {branch + 1}, ranked by eq. (20)")
+    name = f"{result.model_name}, " if result.model_name else ""
+    ax.set_title(
+        f"{name}{branch_label(branch, result.model_name)}: backup locations ranked by eq. (20)"
+    )
     return ax
