@@ -155,3 +155,10 @@ def test_describe_refuses_a_bad_model_or_branch(own_file, capsys):
 def test_the_description_of_a_model_is_the_json_of_the_command(own_file, capsys):
     model = manipulator(str(own_file))
     assert describe.description_of(model, [2]) == _json(capsys, str(own_file), "--branches", "2")
+
+
+def test_a_description_without_its_optional_text_starts_with_its_name(own_file, capsys):
+    lines = own_file.read_text().splitlines()
+    own_file.write_text("\n".join(line for line in lines if not line.startswith("description")))
+    assert main(["describe", str(own_file)]) == 0
+    assert capsys.readouterr().out.splitlines()[0] == "own-3rprs"

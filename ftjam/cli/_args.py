@@ -22,8 +22,8 @@ DEFAULT_MODEL = "paper-3rrrs"
 
 #: The help of ``--model`` for a command that loads the model while it parses.
 MODEL_HELP = (
-    "a manipulator of the catalogue (python -m ftjam models) or a description file (TOML); "
-    f"default {DEFAULT_MODEL}, the paper's example"
+    "a manipulator of the catalogue (the models command lists them, describe shows one) or a "
+    f"description file (TOML); default {DEFAULT_MODEL}, the paper's example"
 )
 
 

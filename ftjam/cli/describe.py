@@ -171,7 +171,7 @@ def _branch_list(indices, n):
 
 def _print(doc):
     """The text of ``describe``."""
-    print(f"{doc['name']}: {doc['description']}")
+    print(f"{doc['name']}: {doc['description']}" if doc["description"] else doc["name"])
     if doc["source"]:
         print(f"source: {doc['source']}")
     print(
