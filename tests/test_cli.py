@@ -194,3 +194,15 @@ def test_the_cli_page_prints_the_options_of_study():
     assert "from ftjam.cli.study import add_arguments" in study
     assert "print(parser.format_help())" in study
     assert page.startswith("---\nfile_format: mystnb\n")  # executed by the build
+
+
+def test_models_points_to_describe_under_the_programs_name(capsys, monkeypatch):
+    from ftjam.cli import main
+
+    monkeypatch.setattr("sys.argv", ["/usr/bin/ftjam", "models"])
+    assert main(["models"]) == 0
+    last = capsys.readouterr().out.splitlines()[-1]
+    assert last.startswith("ftjam describe NAME shows one: its branches, joints and links")
+    for name in ftjam.builtin_manipulators():  # what it points to works on every entry
+        assert main(["describe", name, "--json"]) == 0
+        assert json.loads(capsys.readouterr().out)["name"] == name

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from ._args import add_json, print_json
-from ._command import Command
+from ._command import Command, program_name
 
 __all__ = ["COMMAND", "register", "add_arguments", "run_command", "main"]
 
@@ -23,6 +23,8 @@ def add_arguments(p):
 
 def run_command(args, parser=None):
     """The ``models`` command: the rows of :func:`ftjam.catalogue.catalogue_table`.
+
+    The text ends with the command that describes one of them (``describe``).
 
     Parameters
     ----------
@@ -45,6 +47,12 @@ def run_command(args, parser=None):
         print(f"{r['name']:<14} {r['branches']:<10} active {r['active']:<3} "
               f"backups: {', '.join(r['backups'])}")  # fmt: skip
         print(f"    {r['description']}")
+    prog = program_name()
+    print(
+        f"\n{prog} describe NAME shows one: its branches, joints and links with the indices the "
+        f"commands take, and its backup locations; {prog} describe FILE.toml a description of "
+        "your own"
+    )
     return 0
 
 
