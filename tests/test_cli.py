@@ -161,6 +161,17 @@ def test_study_names_the_links_it_can_search(link, message, capsys):
     assert "the links with a region on every studied branch are 0 (base), 1, 3, 6 (platform)" in err
 
 
+def test_a_bad_branch_is_refused_before_the_link_to_search(capsys):
+    from ftjam.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["study", "--poses", "2", "--branches", "7", "--search-location", "0"])
+    assert exc.value.code == 2
+    assert "argument --branches: 7 is not a branch of paper-3rrrs (0 to 2)" in (
+        capsys.readouterr().err
+    )
+
+
 def test_study_skips_the_unreachable_poses_of_a_file_when_asked(tmp_path, capsys):
     from ftjam.cli import main
 

@@ -407,7 +407,8 @@ def search_link(parser, model, text, branches=None, option="--search-location"):
     text : str
         The option's value: a link index or a link name.
     branches : sequence of int, optional
-        The studied branches (every branch if None).
+        The studied branches (every branch if None); one that the model does not have is
+        refused as ``--branches``' error.
     option : str, optional
         The option, for the message.
 
@@ -419,6 +420,8 @@ def search_link(parser, model, text, branches=None, option="--search-location"):
     from ..regions import default_region
 
     branches = range(model.n_branches) if branches is None else branches
+    for b in branches:  # a branch the model does not have is refused as such, first
+        check_branch(parser, model, b, "--branches")
     usable = region_links(model, branches)
     offer = (
         f"the links with a region on every studied branch are "
