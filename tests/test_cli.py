@@ -193,6 +193,10 @@ def test_study_skips_the_unreachable_poses_of_a_file_when_asked(tmp_path, capsys
     assert "skipped 2 of the 4 poses of poses.csv that paper-3rrrs cannot reach (lines 3, 5)" in (
         captured.err
     )
+    with pytest.raises(SystemExit) as exc:  # sampled poses are all reachable: nothing to skip
+        main(["study", "--poses", "2", "--skip-unreachable"])
+    assert exc.value.code == 2
+    assert "argument --skip-unreachable: only with --poses-file" in capsys.readouterr().err
 
 
 def test_the_cli_page_prints_the_options_of_study():

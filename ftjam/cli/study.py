@@ -220,6 +220,9 @@ def study_from_args(args, parser):
             check=lambda n: _check_memory(parser, n, n_pairs),
         )  # fmt: skip
     else:
+        if getattr(args, "skip_unreachable", False):
+            parser.error("argument --skip-unreachable: only with --poses-file (sampled poses "
+                         "are reachable by construction)")  # fmt: skip
         c_t = DEFAULT_POSES if args.poses is None else args.poses
         _check_memory(parser, c_t, n_pairs)
         poses = sample_poses(c_t, args.seed, model)
