@@ -7,13 +7,13 @@ with the parsed arguments and the sub-parser, which reports bad arguments):
 :mod:`ftjam.cli.reproduce` (``reproduce``), :mod:`ftjam.cli.verify`
 (``verify-derivations``), :mod:`ftjam.cli.study` (``study``), :mod:`ftjam.cli.simulate`
 (``simulate``), :mod:`ftjam.cli.bench` (``bench``), :mod:`ftjam.cli.models` (``models``) and
-:mod:`ftjam.cli.describe` (``describe``).
+``ftjam.cli.describe`` (``describe``).
 The library modules (:mod:`ftjam.reproduction`, :mod:`ftjam.verify`, :mod:`ftjam.study`,
 :mod:`ftjam.recovery`, :mod:`ftjam.bench`)
 compute and format; only these modules parse arguments and print. Bad arguments are refused
 before any work, with a message naming the argument and exit status 2, after one short usage
-line (:class:`ftjam.cli._command.Parser`), under the program's name as it was invoked
-(``ftjam`` or ``python -m ftjam``, :func:`ftjam.cli._command.program_name`). What several commands
+line (``ftjam.cli._command.Parser``), under the program's name as it was invoked
+(``ftjam`` or ``python -m ftjam``, ``ftjam.cli._command.program_name``). What several commands
 share is written once: the argument types, options and checks in ``ftjam.cli._args``, the
 wiring of a command (``register``, and ``main`` to run it alone) in ``ftjam.cli._command``.
 """
