@@ -189,6 +189,15 @@ def test_links_are_labelled_by_index_and_name():
     labels = [_args.link_label(model, k) for k in range(7)]
     assert labels == ["0 (base)", "1 (link1)", "2", "3 (forearm)", "4", "5", "6 (platform)"]
     assert [_args.link_label(GOUGH, k) for k in (0, 2, 6)] == ["0 (base)", "2", "6 (platform)"]
+    # the library's message counts links, not joints, and says how they are counted
+    with pytest.raises(
+        ValueError,
+        match=r"link = 7 is out of range for 7 links \(valid: 0..6\) "
+        r"\(link 0 is the base, k the link between the one-DOF joints k - 1 and k",
+    ):
+        GOUGH.link_index(7)
+    with pytest.raises(ValueError, match=r"the named links are \('base', 'link1', 'forearm'\)"):
+        model.link_index("elbow")
     # every named link frame is labelled with the index the model gives it
     for name, (k, _, _) in model.link_frames.items():
         assert name in _args.link_label(model, k) and model.link_index(name) == k

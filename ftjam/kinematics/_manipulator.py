@@ -217,7 +217,8 @@ class ParallelManipulator:
         return state
 
     def link_index(self, link):
-        """The link index (0: base, ``k``: after joint ``k``) of a link name or index.
+        """The link index of a link name or index (0: the base, ``k``: the link between the
+        one-DOF joints ``k - 1`` and ``k``, 6: the platform).
 
         Parameters
         ----------
@@ -228,6 +229,12 @@ class ParallelManipulator:
         -------
         int
 
+        Raises
+        ------
+        ValueError
+            For a link the model does not have; the message says how links are counted and
+            lists the named ones.
+
         Examples
         --------
         >>> from ftjam.model import example_manipulator
@@ -236,17 +243,21 @@ class ParallelManipulator:
         (3, 2)
         """
         n = self.n_joints
-        what = (
-            f"an index 0..{n} or one of {tuple(self.link_frames)} (link 0: the base, k: the "
-            f"link between the one-DOF joints k - 1 and k, {n}: the platform)"
+        links = (
+            f"link 0 is the base, k the link between the one-DOF joints k - 1 and k, {n} the "
+            f"platform; the named links are {tuple(self.link_frames)}"
         )
         if isinstance(link, str):
             if link not in self.link_frames:
-                raise ValueError(f"link must be {what}, got {link!r}")
+                raise ValueError(
+                    f"link must be an index 0..{n} or one of {tuple(self.link_frames)}, got "
+                    f"{link!r} ({links})"
+                )
             return self.link_frames[link][0]
-        if isinstance(link, bool) or not isinstance(link, int | np.integer) or not 0 <= link <= n:
-            raise ValueError(f"link must be {what}, got {link!r}")
-        return int(link)
+        try:
+            return check_index(link, n + 1, "link", of="links")
+        except ValueError as exc:
+            raise ValueError(f"{exc} ({links})") from None
 
     # -- forward kinematics ---------------------------------------------------------------
 
