@@ -192,7 +192,7 @@ def study_from_args(args, parser):
     Arguments are checked first (exit 2 through ``parser.error``): repeated branches or
     locations, unknown locations, a study too large for the memory, a poses file that cannot
     be read or holds an unreachable pose (unless ``--skip-unreachable``: then the others are
-    studied and the skipped ones listed, :func:`ftjam.cli._args.read_reachable_poses`).
+    studied and the skipped ones listed, ``ftjam.cli._args.read_reachable_poses``).
 
     Parameters
     ----------
