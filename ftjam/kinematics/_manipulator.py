@@ -217,7 +217,8 @@ class ParallelManipulator:
         return state
 
     def link_index(self, link):
-        """The link index (0: base, ``k``: after joint ``k``) of a link name or index.
+        """The link index of a link name or index (0: the base, ``k``: the link between the
+        one-DOF joints ``k - 1`` and ``k``, 6: the platform).
 
         Parameters
         ----------
@@ -228,6 +229,12 @@ class ParallelManipulator:
         -------
         int
 
+        Raises
+        ------
+        ValueError
+            For a link the model does not have; the message says how links are counted and
+            lists the named ones.
+
         Examples
         --------
         >>> from ftjam.model import example_manipulator
@@ -235,14 +242,22 @@ class ParallelManipulator:
         >>> m.link_index("forearm"), m.link_index(2)
         (3, 2)
         """
+        n = self.n_joints
+        links = (
+            f"link 0 is the base, k the link between the one-DOF joints k - 1 and k, {n} the "
+            f"platform; the named links are {tuple(self.link_frames)}"
+        )
         if isinstance(link, str):
             if link not in self.link_frames:
                 raise ValueError(
-                    f"link must be an index 0..{self.n_joints} or one of "
-                    f"{tuple(self.link_frames)}, got {link!r}"
+                    f"link must be an index 0..{n} or one of {tuple(self.link_frames)}, got "
+                    f"{link!r} ({links})"
                 )
             return self.link_frames[link][0]
-        return check_index(link, self.n_joints + 1, "link")
+        try:
+            return check_index(link, n + 1, "link", of="links")
+        except ValueError as exc:
+            raise ValueError(f"{exc} ({links})") from None
 
     # -- forward kinematics ---------------------------------------------------------------
 
