@@ -29,12 +29,25 @@ every joint value is zero (the product-of-exponentials convention of *Modern Rob
     point = [0.55, 0.0, 0.0]           # world frame, at the home pose
     type = "R"                         # optional: "R" revolute (default) or "P" prismatic
 
+    [precision]                        # optional: how precisely the numbers are written
+    digits = 6                         # significant digits of every number (default 6)
+    length = 1e-5                      # optional: every coordinate of a point within this
+                                       # length (the description's unit), instead of digits
+
 Joint types: ``R`` (``axis``, ``point``), ``P`` (``axis``), ``U`` (two revolute joints through
 ``point`` along ``axes``), ``S`` (three revolute joints through ``point``, along ``axes`` or the
 world ``x, y, z``). A backup is revolute (``type = "R"``, the paper's, the default) or
 prismatic (``type = "P"``: a slider, whose ratio depends on the link it rides on, not on its
 point; the point only places it). Each branch expands to six one-DOF joints, indexed 0-5 in
 that order; ``active = true`` marks an actuated R or P joint, six in all. Axes are normalized.
+
+The **precision** says how far the numbers written may be from the manipulator they describe;
+the study's zero rule of a restoration derives from it (:class:`Precision`,
+:class:`ftjam.failure.RestorationRule`): a backup point that lies on a leg's line by
+construction, written with six digits, lies off it by about a millionth of the description's
+size, and every such point must be decided alike. A description that does not state it has
+:data:`~ftjam.checks.DEFAULT_DIGITS` significant digits, as numbers written by hand or exported
+from CAD have.
 
 Every problem gets a :class:`ValueError` that names the branch, the joint and the field: an
 unknown joint type, a wrong number of joints, a zero or non-finite axis, ``active`` on a U or S,
@@ -56,13 +69,14 @@ try:  # Python 3.11+
 except ModuleNotFoundError:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-from .checks import TOL
+from .checks import DEFAULT_DIGITS, TOL
 from .regions import platform_radius
 from .screws import joint_twists, unit_free_jacobian
 
 __all__ = [
     "JOINT_TYPES",
     "BackupSpec",
+    "Precision",
     "BranchDescription",
     "ManipulatorDescription",
     "description_from_dict",
@@ -112,7 +126,13 @@ _JOINT_KEYS = {
     "U": ({"type", "point", "axes"}, set()),
     "S": ({"type", "point"}, {"axes"}),
 }
-_TOP_KEYS = ({"name", "home_pose", "workspace", "branches"}, {"description", "source"})
+_TOP_KEYS = (
+    {"name", "home_pose", "workspace", "branches"},
+    {"description", "source", "precision"},
+)
+_PRECISION_KEYS = (set(), {"digits", "length"})
+#: The significant digits a description may state (a double holds about 16).
+_DIGITS_RANGE = (1, 15)
 _WORKSPACE_KEYS = ({"low", "high"}, {"description"})
 _BRANCH_KEYS = ({"joints"}, {"backups", "home_joint_values", "base_point", "platform_point"})
 _BACKUP_KEYS = ({"name", "link", "point"}, {"type"})
@@ -137,6 +157,119 @@ class BackupSpec:
     link: int
     point: tuple
     type: str = "R"
+
+
+@dataclass(frozen=True)
+class Precision:
+    r"""How precisely a description's numbers are written.
+
+    A number written with ``digits`` significant digits lies within half a unit of its last
+    digit of the value meant, a relative error of at most
+
+    .. math::
+
+        \varepsilon = \tfrac12\,10^{1 - \text{digits}}
+
+    (``5e-6`` for six digits: half a unit of the sixth digit of a number that starts with 1).
+    A point whose coordinates are at most ``X`` in size (the description's
+    :attr:`ManipulatorDescription.coordinate_extent`) is then within
+    ``delta = sqrt(3) eps X`` of the point meant, or within ``delta = sqrt(3) length`` when
+    the description states the ``length`` within which each coordinate is known; an axis
+    written with those digits is within the angle ``sqrt(3) eps`` (radians) of the axis meant.
+
+    Attributes
+    ----------
+    digits : int
+        Significant digits of every number (:data:`~ftjam.checks.DEFAULT_DIGITS` if not
+        stated).
+    length : float or None
+        If stated: every coordinate of a point is within this length of the value meant (the
+        description's unit of length).
+    stated : bool
+        Whether the description stated its precision (``False``: the default).
+
+    Examples
+    --------
+    >>> Precision().relative
+    5e-06
+    """
+
+    digits: int = DEFAULT_DIGITS
+    length: float | None = None
+    stated: bool = False
+
+    @property
+    def relative(self):
+        """The relative error ``eps`` of a number of :attr:`digits` significant digits."""
+        return 0.5 * 10.0 ** (1 - self.digits)
+
+    def point_error(self, extent):
+        """``delta``: how far a point may lie from the point meant (the description's unit).
+
+        Parameters
+        ----------
+        extent : float
+            The largest size of a coordinate (:attr:`ManipulatorDescription.coordinate_extent`).
+
+        Returns
+        -------
+        float
+        """
+        per_coordinate = self.relative * float(extent) if self.length is None else self.length
+        return float(np.sqrt(3.0) * per_coordinate)
+
+    def angle_error(self, extent=None, length=None):
+        """How far (radians) a direction may turn: an axis's digits, or a line's two points.
+
+        ``sqrt(3) eps`` for an axis written with :attr:`digits`, and at least ``2 delta / L``
+        for a direction through two points that each move by ``delta`` and lie at least ``L``
+        apart (``L`` the description's :attr:`~ManipulatorDescription.length_scale`, the
+        platform's radius: no leg of a manipulator is shorter).
+
+        Parameters
+        ----------
+        extent, length : float, optional
+            :attr:`ManipulatorDescription.coordinate_extent` and ``length_scale``; without
+            them, the axes' angle only.
+
+        Returns
+        -------
+        float
+        """
+        angle = float(np.sqrt(3.0) * self.relative)
+        if extent is not None and length is not None and length > 0:
+            angle = max(angle, 2.0 * self.point_error(extent) / float(length))
+        return angle
+
+
+def _precision(data):
+    """The :class:`Precision` of a description's ``precision`` table (the default if absent)."""
+    if "precision" not in data:
+        return Precision()
+    table = data["precision"]
+    if not isinstance(table, dict):
+        _fail(
+            "description",
+            "precision",
+            f"must be a table such as {{digits = 6}} or {{length = 1e-5}}, got {table!r}",
+        )
+    _check_keys(table, _PRECISION_KEYS, "precision")
+    if not table:
+        _fail("precision", "digits", "the table must state digits, length or both")
+    digits = table.get("digits", DEFAULT_DIGITS)
+    low, high = _DIGITS_RANGE
+    if isinstance(digits, bool) or not isinstance(digits, int) or not low <= digits <= high:
+        _fail("precision", "digits", f"must be an integer {low}..{high}, got {digits!r}")
+    length = table.get("length")
+    if length is not None:
+        if not _number(length) or not np.isfinite(length) or not length > 0:
+            _fail(
+                "precision",
+                "length",
+                f"must be a positive finite length (the description's unit), got {length!r}",
+            )
+        length = float(length)
+    return Precision(digits=digits, length=length, stated=True)
 
 
 @dataclass(frozen=True, eq=False)
@@ -187,6 +320,8 @@ class ManipulatorDescription:
         The sampling box, as offsets from ``home_pose``.
     workspace_description : str
     branches : tuple of BranchDescription
+    precision : Precision
+        How precisely the numbers are written (the default if the description does not say).
     """
 
     name: str
@@ -197,6 +332,35 @@ class ManipulatorDescription:
     workspace_high: tuple
     workspace_description: str
     branches: tuple
+    precision: Precision = Precision()
+
+    @property
+    def coordinate_extent(self):
+        """The largest size of a coordinate of a point, float: the scale of the rounding.
+
+        Over the joint, base, platform and backup points and the platform point of the home
+        pose and of the workspace box's corners: a coordinate rounded to ``digits``
+        significant digits moves by at most ``eps`` times this (:class:`Precision`).
+        """
+        home = np.asarray(self.home_pose[3:], dtype=float)
+        corners = [home + np.asarray(w[3:], dtype=float)
+                   for w in (self.workspace_low, self.workspace_high)]  # fmt: skip
+        pts = [home, *corners]
+        for b in self.branches:
+            pts += [*b.points, b.base_point, b.platform_point]
+            pts += [np.asarray(k.point, dtype=float) for k in b.backups]
+        extent = float(np.abs(np.array(pts)).max())
+        return extent if extent > 0 else self.size
+
+    @property
+    def point_error(self):
+        """``delta`` of :class:`Precision`: how far a point may lie from the point meant."""
+        return self.precision.point_error(self.coordinate_extent)
+
+    @property
+    def angle_error(self):
+        """The angle (radians) a direction may turn by (:meth:`Precision.angle_error`)."""
+        return self.precision.angle_error(self.coordinate_extent, self.length_scale)
 
     @property
     def size(self):
@@ -465,6 +629,7 @@ def description_from_dict(data):
         workspace_high=tuple(float(x) for x in high),
         workspace_description=_text(ws.get("description", ""), "workspace", "description"),
         branches=parsed,
+        precision=_precision(data),
     )
 
 

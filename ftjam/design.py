@@ -31,28 +31,34 @@ case with a pure constraint force the optimum is known in closed form
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy.optimize import minimize
 
 from .backups import BackupLocation
 from .checks import (
+    MAX_SPEED_RATIO,
+    MAX_TORQUE_RATIO,
     TOL,
     canonical_axis,
     check_array,
     check_count,
     check_seed,
     lexicographic_first,
+    rank_by_score,
     tied_with_best,
 )
-from .failure import zero_ratio
+from .failure import MARGINAL, RESTORED, UNRESTORABLE, RestorationRule
 from .link_cases import (
     LinkCases,
     _gradient,
     _log_terms,
     best_axis_at,
+    classes_at,
     link_cases,
     log_ratio_sum,
     paper_score_at,
@@ -114,9 +120,10 @@ def _sample_product(cases, points, chunk=8):
             axis=1,
         )
         R = np.abs(np.einsum("cgi,cai->cag", B, S))  # (c, axes, K)
-        scale = np.maximum(1.0, norms.max(axis=1, keepdims=True))  # (c, 1, 1)
-        # the zero rule of a ratio and the zero-row rule (ftjam.failure, ftjam.checks)
-        zero = zero_ratio(R, norms[:, None, :, 0]) | (norms[:, None, :, 0] <= TOL * scale)
+        # the zero rule of a ratio and of a row, within the input's precision (cases.rule)
+        floors = cases.floors
+        rows_zero = np.stack([cases.rule.zero_rows(b, floors) for b in B])  # (c, K)
+        zero = cases.rule.zero_ratios(R, norms[:, None, :, 0], floors) | rows_zero[:, None, :]
         with np.errstate(divide="ignore"):
             V = np.where(zero.any(axis=-1), -np.inf, np.log(np.maximum(R, 1e-300)).sum(-1) - logd)
         best = np.argmax(V, axis=1)
@@ -147,7 +154,7 @@ def _local_product(cases, region, t0, s0, maxiter):
 
     def fun(z):
         x, s = region.point(z[:n]), z[n:]
-        terms, _, _ = _log_terms(cases.rows(x), s, cases.d)
+        terms, _, _ = _log_terms(cases, cases.rows(x), s)
         gx, gs = _gradient(cases, x, s)
         value = terms.sum() - K * np.log(np.linalg.norm(s))
         return -value / K, -np.r_[E.T @ gx, gs] / K
@@ -233,6 +240,84 @@ class LocationSearch:
     length: float | None = None
     seconds: float = 0.0
 
+    @cached_property
+    def classes(self):
+        """The class of every case at the best point and axis, shape (K,) of int.
+
+        Codes of :data:`ftjam.failure.CASE_CLASSES` (restored within the actuator band,
+        marginal, unrestorable). Refused (``ValueError``) for cases of some of the branch's
+        active joints only: the torque of eq. (23) needs every one's ratio.
+        """
+        return classes_at(self.cases, self.point, self.axis)
+
+    @property
+    def classified(self):
+        """Whether the cases hold every active joint's jam at every pose (:attr:`classes`)."""
+        c = self.cases
+        return len(np.unique(c.joint)) == c.n_active
+
+    @property
+    def n_restored(self):
+        """Cases restored within the actuator band at the best point and axis."""
+        return int(np.count_nonzero(self.classes == RESTORED))
+
+    @property
+    def n_marginal(self):
+        """Cases restored in the paper's sense, outside the band, at the best point and axis."""
+        return int(np.count_nonzero(self.classes == MARGINAL))
+
+    @property
+    def n_unrestorable(self):
+        """Cases not restored (``f = 0`` within the input's precision) there."""
+        return int(np.count_nonzero(self.classes == UNRESTORABLE))
+
+    @property
+    def restores_all(self):
+        """Whether the best point and axis restore every case within the band."""
+        return self.n_restored == self.cases.K
+
+    def ranking(self):
+        """The search's optimum and the candidates, best first, and the rule that ranks them.
+
+        The order of the study (:meth:`ftjam.study.StudyResult.ranking`): the cases restored
+        within the band (more first), then restored or marginal, then the **unit-free** score
+        (every ratio divided by ``L^e``, ``L`` = :attr:`length`), so that a revolute point
+        (ratios in metres for a jammed slider) and a prismatic backup (pure numbers) compare as
+        pure numbers; ties by the tie rule (by name). The optimum is named ``"search"``.
+
+        Returns
+        -------
+        list of dict
+            ``name``, ``type``, ``score``, ``unit``, ``unit_free``, ``n_restored``,
+            ``n_marginal``, ``n_unrestorable`` and ``rank`` (``"2="`` for a tie).
+
+        Raises
+        ------
+        ValueError
+            Without a :attr:`length` (raw scores of different units cannot be ranked).
+        """
+        if self.length is None:
+            raise ValueError("length: a search without a length has no unit-free ranking")
+        free = self.unit_free_score
+        rows = [{"name": "search", "type": self.cases.backup, "score": self.score,
+                 "unit": self.unit, "unit_free": -np.inf if free is None else free,
+                 "n_restored": self.n_restored, "n_marginal": self.n_marginal,
+                 "n_unrestorable": self.n_unrestorable}]  # fmt: skip
+        rows += [dict(c) for c in self.candidates]
+        strata = {}
+        for row in rows:
+            key = (row["n_restored"], row["n_restored"] + row["n_marginal"])
+            strata.setdefault(key, []).append(row)
+        out = []
+        for key in sorted(strata, reverse=True):
+            items = {r["name"]: r for r in strata[key]}
+            order, groups = rank_by_score(list(items), [items[n]["unit_free"] for n in items])
+            for g in groups:
+                first = 1 + len(out)
+                for name in g:
+                    out.append({**items[name], "rank": f"{first}=" if len(g) > 1 else f"{first}"})
+        return out
+
     @property
     def unit(self):
         """The unit of the ratios (:attr:`LinkCases.unit`)."""
@@ -295,9 +380,19 @@ class LocationSearch:
             "axis_gap": num(self.axis_gap),
             "tie": self.tie,
             "alternatives": [[float(x) for x in a] for a in self.alternatives],
+            "n_restored": self.n_restored if self.classified else None,
+            "n_marginal": self.n_marginal if self.classified else None,
+            "n_unrestorable": self.n_unrestorable if self.classified else None,
+            "restores_all": self.restores_all if self.classified else None,
             "candidates": [
                 {**c, "score": num(c["score"]), "unit_free": num(c["unit_free"])}
                 for c in self.candidates
+            ],
+            "ranking": None
+            if self.length is None or not self.classified
+            else [
+                {**c, "score": num(c["score"]), "unit_free": num(c["unit_free"])}
+                for c in self.ranking()
             ],
             "seconds": self.seconds,
         }
@@ -421,26 +516,34 @@ def search_region(cases, region, objective="product", samples=None, starts=4, se
     )
 
 
-def _candidate_score(model, poses, branch, loc, objective, design_pose):
-    r = study_location(model, poses, branch, loc, design_pose=design_pose)
+def _candidate_score(model, poses, branch, loc, objective, design_pose, rule):
+    """A candidate's score, the units of its ratios and its classes (at its axis)."""
+    r = study_location(model, poses, branch, loc, design_pose=design_pose, rule=rule)
     units = list(r.cases.unit)
     if objective == "paper":
-        return float(r.log_w_opt), units
+        return float(r.log_w_opt), units, r.classes
     if not r.restorable.all():
-        return -np.inf, units
-    return float(global_max_method(r.cases.B, r.cases.d).log_w), units
+        return -np.inf, units, r.classes
+    best = global_max_method(r.cases.B, r.cases.d)
+    c = r.cases
+    f = rule.ratios(c.B, c.d, rule.floors(c.force, loc.type), best.axis)
+    classes = rule.classify(f, c.unit, c.pose_index, c.n_active)
+    return (float(best.log_w) if np.all(f > 0) else -np.inf), units, classes
 
 
 def search_location(model, poses, branch, link, region=None, objective="product", length="platform",
                     samples=None, starts=4, seed=0, design_pose=None, keep_near_singular=False,
-                    candidates=True):  # fmt: skip
+                    candidates=True, max_speed_ratio=MAX_SPEED_RATIO,
+                    max_torque_ratio=MAX_TORQUE_RATIO):  # fmt: skip
     """Search the backup's point on a link of a branch and its axis, over the study's cases.
 
     The cases are every active joint's jam at every pose
     (:func:`ftjam.link_cases.link_cases`); the region is the description's
     (:func:`ftjam.regions.default_region`) unless given. The result compares
     the optimum with the description's candidate locations of the branch and with a prismatic
-    backup on the same link, each scored by the same objective, raw and unit-free.
+    backup on the same link, each scored by the same objective, raw and unit-free, and
+    classifies the cases of each (restored within the actuator band, marginal, unrestorable:
+    :class:`ftjam.failure.RestorationRule`); :meth:`LocationSearch.ranking` ranks them all.
 
     Parameters
     ----------
@@ -461,6 +564,9 @@ def search_location(model, poses, branch, link, region=None, objective="product"
     keep_near_singular : bool, optional
     candidates : bool, optional
         Score the candidate locations (and the slider) too.
+    max_speed_ratio, max_torque_ratio : float, optional
+        The actuator band (:func:`ftjam.study.run_study`); the band's unit-free ratios use
+        ``length`` (the model's ``length_scale`` if ``None``).
 
     Returns
     -------
@@ -475,10 +581,13 @@ def search_location(model, poses, branch, link, region=None, objective="product"
     ('polygon', True)
     """
     region = default_region(model, link, branch) if region is None else region
-    cases = link_cases(model, poses, branch, link, design_pose=design_pose,
-                       keep_near_singular=keep_near_singular)  # fmt: skip
-    res = search_region(cases, region, objective, samples, starts, seed)
     L = None if length is None else characteristic_length(model, length)
+    rule = RestorationRule.for_model(model, max_speed_ratio, max_torque_ratio)
+    if L is not None:
+        rule = dataclasses.replace(rule, length=L)
+    cases = link_cases(model, poses, branch, link, design_pose=design_pose,
+                       keep_near_singular=keep_near_singular, rule=rule)  # fmt: skip
+    res = search_region(cases, region, objective, samples, starts, seed)
     rows = []
     if candidates:
         kept = np.unique(cases.pose_index)
@@ -486,13 +595,18 @@ def search_location(model, poses, branch, link, region=None, objective="product"
         locs = [loc for loc in model.backup_locations if _has_branch(loc, branch)]
         locs.append(BackupLocation(f"slider on {link}", link, type="P"))
         for loc in locs:
-            score, units = _candidate_score(model, P, branch, loc, objective, design_pose)
+            score, units, classes = _candidate_score(model, P, branch, loc, objective,
+                                                     design_pose, cases.rule)  # fmt: skip
             rows.append({
                 "name": loc.name, "link": loc.link, "type": loc.type, "score": score,
                 "unit": units[0] if len(set(units)) == 1 else "mixed",
                 "unit_free": None if L is None else unit_free_log_w(score, units, L),
+                "n_restored": int(np.count_nonzero(classes == RESTORED)),
+                "n_marginal": int(np.count_nonzero(classes == MARGINAL)),
+                "n_unrestorable": int(np.count_nonzero(classes == UNRESTORABLE)),
             })  # fmt: skip
-    return LocationSearch(**{**res.__dict__, "candidates": rows, "length": L})
+    fields = {f.name: getattr(res, f.name) for f in dataclasses.fields(res)}
+    return LocationSearch(**{**fields, "candidates": rows, "length": L})
 
 
 def _has_branch(loc, branch):

@@ -47,10 +47,9 @@ from .checks import (
     check_index,
     lexicographic_first,
     tied_with_best,
-    zero_rows,
 )
 from .combination import combine
-from .failure import batched_constraint_wrenches, ratio_unit, zero_ratio
+from .failure import RestorationRule, batched_constraint_wrenches, ratio_unit
 from .methods import global_max_method
 from .model import ParallelManipulator
 from .regions import Region
@@ -63,6 +62,7 @@ __all__ = [
     "log_ratio_sum_gradient",
     "best_axis_at",
     "paper_score_at",
+    "classes_at",
     "single_force_optimum",
 ]
 
@@ -95,6 +95,11 @@ class LinkCases:
     link : int or str
     backup : str
         ``"R"`` or ``"P"``.
+    rule : ftjam.failure.RestorationRule
+        When a case counts as restored (the zero rule within the description's precision
+        and the actuator band; the model's by :func:`link_cases`, exact input if omitted).
+    n_active : int
+        Active joints of the branch (the torque of eq. 23 needs each one's ratio).
     """
 
     b0: np.ndarray
@@ -111,6 +116,20 @@ class LinkCases:
     branch: int = 0
     link: object = 0
     backup: str = "R"
+    rule: RestorationRule = None
+    n_active: int = None
+
+    def __post_init__(self):
+        if self.rule is None:
+            object.__setattr__(self, "rule", RestorationRule())
+        if self.n_active is None:
+            object.__setattr__(self, "n_active", len(np.unique(self.joint)))
+
+    @property
+    def floors(self):
+        """The point term of the zero rule of every case, shape (K,)
+        (:meth:`ftjam.failure.RestorationRule.floors` of ``|F_g|``)."""
+        return self.rule.floors(np.linalg.norm(self.wrench[:, 3:], axis=1), self.backup)
 
     @property
     def K(self):
@@ -149,6 +168,7 @@ def link_cases(
     backup="R",
     keep_near_singular=False,
     cond_max=COND_MAX,
+    rule=None,
 ):
     """The failure cases of one branch over many poses, affine in the backup's point on a link.
 
@@ -172,6 +192,8 @@ def link_cases(
         Revolute or prismatic backup.
     keep_near_singular : bool, optional
     cond_max : float, optional
+    rule : ftjam.failure.RestorationRule, optional
+        When a case counts as restored (the model's, with the default band, if omitted).
 
     Returns
     -------
@@ -242,6 +264,8 @@ def link_cases(
         branch=branch,
         link=link,
         backup=backup,
+        rule=RestorationRule.for_model(model) if rule is None else rule,
+        n_active=len(active),  # a subset of the jams cannot give the torque of eq. (23)
     )
 
 
@@ -258,20 +282,23 @@ def _skew(F):
 # ------------------------------------------------------------------------------------------
 
 
-def _log_terms(B, s, d):
+def _log_terms(cases, B, s):
     """``log|B_g s| - log d_g``, clipped where the zero rule says the ratio is 0 (finite).
 
-    The zero rule of the study and of :mod:`ftjam.combination`: a row counts as zero when its
-    norm is within ``TOL`` of ``max(1, max_g |B_g|)``, a ratio when ``|B_g s| <= TOL |B_g| |s|``.
-    Returns the terms, ``B s`` and the mask of zero ratios.
+    The zero rule of the study (:class:`ftjam.failure.RestorationRule`): a row counts as zero
+    when no axis gets past the input's precision, a ratio when
+    ``|B_g s| <= theta |B_g| |s| + floor_g |s|``. Returns the terms, ``B s`` and the mask of
+    zero ratios.
     """
     r = B @ s
     norms = np.linalg.norm(B, axis=-1)
     ns = float(np.linalg.norm(s))
     scale = max(1.0, float(norms.max()))
-    zero = (norms <= TOL * scale) | zero_ratio(np.abs(r), norms * ns)  # the zero rules
+    floors = cases.floors
+    zero = cases.rule.zero_rows(B, floors) | cases.rule.zero_ratios(np.abs(r), norms * ns,
+                                                                    floors * ns)  # fmt: skip
     floor = TOL * ns * np.maximum(norms, TOL * scale)
-    return np.log(np.maximum(np.abs(r), floor)) - np.log(d), r, zero
+    return np.log(np.maximum(np.abs(r), floor)) - np.log(cases.d), r, zero
 
 
 def log_ratio_sum(cases, x, s):
@@ -303,7 +330,7 @@ def log_ratio_sum(cases, x, s):
     if ns <= TOL:
         raise ValueError("s must be a nonzero axis")
     B = cases.rows(x)
-    terms, _, zero = _log_terms(B, s, cases.d)
+    terms, _, zero = _log_terms(cases, B, s)
     if zero.any():
         return -np.inf
     return float(terms.sum() - cases.K * np.log(ns))
@@ -335,7 +362,7 @@ def log_ratio_sum_gradient(cases, x, s):
 
 def _gradient(cases, x, s):
     B = cases.rows(x)
-    _, r, zero = _log_terms(B, s, cases.d)
+    _, r, zero = _log_terms(cases, B, s)
     inv = np.where(zero, 0.0, 1.0 / np.where(zero, 1.0, r))
     gx = np.einsum("g,gij,i->j", inv, cases.M, s)
     gs = inv @ B - cases.K * s / float(s @ s)
@@ -355,10 +382,11 @@ def best_axis_at(cases, x):
     Returns
     -------
     ftjam.methods.MethodResult or None
-        ``None`` when a row is zero at ``x`` (a case no axis restores there).
+        ``None`` when a row is zero at ``x`` within the input's precision (a case no axis
+        restores there).
     """
     B = cases.rows(check_array(x, "x", shape=(3,)))
-    if np.any(zero_rows(B)):
+    if np.any(cases.rule.zero_rows(B, cases.floors)):
         return None
     return global_max_method(B, cases.d)
 
@@ -374,16 +402,49 @@ def paper_score_at(cases, x):
     Returns
     -------
     log_w_opt : float
-        ``-inf`` when some case is not restored (a zero row, or a zero ratio at ``s_opt``).
+        ``-inf`` when some case is not restored (a zero row, or a zero ratio at ``s_opt``,
+        within the input's precision).
     s_opt : numpy.ndarray, shape (3,) or None
     """
     B = cases.rows(check_array(x, "x", shape=(3,)))
-    if np.any(zero_rows(B)):
+    floors = cases.floors
+    if np.any(cases.rule.zero_rows(B, floors)):
         return -np.inf, None
     with warnings.catch_warnings():  # a location that restores nothing scores -inf
         warnings.simplefilter("ignore", UserWarning)
         res = combine(B, cases.d)
+    if np.any(cases.rule.zero_ratios(np.abs(B @ res.s_opt), np.linalg.norm(B, axis=1), floors)):
+        return -np.inf, res.s_opt
     return float(res.log_w_opt), res.s_opt
+
+
+def classes_at(cases, x, s):
+    """The class of every case with the backup at a point and axis (restored, marginal, ...).
+
+    :meth:`ftjam.failure.RestorationRule.classify` of the ratios ``|B_g(x) s| / d_g``, the zero
+    rule applied.
+
+    Parameters
+    ----------
+    cases : LinkCases
+    x : array_like, shape (3,)
+        The point, link frame.
+    s : array_like, shape (3,) or None
+        A unit axis, design frame (``None``: every case is unrestorable).
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (K,)
+        Codes of :data:`ftjam.failure.CASE_CLASSES`.
+    """
+    if s is None:
+        return np.zeros(cases.K, dtype=int)
+    B = cases.rows(check_array(x, "x", shape=(3,)))
+    s = check_array(s, "s", shape=(3,))
+    s = s / np.linalg.norm(s)
+    f = cases.rule.ratios(B, cases.d, cases.floors, s)
+    f[cases.rule.zero_rows(B, cases.floors)] = 0.0
+    return cases.rule.classify(f, cases.units, cases.pose_index, cases.n_active)
 
 
 def single_force_optimum(cases, region):

@@ -53,7 +53,7 @@ def test_cli_reads_a_poses_file_and_reports_infeasible_locations(tmp_path, capsy
     infeasible = [r for r in out["results"] if r["location"] == "forearm_mid"][0]
     assert infeasible["log_w_opt"] is None and infeasible["unrestorable_cases"] == 3
     assert cli_main(["study", "--poses", "3", "--branches", "0", "--locations", "A"]) == 0
-    assert "best location by eq. (20): A" in capsys.readouterr().out
+    assert "best location: A (restores every case within the band)" in capsys.readouterr().out
 
 
 def _refused(capsys, monkeypatch, *argv):
@@ -181,8 +181,8 @@ def test_cli_shows_the_cases_restored_and_a_branch_without_a_restoring_location(
     args = ["study", "--poses", "3", "--branches", "0", "--no-progress"]
     assert cli_main(args + ["--locations", "forearm_mid", "link1_end"]) == 0
     out = capsys.readouterr().out
-    assert "cases restored" in out and "3/6" in out
-    assert "no location restores every case" in out
+    assert "the cases restored within the band" in out and " 3/6 " in out
+    assert "no location restores every case of branch 0 within the band" in out
     assert cli_main(args + ["--locations", "A", "forearm_mid", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["restores_all"] == {"0": True}

@@ -73,7 +73,8 @@ def test_a_nearly_singular_pose_shifts_every_log_weight_alike_and_steers_nothing
     np.testing.assert_allclose(near.s_opt, calm.s_opt, atol=1e-12)
     assert near.log_w_opt - calm.log_w_opt > np.log(10)  # the score is what moves
     shifts = []
-    for name in kept.restoring_locations(0):
+    # the pose's huge ratios lie outside the actuator band: restored in the paper's sense
+    for name in [n for n in kept.ranking(0) if kept.results[0, n].restores_all_paper]:
         r = kept.results[0, name]
         shifts.append(r.log_w_opt - ftjam.combine(r.cases.B, d_calm).log_w_opt)
     assert len(shifts) >= 2 and np.ptp(shifts) < 1e-9 * max(1.0, abs(shifts[0]))

@@ -62,6 +62,12 @@ def _location_result(name, B, d, branch=0):
     return LocationResult(branch, loc, cases, combined, restorable, 0.0)
 
 
+def _table_rows(lines):
+    """The rows of a location table: the lines after its column header."""
+    header = next(k for k, line in enumerate(lines) if line.startswith("rank "))
+    return [line for line in lines[header + 1 :] if not line.startswith("no location")]
+
+
 def _made_up_study(*locations):
     from ftjam.study import StudyResult
 
@@ -110,8 +116,9 @@ def test_a_branch_where_no_location_restores_every_case_says_so():
     assert not study.restores_all(0) and study.restoring_locations(0) == []
     assert study.best_location(0) == "b_three"
     table = ftjam.study.location_table(study, 0).splitlines()
-    assert table[-1] == "no location restores every case of branch 0"
-    assert table[1].split()[:3] == ["1", "b_three", "3/4"]
+    assert table[-1] == "no location restores every case of branch 0 within the band"
+    assert _table_rows(table)[0].split()[:3] == ["1", "b_three", "R"]
+    assert "3/4" in _table_rows(table)[0]
     out = study.to_dict()
     assert out["restores_all"] == {"0": False}
     rows = {row["location"]: row for row in out["results"]}
@@ -127,6 +134,6 @@ def test_tied_locations_are_flagged_and_ordered_by_name_in_the_table():
     assert study.ranking(0) == ["twin_a", "twin_b", "weak"]
     assert study.ties(0) == [("twin_a", "twin_b")]
     table = ftjam.study.location_table(study, 0).splitlines()
-    assert [line.split()[0] for line in table[1:]] == ["1=", "1=", "3"]
-    assert all("4/4" in line for line in table[1:])
+    assert [line.split()[0] for line in _table_rows(table)] == ["1=", "1=", "3"]
+    assert all("4/4" in line for line in _table_rows(table))
     assert "no location restores" not in table[-1]

@@ -33,6 +33,14 @@ name                   value       what it decides (and its scale)
 ``VALUE_TOL``          sqrt(TOL)   two values of the location search are the same optimum
 ``POINT_TOL``          TOL**0.25   two points of the location search are the same optimum
 ``1e3 TOL``            1e-6        a unit vector or a rotation that should be exact to rounding
+``DEFAULT_DIGITS``     6           significant digits of a description that states no precision
+                                   (``ftjam.description``): the restoration's zero rule
+``PRECISION_LEVER``    4           point errors that a moment about a backup point moves by when
+                                   every point moves by delta (``ftjam.failure.RestorationRule``)
+``MAX_SPEED_RATIO``    10          the actuator band: a backup turns at most this many times the
+                                   jammed joint's rate (unit-free ``1 / f``)
+``MAX_TORQUE_RATIO``   10          the actuator band: a backup carries at most this many times the
+                                   jammed joint's torque (unit-free, eq. 23 of "After the jam")
 =====================  ==========  ===============================================================
 
 The singularity tests, the condition numbers and ``IK_RESIDUAL`` are independent of the unit
@@ -75,7 +83,14 @@ from ._rules import (
     rank_by_score,
     tied_with_best,
 )
-from ._tolerances import REALIGN_TOL, TOL
+from ._tolerances import (
+    DEFAULT_DIGITS,
+    MAX_SPEED_RATIO,
+    MAX_TORQUE_RATIO,
+    PRECISION_LEVER,
+    REALIGN_TOL,
+    TOL,
+)
 from ._validators import (
     TWIST_DIMS,
     check_array,
@@ -98,6 +113,10 @@ from ._validators import (
 __all__ = [
     "TOL",
     "REALIGN_TOL",
+    "DEFAULT_DIGITS",
+    "PRECISION_LEVER",
+    "MAX_SPEED_RATIO",
+    "MAX_TORQUE_RATIO",
     "check_array",
     "check_vector",
     "check_matrix",

@@ -1,10 +1,15 @@
-"""The package's tolerances: the one decision tolerance ``TOL`` and the realignment's."""
+"""The package's tolerances: the one decision tolerance ``TOL``, the realignment's, and the
+restoration rule's defaults (the precision of a description and the actuator band)."""
 
 from __future__ import annotations
 
 __all__ = [
     "TOL",
     "REALIGN_TOL",
+    "DEFAULT_DIGITS",
+    "PRECISION_LEVER",
+    "MAX_SPEED_RATIO",
+    "MAX_TORQUE_RATIO",
 ]
 
 #: The one tolerance of the package: relative to the scale of the quantity compared.
@@ -18,3 +23,28 @@ TOL = 1e-9
 #: more, relatively, than the poses. :func:`ftjam.combination.combine` resolves fragile
 #: choices by the robust realignment documented there.
 REALIGN_TOL = 1e-6
+
+#: Significant digits of a description that does not state its precision: the numbers of a
+#: description written by hand or exported from CAD carry six (``ftjam.description``).
+DEFAULT_DIGITS = 6
+
+#: How many point errors ``delta`` the moment of a constraint force about a backup point can
+#: move by when every point of the description moves by at most ``delta``: one for the backup's
+#: point, one for the line of the force (a line through two points that each move by ``delta``
+#: moves by at most ``delta`` between them), and two for the turn of its direction (at most
+#: ``2 delta / l`` for two points ``l`` apart, over a lever of at most ``l`` along the line
+#: between them). The zero rule of the restoration (``ftjam.failure.RestorationRule``).
+PRECISION_LEVER = 4.0
+
+#: Default actuator band, speed: a backup may turn at most this many times faster than the
+#: jammed joint did for the same motion (``1 / f`` of eq. 12, unit-free). One motor and gear
+#: family covers about a decade of speed by its gear ratio, and a drive's peak rating stays
+#: within a few times its continuous one; a backup that must run more than ten times faster
+#: than the joint it replaces is a different actuator, sized for that case alone.
+MAX_SPEED_RATIO = 10.0
+
+#: Default actuator band, load: a backup may carry at most this many times the torque (force)
+#: of the jammed joint (``f`` for a branch with one active joint, eq. 23 of the chapter "After
+#: the jam" with a second one, unit-free): the same decade as :data:`MAX_SPEED_RATIO`, since a
+#: gear ratio trades the one for the other.
+MAX_TORQUE_RATIO = 10.0

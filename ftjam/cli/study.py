@@ -7,11 +7,18 @@ import os
 import sys
 import time
 
-import numpy as np
-
+from ..checks import MAX_SPEED_RATIO, MAX_TORQUE_RATIO
 from ..design import search_location
-from ..regions import LENGTH_KINDS, characteristic_length, unit_free_log_w
-from ..study import COND_MAX, run_study, sample_poses, study_memory
+from ..regions import LENGTH_KINDS
+from ..study import (
+    COND_MAX,
+    SCORE_HEADER,
+    format_number,
+    location_table,
+    run_study,
+    sample_poses,
+    study_memory,
+)
 from ._args import (
     DEFAULT_MODEL,
     add_count,
@@ -100,6 +107,22 @@ def add_arguments(p):
         "size or a positive number of metres",
     )
     p.add_argument(
+        "--max-speed-ratio",
+        type=_ratio,
+        default=MAX_SPEED_RATIO,
+        metavar="X",
+        help="the actuator band: a case is restored when the backup turns at most X times the "
+        f"jammed joint's rate (1/f, unit-free; default {MAX_SPEED_RATIO:g}), else marginal",
+    )
+    p.add_argument(
+        "--max-torque-ratio",
+        type=_ratio,
+        default=MAX_TORQUE_RATIO,
+        metavar="Y",
+        help="the actuator band: ... and carries at most Y times its torque (f, or eq. 23 of "
+        f"'After the jam' with a second active joint; default {MAX_TORQUE_RATIO:g})",
+    )
+    p.add_argument(
         "--workers",
         type=_workers,
         default=None,
@@ -119,6 +142,19 @@ def _workers(text):
         value = 0
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
+
+
+def _ratio(text):
+    """``--max-speed-ratio``, ``--max-torque-ratio``: a positive number (``inf``: no bound)."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0:
+        raise argparse.ArgumentTypeError(
+            f"must be a positive number (inf for no bound), got {text!r}"
+        )
     return value
 
 
@@ -245,6 +281,9 @@ def study_from_args(args, parser):
         progress=not getattr(args, "no_progress", False),
         keep_near_singular=getattr(args, "keep_near_singular", False),
         workers=getattr(args, "workers", None),
+        max_speed_ratio=getattr(args, "max_speed_ratio", MAX_SPEED_RATIO),
+        max_torque_ratio=getattr(args, "max_torque_ratio", MAX_TORQUE_RATIO),
+        length=getattr(args, "length", None),
     )
     result.timing["poses"] = t1 - t0
     result.timing["total"] += t1 - t0
@@ -271,23 +310,26 @@ def run_command(args, parser):
         link = _search_link(parser, args.search_location, args.model)
     try:
         result = study_from_args(args, parser)
-        length = characteristic_length(args.model, getattr(args, "length", "platform"))
+        length = result.rule.length
         searches = []
         if link is not None:
             for b in result.branches:
                 searches.append(
                     search_location(
-                        args.model, result.poses, b, link, objective=args.objective, length=length
+                        args.model,
+                        result.poses,
+                        b,
+                        link,
+                        objective=args.objective,
+                        length=length,
+                        max_speed_ratio=result.rule.max_speed_ratio,
+                        max_torque_ratio=result.rule.max_torque_ratio,
                     )  # fmt: skip
                 )
     except ValueError as exc:  # e.g. a workspace box that is almost nowhere reachable
         return refused("study", exc)
     summary = result.to_dict()
     summary["length"] = length
-    for row in summary["results"]:
-        r = result.results[row["branch"], row["location"]]
-        free = unit_free_log_w(r.log_w_opt, r.cases.unit, length)
-        row["log_w_opt_unit_free"] = free if np.isfinite(free) else None
     if link is not None:
         summary["location_search"] = [s.to_dict() for s in searches]
     summary["seed"] = None if args.poses_file else args.seed
@@ -304,35 +346,17 @@ def run_command(args, parser):
         print(
             f"{n_near} nearly singular pose(s) (condition number above {result.cond_max:g}) {what}"
         )
+    print(SCORE_HEADER)
+    print(result.rule.describe())
     for b in result.branches:
         paper = f" (the paper's branch {b + 1})" if result.model_name == DEFAULT_MODEL else ""
-        units = {result.results[b, n].unit for n in result.ranking(b)}
-        unit = units.pop() if len(units) == 1 else "mixed"
-        print(
-            f"\nbranch {b}{paper}: location, s_opt, cases restored, log w_opt, min f_opt "
-            f"(ratio unit: {unit})"
-        )
-        for name in result.ranking(b):
-            r = result.results[b, name]
-            s = "none" if r.s_opt is None else ", ".join(f"{x:+.3f}" for x in r.s_opt)
-            note = f"  ({r.n_unrestorable} cases unrestorable)" if r.n_unrestorable else ""
-            restored = f"{r.n_restored}/{r.cases.K}"
-            print(
-                f"  {name:16s} [{s}]  {restored:>11s}  {r.log_w_opt:12.3f}  {r.min_f_opt:8.4f}"
-                f"{note}"
-            )
+        print(f"\nbranch {b}{paper}")
+        print(location_table(result, b, header=False))
+        best = result.best_location(b)
         if result.restores_all(b):
-            print(f"  best location by eq. (20): {result.best_location(b)}")
+            print(f"best location: {best} (restores every case within the band)")
         else:
-            print(
-                f"  no location restores every case; the best, by the number of cases "
-                f"restored: {result.best_location(b)}"
-            )
-        free = {n: unit_free_log_w(result.results[b, n].log_w_opt, result.results[b, n].cases.unit,
-                                   length) for n in result.ranking(b)}  # fmt: skip
-        if unit != "1":
-            print(f"  unit-free log w_opt (L = {length:.4g} m): "
-                  + ", ".join(f"{n} {v:.3f}" for n, v in free.items()))  # fmt: skip
+            print(f"best location, by the cases it restores: {best}")
     for s in searches:
         _print_search(s)
     print(f"\nwall time: {result.timing['total']:.2f} s")
@@ -340,7 +364,7 @@ def run_command(args, parser):
 
 
 def _print_search(s):
-    """The text report of one location search."""
+    """The text report of one location search: the optimum, then the candidates ranked with it."""
     what = "sum log f at its best axis" if s.objective == "product" else "log w_opt at s_opt"
     print(
         f"\nlocation search, branch {s.cases.branch}, link {s.cases.link!r} ({s.region.kind} "
@@ -349,23 +373,38 @@ def _print_search(s):
     if s.axis is None:
         print("  no point of the region restores every case (every score is -inf)")
     else:
-        point = ", ".join(f"{x + 0.0:+.4f}" for x in np.round(s.point, 4))
-        axis = ", ".join(f"{x + 0.0:+.3f}" for x in np.round(s.axis, 3))
+        point = ", ".join(format_number(x, "+.4f") for x in s.point)
+        axis = ", ".join(format_number(x, "+.3f") for x in s.axis)
         print(f"  best point (link frame) [{point}] m, axis [{axis}]")
+        score, per_case = format_number(s.score, ".3f"), format_number(s.score / s.cases.K, "+.4f")
+        free, paper = format_number(s.unit_free_score, ".3f"), format_number(s.paper_score, ".3f")
         print(
-            f"  score {s.score:.3f} (per case {s.score / s.cases.K:+.4f}; unit {s.unit}; "
-            f"unit-free {s.unit_free_score:.3f}); paper's log w_opt there {s.paper_score:.3f}"
+            f"  score {score} (per case {per_case}; unit {s.unit}; unit-free {free}); paper's "
+            f"log w_opt there {paper}"
         )
         gap = "" if s.axis_gap is None else f"; axis certified within {s.axis_gap:.1e}"
         print(
-            f"  best of the dense sample {s.sample_best:.3f}; {s.n_at_best} of {s.n_starts} "
-            f"local starts reached the best{gap}"
+            f"  best of the dense sample {format_number(s.sample_best, '.3f')}; {s.n_at_best} of "
+            f"{s.n_starts} local starts reached the best{gap}"
             + ("; tied optima: " + str(len(s.alternatives)) if s.tie else "")  # fmt: skip
         )
-    for c in s.candidates:
-        score = "-inf" if not np.isfinite(c["score"]) else f"{c['score']:.3f}"
-        free = "-inf" if not np.isfinite(c["unit_free"]) else f"{c['unit_free']:.3f}"
-        print(f"    {c['name']:18s} {c['type']}  {score:>10s} ({c['unit']})  unit-free {free:>10s}")
+    print(
+        f"  the search and the candidates, ranked by the cases restored within the band, then "
+        f"restored or marginal, then the unit-free score (each ratio divided by L^e, "
+        f"L = {s.length:.4g}):"
+    )
+    print(
+        f"    {'rank':5s} {'name':18s} {'type':4s} {'restored':>9s} {'marginal':>8s} "
+        f"{'unrestorable':>12s} {'score':>10s} {'unit':5s} {'unit-free':>10s}"
+    )
+    for c in s.ranking():
+        print(
+            f"    {c['rank']:5s} {c['name']:18s} {c['type']:4s} "
+            f"{str(c['n_restored']) + '/' + str(s.cases.K):>9s} {c['n_marginal']:8d} "
+            f"{c['n_unrestorable']:12d} {format_number(c['score'], '.3f'):>10s} {c['unit']:5s} "
+            f"{format_number(c['unit_free'], '.3f'):>10s}"
+        )
+    print(f"  best: {s.ranking()[0]['name']}")
 
 
 #: The ``study`` command: its sub-parser (:func:`register`) or a parser of its own (:func:`main`).

@@ -8,7 +8,9 @@ the pair ``(B, d)``:
 * ``d = |N^T c_j|``, the projection of the jammed joint's column on the constraint wrench,
 
 because by the branch identity (proved in the book) the ratio of eq. (12) for any unit backup
-axis ``a`` is ``|B a| / d``.
+axis ``a`` is ``|B a| / d``. When a case counts as restored, for a designer, is
+:class:`RestorationRule`'s: the zero rule within the description's precision and the actuator
+band, three classes (restored, marginal, unrestorable).
 """
 
 from __future__ import annotations
@@ -39,6 +41,15 @@ from ._ratios import (
     ratio_unit,
     zero_ratio,
 )
+from ._restoration import (
+    CASE_CLASSES,
+    MARGINAL,
+    RESTORED,
+    UNRESTORABLE,
+    RestorationRule,
+    torque_ratios,
+    unit_free_ratios,
+)
 
 __all__ = [
     "batched_constraint_wrenches",
@@ -61,4 +72,11 @@ __all__ = [
     "RATIO_UNITS",
     "ratio_unit",
     "leg_force_ratio",
+    "CASE_CLASSES",
+    "UNRESTORABLE",
+    "MARGINAL",
+    "RESTORED",
+    "RestorationRule",
+    "unit_free_ratios",
+    "torque_ratios",
 ]

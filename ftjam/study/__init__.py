@@ -21,15 +21,24 @@ represented by a large number of poses". This module runs it at that scale:
    :data:`~ftjam.combination.PRUNE_FROM_K` cases on its exact pruned path, which evaluates only
    the columns of ``G`` within reach of the largest weight: no ``K x K`` array, memory linear in
    the poses).
-4. **Ranking.** Per branch, the locations whose ``s_opt`` restores every failure case come
-   first, ranked by ``log w_opt`` (eq. 20): the larger, the better the backup at that location
-   serves every case. The others follow, by the number of cases they restore; the result says
-   when no location restores every case (:meth:`StudyResult.restores_all`).
+4. **Restored, marginal, unrestorable.** Each case at ``s_opt`` is classified by
+   :class:`ftjam.failure.RestorationRule`: *unrestorable* when its ratio is zero within the
+   description's precision (six significant digits unless it says otherwise), *restored*
+   when the backup turns at most ``max_speed_ratio`` times the jammed joint's rate and
+   carries at most ``max_torque_ratio`` times its torque (eq. 23 of "After the jam"; unit-free
+   ratios), *marginal* when restored outside that band.
+5. **Ranking.** Per branch, by the number of cases restored within the band, then restored or
+   marginal, then the unit-free ``log w_opt`` (eq. 20, every ratio divided by ``L^e``; the
+   raw ``log w_opt`` order when the ratios have one unit): the larger, the better the backup
+   at that location serves every case. The result says when no location restores every case
+   within the band (:meth:`StudyResult.restores_all`) and states its ranking rule
+   (:meth:`StudyResult.ranking_rule`).
 
 It runs on any :class:`~ftjam.kinematics.ParallelManipulator` (a catalogue entry or a
 description file); every branch, active joint (revolute or prismatic) and backup location of
 the description. Command line (:mod:`ftjam.cli.study`): ``python -m ftjam study --model
-NAME_OR_FILE --poses N --seed S [--poses-file F] [--locations L ...] [--json]``.
+NAME_OR_FILE --poses N --seed S [--poses-file F] [--locations L ...] [--max-speed-ratio X]
+[--max-torque-ratio Y] [--json]``.
 """
 
 from __future__ import annotations
@@ -46,8 +55,10 @@ from ._cases import (
     pose_conditions,
 )
 from ._results import (
+    SCORE_HEADER,
     LocationResult,
     StudyResult,
+    format_number,
     location_table,
 )
 from ._run import (
@@ -83,7 +94,9 @@ __all__ = [
     "failure_cases",
     "LocationResult",
     "StudyResult",
+    "SCORE_HEADER",
     "location_table",
+    "format_number",
     "study_location",
     "run_study",
     "PARALLEL_FROM",

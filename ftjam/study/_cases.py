@@ -11,7 +11,9 @@ from ..checks import (
     check_index,
 )
 from ..failure import (  # the batched core lives in ftjam.failure; two names stay importable here
-    batched_failure_cases,
+    batched_backup_rows,
+    batched_constraint_wrenches,
+    batched_failure_cases,  # noqa: F401 (importable here too)
     ratio_unit,
 )
 from ..model import (
@@ -128,6 +130,11 @@ class FailureCases:
     location : BackupLocation
     jammed_type : numpy.ndarray of str, shape (K,)
         ``"R"`` or ``"P"``: the type of each case's jammed joint.
+    force : numpy.ndarray, shape (K,)
+        ``|F_g|``, the force part of each case's unit constraint wrench ``N = [n; F]`` (eq.
+        7): the scale of the point term of the zero rule
+        (:meth:`ftjam.failure.RestorationRule.floors`). ``|B_g|`` (a bound that makes the
+        zero rule's point term at least as large) if not given.
     """
 
     B: np.ndarray
@@ -137,10 +144,18 @@ class FailureCases:
     branch: int
     location: BackupLocation
     jammed_type: np.ndarray = None
+    force: np.ndarray = None
 
     def __post_init__(self):
         if self.jammed_type is None:
             object.__setattr__(self, "jammed_type", np.full(self.B.shape[0], "R"))
+        if self.force is None:
+            object.__setattr__(self, "force", np.linalg.norm(self.B, axis=1))
+
+    @property
+    def n_active(self):
+        """Active joints of the branch whose jams the cases are (one case each per pose)."""
+        return len(np.unique(self.joint))
 
     @property
     def K(self):
@@ -209,12 +224,12 @@ def failure_cases(model, poses, branch, location=LOCATION_A, design_pose=None, J
             f"J must have shape ({poses.shape[0]}, {model.n_branches}, 6, 6), got {J.shape}"
         )
     p, R = location.p_r_and_R_r(model, poses, design_pose, branch)
-    B, d = _branch_cases(J[:, branch], model.active[branch], p, R, location.type)
-    return _failure_cases_of(model, branch, location, B, d, poses.shape[0])
+    B, d, F = _branch_cases(J[:, branch], model.active[branch], p, R, location.type)
+    return _failure_cases_of(model, branch, location, B, d, poses.shape[0], F)
 
 
-def _failure_cases_of(model, branch, location, B, d, c_t):
-    """:class:`FailureCases` of ``B``, ``d`` (ordered pose by pose) of ``c_t`` poses."""
+def _failure_cases_of(model, branch, location, B, d, c_t, force=None):
+    """:class:`FailureCases` of ``B``, ``d``, ``|F|`` (ordered pose by pose) of ``c_t`` poses."""
     active = model.active[branch]
     types = np.array([model.joint_types[branch][j] for j in active])
     return FailureCases(
@@ -225,14 +240,22 @@ def _failure_cases_of(model, branch, location, B, d, c_t):
         branch=branch,
         location=location,
         jammed_type=np.tile(types, c_t),
+        force=force,
     )
 
 
 def _branch_cases(Jb, active, p, R, backup_type):
-    """``B`` ``(c_t * n_ia, 3)`` and ``d`` of a branch's Jacobians ``Jb`` ``(c_t, 6, 6)``."""
+    """``B`` ``(c_t * n_ia, 3)``, ``d`` and ``|F|`` of a branch's Jacobians ``Jb`` ``(c_t, 6, 6)``.
+
+    ``B`` and ``d`` as :func:`ftjam.failure.batched_failure_cases` computes them (its two
+    steps), and the norm of the force part of each constraint wrench for the zero rule.
+    """
     c_t = Jb.shape[0]
     B = np.empty((c_t, len(active), 3))
     d = np.empty((c_t, len(active)))
+    F = np.empty((c_t, len(active)))
     for a, j in enumerate(active):
-        B[:, a], d[:, a] = batched_failure_cases(Jb, j, p, R, backup_type)
-    return B.reshape(-1, 3), d.reshape(-1)
+        N, d[:, a] = batched_constraint_wrenches(Jb, j)
+        B[:, a] = batched_backup_rows(N, p, R, backup_type)
+        F[:, a] = np.linalg.norm(N[:, 3:], axis=1)
+    return B.reshape(-1, 3), d.reshape(-1), F.reshape(-1)

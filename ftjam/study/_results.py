@@ -12,16 +12,27 @@ from ..checks import (
     rank_by_score,
 )
 from ..combination import CombineResult
+from ..failure import (
+    MARGINAL,
+    RESTORED,
+    UNRESTORABLE,
+    RestorationRule,
+    torque_ratios,
+    unit_free_ratios,
+)
 from ..model import (
     EXAMPLE_POSE,  # noqa: F401 (the doctests' pose)
     BackupLocation,
 )
+from ..regions import unit_free_log_w
 from ._cases import COND_MAX, FailureCases
 
 __all__ = [
     "LocationResult",
     "StudyResult",
+    "SCORE_HEADER",
     "location_table",
+    "format_number",
 ]
 
 
@@ -29,11 +40,16 @@ __all__ = [
 class LocationResult:
     """The combined backup axis of one branch at one location, and how well it serves.
 
-    A case whose row ``B`` is zero (within ``TOL`` of the largest row) cannot be restored by
-    any backup axis at this location: the constraint wrench passes through the backup's point
-    as a pure force (on the example manipulator, a jam of joint 1 leaves a force along the
-    forearm, so no backup on the forearm's line or at joint 2 helps). Such cases have ratio
-    0 at every axis; eqs. (13)-(18) combine the other cases, and ``log w_opt = -inf``.
+    A case whose row ``B`` is zero within the input's precision (the zero rule of
+    :class:`ftjam.failure.RestorationRule`) cannot be restored by any backup axis at this
+    location: the constraint wrench passes through the backup's point as a pure force (on the
+    example manipulator, a jam of joint 1 leaves a force along the forearm, so no backup on the
+    forearm's line or at joint 2 helps). Such cases have ratio 0 at every axis; eqs.
+    (13)-(18) combine the other cases, and ``log w_opt = -inf``.
+
+    Every case is then, at ``s_opt`` (:attr:`classes`): **restored** (within the actuator
+    band), **marginal** (restored in the paper's sense, ``f > 0``, outside the band) or
+    **unrestorable** (``f = 0``).
 
     Attributes
     ----------
@@ -43,9 +59,11 @@ class LocationResult:
     combined : CombineResult or None
         Eqs. (13)-(20) on the restorable cases (``None`` if there is none).
     restorable : numpy.ndarray of bool, shape (K,)
-        Cases with a nonzero row ``B``.
+        Cases with a row ``B`` that is not zero within the precision.
     seconds : float
         Wall time to build the cases and combine them.
+    rule : ftjam.failure.RestorationRule
+        When a case counts as restored (exact input and the default band if omitted).
     """
 
     branch: int
@@ -54,37 +72,102 @@ class LocationResult:
     combined: CombineResult | None
     restorable: np.ndarray
     seconds: float
+    rule: RestorationRule = None
+
+    def __post_init__(self):
+        if self.rule is None:
+            object.__setattr__(self, "rule", RestorationRule())
 
     @property
-    def n_unrestorable(self):
-        """Number of cases that no axis at this location restores."""
+    def n_zero_rows(self):
+        """Number of cases that no axis at this location restores (zero rows ``B``)."""
         return int(np.count_nonzero(~self.restorable))
+
+    @cached_property
+    def classes(self):
+        """The class of every case at ``s_opt``, shape (K,) of int (:data:`CASE_CLASSES`)."""
+        c = self.cases
+        return self.rule.classify(self.f_opt, c.unit, c.pose_index, c.n_active)
+
+    def _count(self, code):
+        return int(np.count_nonzero(self.classes == code))
 
     @property
     def n_restored(self):
-        """Number of cases that ``s_opt`` restores: a ratio of eq. (19) above zero.
+        """Number of cases that ``s_opt`` restores within the actuator band."""
+        return self._count(RESTORED)
 
-        Zero by the zero rule of :mod:`ftjam.combination` means the jammed joint stays jammed
-        for the platform (no motion lost by the jam is regained); unrestorable cases count as
-        not restored.
+    @property
+    def n_marginal(self):
+        """Number of cases that ``s_opt`` restores in the paper's sense, outside the band."""
+        return self._count(MARGINAL)
+
+    @property
+    def n_unrestorable(self):
+        """Number of cases that ``s_opt`` does not restore (``f = 0`` within the precision).
+
+        The cases no axis restores here (:attr:`n_zero_rows`) and those ``s_opt`` misses.
         """
-        return int(np.count_nonzero(self.f_opt > 0))
+        return self._count(UNRESTORABLE)
+
+    @property
+    def n_restored_paper(self):
+        """Number of cases restored in the paper's sense (``f > 0``): restored or marginal."""
+        return self.n_restored + self.n_marginal
 
     @property
     def restores_all(self):
-        """Whether ``s_opt`` restores every one of the ``K`` cases (``n_restored == K``)."""
+        """Whether ``s_opt`` restores every one of the ``K`` cases within the band."""
         return self.n_restored == self.cases.K
 
     @property
-    def log_w_restored(self):
-        """Sum of ``log f_opt`` over the restored cases (``-inf`` if none is restored).
+    def restores_all_paper(self):
+        """Whether every ratio at ``s_opt`` is above zero (eq. 19; the paper's sense)."""
+        return self.n_restored_paper == self.cases.K
 
-        Equal to ``log_w_opt`` (eq. 20) when the location restores every case; for the others
-        it is the score that orders locations restoring the same number of cases
-        (:meth:`StudyResult.ranking`).
+    @property
+    def log_w_restored(self):
+        """Sum of ``log f_opt`` over the cases restored in the paper's sense (``-inf`` if none).
+
+        Equal to ``log_w_opt`` (eq. 20) when every case is; in the ratios' units.
         """
         f = self.f_opt[self.f_opt > 0]
         return float(np.sum(np.log(f))) if f.size else -np.inf
+
+    @property
+    def unit_free_f_opt(self):
+        """The ratios at ``s_opt`` made pure numbers by the rule's length, shape (K,)."""
+        return unit_free_ratios(self.f_opt, self.cases.unit, self.rule.length)
+
+    @property
+    def unit_free_log_w_opt(self):
+        """``log w_opt`` of the unit-free ratios (``-inf`` when a ratio is zero)."""
+        if not np.isfinite(self.log_w_opt):
+            return -np.inf
+        return unit_free_log_w(self.log_w_opt, self.cases.unit, self.rule.length)
+
+    @property
+    def unit_free_log_w_restored(self):
+        """:attr:`log_w_restored` of the unit-free ratios: the score of the ranking."""
+        f = self.unit_free_f_opt
+        f = f[f > 0]
+        return float(np.sum(np.log(f))) if f.size else -np.inf
+
+    @property
+    def speed_ratios(self):
+        """The backup's rate over the jammed joint's, ``1 / f`` unit-free, shape (K,).
+
+        ``inf`` where the case is not restored.
+        """
+        f = self.unit_free_f_opt
+        with np.errstate(divide="ignore", over="ignore"):
+            return np.where(f > 0, 1.0 / np.where(f > 0, f, 1.0), np.inf)
+
+    @property
+    def torque_ratios(self):
+        """The backup's torque over the jammed joint's by eq. (23), unit-free, shape (K,)."""
+        c = self.cases
+        return torque_ratios(self.unit_free_f_opt, c.pose_index, c.n_active)
 
     @property
     def s_opt(self):
@@ -96,16 +179,24 @@ class LocationResult:
 
     @cached_property
     def f_opt(self):
-        """Ratios of every case at ``s_opt``, eq. (19), shape (K,); 0 for unrestorable cases."""
+        """Ratios of every case at ``s_opt``, eq. (19), shape (K,), the zero rule applied.
+
+        0 for the cases no axis restores and for those whose ratio at ``s_opt`` is zero
+        within the input's precision (:meth:`ftjam.failure.RestorationRule.zero_ratios`).
+        """
         f = np.zeros(self.cases.K)
         if self.combined is not None:
             f[self.restorable] = self.combined.f_opt
+            c = self.cases
+            floors = self.rule.floors(c.force, getattr(c.location, "type", "R"))
+            proj = np.abs(c.B @ self.combined.s_opt)
+            f[self.rule.zero_ratios(proj, np.linalg.norm(c.B, axis=1), floors)] = 0.0
         return f
 
     @property
     def log_w_opt(self):
         """Log weight of ``s_opt``, eq. (20) (``-inf`` if a ratio is zero)."""
-        if self.combined is None or not self.restorable.all():
+        if self.combined is None or not np.all(self.f_opt > 0):
             return -np.inf
         return self.combined.log_w_opt
 
@@ -122,8 +213,7 @@ class LocationResult:
     @property
     def pose_ratios(self):
         """Ratios at ``s_opt`` by pose and active joint, shape (c_t, n_ia)."""
-        n_ia = len(np.unique(self.cases.joint))
-        return self.f_opt.reshape(-1, n_ia)
+        return self.f_opt.reshape(-1, self.cases.n_active)
 
     @property
     def worst_joint(self):
@@ -170,6 +260,10 @@ class StudyResult:
         The threshold used (:data:`COND_MAX` by default).
     model_name : str
         The manipulator's name.
+    rule : ftjam.failure.RestorationRule
+        When a case counts as restored: the zero rule within the description's precision, the
+        actuator band and the length that makes ratios unit-free (exact input and the default
+        band if omitted).
     """
 
     poses: np.ndarray
@@ -179,6 +273,11 @@ class StudyResult:
     kept_near_singular: bool = False
     cond_max: float = COND_MAX
     model_name: str = ""
+    rule: RestorationRule = None
+
+    def __post_init__(self):
+        if self.rule is None:
+            object.__setattr__(self, "rule", RestorationRule())
 
     @property
     def n_excluded(self):
@@ -198,10 +297,14 @@ class StudyResult:
     def ranking(self, branch):
         """Location names of one branch, best first.
 
-        The order: first the locations whose ``s_opt`` restores every case
-        (:attr:`LocationResult.restores_all`), by ``log w_opt`` of eq. (20); then the others, by
-        the number of cases they restore (more first) and, among equal numbers, by
-        :attr:`LocationResult.log_w_restored`. Scores within the tie tolerance count as equal
+        The order: by the number of cases ``s_opt`` restores within the actuator band
+        (:attr:`LocationResult.n_restored`, more first: the locations that restore every case
+        within it come first), then by the number restored in the paper's sense (restored or
+        marginal), then by the unit-free score :attr:`LocationResult.unit_free_log_w_restored`
+        (``log w_opt`` of eq. 20 when every case is restored, with every ratio divided by
+        ``L^e``, ``L`` the rule's length: locations whose ratios have different units, a
+        revolute and a prismatic backup, are compared as pure numbers; when they have one
+        unit it orders them as ``log w_opt`` does). Scores within the tie tolerance count as equal
         and are ordered by name (the tie rule of :func:`ftjam.checks.rank_by_score`), so that
         rounding noise and the order the locations were given in cannot reorder them;
         :meth:`ties` lists the tied groups and :meth:`restores_all` says whether the first
@@ -239,17 +342,18 @@ class StudyResult:
     def _ranked(self, branch):
         strata = {}
         for name, r in self._items(branch):
-            strata.setdefault((r.restores_all, r.n_restored), []).append((name, r))
+            strata.setdefault((r.n_restored, r.n_restored_paper), []).append((name, r))
         order, groups = [], []
-        for key in sorted(strata, reverse=True):  # restoring every case first, then by count
+        for key in sorted(strata, reverse=True):  # within the band, then in the paper's sense
             items = strata[key]
-            o, g = rank_by_score([n for n, _ in items], [r.log_w_restored for _, r in items])
+            scores = [r.unit_free_log_w_restored for _, r in items]
+            o, g = rank_by_score([n for n, _ in items], scores)
             order += o
             groups += g
         return order, groups
 
-    def restoring_locations(self, branch):
-        """The locations of one branch whose ``s_opt`` restores every case, best first.
+    def units(self, branch):
+        """The units of the ratios of one branch's locations, sorted (one unit: comparable).
 
         Parameters
         ----------
@@ -259,12 +363,54 @@ class StudyResult:
         Returns
         -------
         list of str
-            Empty when no location studied restores every case of the branch.
+        """
+        return sorted({u for _, r in self._items(branch) for u in set(r.cases.unit)})
+
+    def ranking_rule(self, branch):
+        """The ranking rule of :meth:`ranking` in one sentence, with the length when it matters.
+
+        Parameters
+        ----------
+        branch : int
+            0-based branch that was studied.
+
+        Returns
+        -------
+        str
+        """
+        text = (
+            "ranked by the cases restored within the band, then restored or marginal, then "
+            "the score unit-free/K (the sum of log f over the restored cases, per case: "
+            "log w_opt / K when every case is restored)"
+        )
+        units = self.units(branch)
+        if units != ["1"]:
+            what = "ratios in different units" if len(units) > 1 else f"ratios in {units[0]}"
+            text += (
+                f"; {what}: the score is unit-free, each ratio divided by L^e with "
+                f"L = {self.rule.length:.4g} (e = 1 for m, -1 for 1/m)"
+            )
+        return text
+
+    def restoring_locations(self, branch):
+        """The locations of one branch whose ``s_opt`` restores every case in the band, best first.
+
+        Parameters
+        ----------
+        branch : int
+            0-based branch that was studied.
+
+        Returns
+        -------
+        list of str
+            Empty when no location studied restores every case of the branch within the band.
         """
         return [n for n in self.ranking(branch) if self.results[branch, n].restores_all]
 
     def restores_all(self, branch):
-        """Whether some location of one branch restores every case (its best location does).
+        """Whether some location of one branch restores every case within the actuator band.
+
+        Its best location does then.
 
         Parameters
         ----------
@@ -287,31 +433,50 @@ class StudyResult:
         return self.ranking(branch)[0]
 
     def to_dict(self):
-        """A JSON-ready summary (``-inf`` log weights become ``None``)."""
+        """A JSON-ready summary (``-inf`` log weights become ``None``; no negative zeros).
+
+        Each row has the counts of the three classes (``n_restored`` within the band,
+        ``n_marginal``, ``n_unrestorable``; ``zero_rows``: the cases no axis restores there),
+        ``restores_all`` (every case within the band) and ``restores_all_paper``, the raw and
+        unit-free ``log w_opt``, the worst speed and torque ratios of the restored cases; the
+        summary has the rule (``restoration``) and each branch's ranking rule.
+        """
         rows = []
         for (b, name), r in self.results.items():
+            ok = r.f_opt > 0
             rows.append(
                 {
                     "branch": b,
                     "location": name,
                     "link": r.location.link,
+                    "type": getattr(r.location, "type", "R"),
                     "K": r.cases.K,
                     "unit": r.unit,
-                    "s_opt": None if r.s_opt is None else [float(x) for x in r.s_opt],
+                    "s_opt": None if r.s_opt is None else [_num(x) for x in r.s_opt],
                     "log_w_opt": _finite_or_none(r.log_w_opt),
-                    "min_f_opt": r.min_f_opt,
+                    "log_w_opt_unit_free": _finite_or_none(r.unit_free_log_w_opt),
+                    "score_unit_free": _finite_or_none(r.unit_free_log_w_restored),
+                    "min_f_opt": _num(r.min_f_opt),
                     "degenerate": None if r.combined is None else bool(r.combined.degenerate),
-                    "unrestorable_cases": r.n_unrestorable,
                     "n_restored": r.n_restored,
+                    "n_marginal": r.n_marginal,
+                    "n_unrestorable": r.n_unrestorable,
+                    "unrestorable_cases": r.n_zero_rows,
+                    "zero_rows": r.n_zero_rows,
+                    "n_restored_paper": r.n_restored_paper,
                     "restores_all": r.restores_all,
+                    "restores_all_paper": r.restores_all_paper,
+                    "max_speed_ratio": _num(r.speed_ratios[ok].max()) if ok.any() else None,
+                    "max_torque_ratio": _num(r.torque_ratios[ok].max()) if ok.any() else None,
                     "worst_case": {
                         "joint": r.worst_joint,
-                        "pose": [float(x) for x in self.poses[r.worst_pose_index]],
-                        "f_opt": r.min_f_opt,
+                        "pose": [_num(x) for x in self.poses[r.worst_pose_index]],
+                        "f_opt": _num(r.min_f_opt),
                     },
                     "seconds": r.seconds,
                 }
             )
+        rule = self.rule
         return {
             "model": self.model_name,
             "c_t": self.c_t,
@@ -322,23 +487,44 @@ class StudyResult:
                 "kept": bool(self.kept_near_singular),
                 "pose_indices": [int(m) for m in self.near_singular],
             },
+            "restoration": {
+                "rule": rule.describe(),
+                "point_error": rule.point_error,
+                "angle_error": rule.angle,
+                "length": rule.length,
+                "max_speed_ratio": _finite_or_none(rule.max_speed_ratio),
+                "max_torque_ratio": _finite_or_none(rule.max_torque_ratio),
+            },
             "results": rows,
             "best_location": {str(b): self.best_location(b) for b in self.branches},
             "restores_all": {str(b): self.restores_all(b) for b in self.branches},
             "ranking": {str(b): self.ranking(b) for b in self.branches},
+            "ranking_rule": {str(b): self.ranking_rule(b) for b in self.branches},
             "ties": {str(b): [list(g) for g in self.ties(b)] for b in self.branches},
             "timing": dict(self.timing),
         }
 
 
-def location_table(study, branch):
+#: The header line of :func:`location_table`: what the score is and which way is better.
+SCORE_HEADER = (
+    "score: log w_opt / K, eq. (20) per case, the mean natural log of the ratios of eq. (12) "
+    "at s_opt; higher is better, -inf when some case is not restored"
+)
+
+
+def location_table(study, branch, header=True):
     """The ranking of one branch's backup locations as a text table, best first.
 
-    One row per location, in the order of :meth:`StudyResult.ranking`: its rank (``2=`` marks
-    locations tied by the tie rule, ordered by name), how many of the ``K`` cases its
-    ``s_opt`` restores, ``log w_opt / K`` (eq. 20 per case), the worst ratio ``min f_opt``,
-    the unit of the ratios and the number of cases no axis at the location restores. A last
-    line says so when no location restores every case of the branch.
+    A header that says what the score is and which way is better, the restoration rule and
+    the ranking rule (with the length that makes ratios unit-free when they carry a unit),
+    then one row per location, in the order of :meth:`StudyResult.ranking`: its rank (``2=``
+    marks locations tied by the tie rule, ordered by name), the backup's type, ``s_opt``
+    (``[none]`` when no case is restorable there), the cases restored within the actuator
+    band, marginal (restored outside it) and unrestorable, ``log w_opt / K`` (eq. 20 per case)
+    in the row's unit, the ranking's unit-free score per case (over the cases restored, the
+    same as the unit-free ``log w_opt / K`` when every case is) and the worst ratio
+    ``min f_opt``. A last line says so when no location restores every case of the branch
+    within the band. No number is printed as a negative zero.
 
     Parameters
     ----------
@@ -346,6 +532,9 @@ def location_table(study, branch):
         A study (:func:`run_study`).
     branch : int
         0-based branch that was studied.
+    header : bool, optional
+        Begin with the score's line and the restoration rule (``False``: the ranking rule and
+        the rows only, for a report that states them once).
 
     Returns
     -------
@@ -356,9 +545,19 @@ def location_table(study, branch):
     >>> from ftjam.model import LOCATION_A
     >>> from ftjam.study import run_study
     >>> study = run_study([EXAMPLE_POSE], locations=[LOCATION_A])
-    >>> print(location_table(study, 0))
-    rank  location          restored   log w_opt/K   min f_opt   unit   unrestorable cases
-    1     A                      2/2        +0.052      0.9150   1          0
+    >>> print(location_table(study, 0))  # doctest: +NORMALIZE_WHITESPACE
+    score: log w_opt / K, eq. (20) per case, the mean natural log of the ratios of eq. (12)
+    at s_opt; higher is better, -inf when some case is not restored
+    restored: f > 0 beyond the input's precision (points within 4.3e-06, directions within
+    4.3e-05 rad) and a backup rate <= 10 x, torque <= 10 x the jammed joint's (eq. 23;
+    unit-free, L = 0.2); marginal: f > 0 outside that band; unrestorable: f = 0
+    ranked by the cases restored within the band, then restored or marginal, then the score
+    unit-free/K (the sum of log f over the restored cases, per case: log w_opt / K when every
+    case is restored)
+    rank  location          type  s_opt                      restored  marginal  unrestorable
+    log w_opt/K  unit   unit-free/K  min f_opt
+    1     A                 R     [+0.688, -0.707, -0.165]        2/2         0             0
+    +0.052  1           +0.052     0.9150
     """
     if not isinstance(study, StudyResult):
         raise ValueError(f"study must be a StudyResult, got {type(study).__name__}")
@@ -368,23 +567,65 @@ def location_table(study, branch):
         first = 1 + len(rank)
         for name in g:
             rank[name] = f"{first}=" if len(g) > 1 else f"{first}"
-    lines = [
-        "rank  location          restored   log w_opt/K   min f_opt   unit   unrestorable cases"
-    ]
+    lines = [SCORE_HEADER, study.rule.describe()] if header else []
+    lines.append(study.ranking_rule(branch))
+    lines.append(
+        f"{'rank':5s} {'location':16s}  {'type':4s}  {'s_opt':25s}  {'restored':>9s}  "
+        f"{'marginal':>8s}  {'unrestorable':>12s}  {'log w_opt/K':>11s}  {'unit':5s}  "
+        f"{'unit-free/K':>11s}  {'min f_opt':>9s}"
+    )
     for name in order:
         r = study.results[branch, name]
-        score = r.log_w_opt / r.cases.K
-        score = "-inf" if not np.isfinite(score) else f"{score:+.3f}"
-        restored = f"{r.n_restored}/{r.cases.K}"
+        K = r.cases.K
+        s = "[none]"
+        if r.s_opt is not None:
+            s = "[" + ", ".join(format_number(x, "+.3f") for x in r.s_opt) + "]"
+        kind = getattr(r.location, "type", "R")
+        score = format_number(r.log_w_opt / K, "+.3f")
+        free = format_number(r.unit_free_log_w_restored / K, "+.3f")
         lines.append(
-            f"{rank[name]:5s} {name:16s} {restored:>9s}  {score:>12s}   {r.min_f_opt:9.4f}   "
-            f"{r.unit:4s}   {r.n_unrestorable:5d}"
+            f"{rank[name]:5s} {name:16s}  {kind:4s}  {s:25s}  {f'{r.n_restored}/{K}':>9s}  "
+            f"{r.n_marginal:8d}  {r.n_unrestorable:12d}  {score:>11s}  {r.unit:5s}  "
+            f"{free:>11s}  {format_number(r.min_f_opt, '.4f'):>9s}"
         )
     if not study.restores_all(branch):
-        lines.append(f"no location restores every case of branch {branch}")
+        lines.append(f"no location restores every case of branch {branch} within the band")
     return "\n".join(lines)
+
+
+def format_number(x, spec):
+    """``format(x, spec)`` without a negative zero: what rounds to zero prints as ``+0.000``.
+
+    Parameters
+    ----------
+    x : float
+        ``-inf`` and ``inf`` print as such.
+    spec : str
+        A format specification, e.g. ``"+.3f"``.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> format_number(-1e-9, "+.3f"), format_number(-0.0, ".1f"), format_number(-2.5, ".1f")
+    ('+0.000', '0.0', '-2.5')
+    """
+    x = float(x)
+    if not math.isfinite(x):
+        return "-inf" if x < 0 else ("inf" if x > 0 else "nan")
+    text = format(x, spec)
+    if float(text) == 0.0:
+        text = format(0.0, spec)
+    return text
+
+
+def _num(x):
+    """A float for JSON, never a negative zero."""
+    return float(x) + 0.0
 
 
 def _finite_or_none(x):
     x = float(x)
-    return x if math.isfinite(x) else None
+    return x + 0.0 if math.isfinite(x) else None

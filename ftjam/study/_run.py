@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import sys
 import time
@@ -10,12 +11,14 @@ import warnings
 import numpy as np
 
 from ..checks import (
+    MAX_SPEED_RATIO,
+    MAX_TORQUE_RATIO,
     check_array,
     check_count,
     check_index,
-    zero_rows,
 )
 from ..combination import combine
+from ..failure import RestorationRule
 from ..model import (
     EXAMPLE_POSE,  # noqa: F401 (the doctests' pose)
     LOCATION_A,
@@ -23,6 +26,7 @@ from ..model import (
     ParallelManipulator,
     example_manipulator,
 )
+from ..regions import characteristic_length
 from ..workers import peak_memory_kb, usable_cpus, worker_pool
 from ._cases import (
     CHUNK_COLUMNS,
@@ -44,7 +48,7 @@ __all__ = [
 ]
 
 
-def study_location(model, poses, branch, location=LOCATION_A, J=None, design_pose=None):
+def study_location(model, poses, branch, location=LOCATION_A, J=None, design_pose=None, rule=None):
     """Build and combine the failure cases of one branch and location.
 
     Parameters
@@ -56,20 +60,24 @@ def study_location(model, poses, branch, location=LOCATION_A, J=None, design_pos
     J : array_like, shape (c_t, 3, 6, 6), optional
         Branch Jacobians, if already computed.
     design_pose : array_like, shape (6,), optional
+    rule : ftjam.failure.RestorationRule, optional
+        When a case counts as restored (the model's, with the default band, if omitted).
 
     Returns
     -------
     LocationResult
     """
     t0 = time.perf_counter()
+    rule = RestorationRule.for_model(model) if rule is None else rule
     cases = failure_cases(model, poses, branch, location, design_pose, J)
-    restorable, combined = _combine_cases(cases.B, cases.d)
-    return LocationResult(branch, location, cases, combined, restorable, time.perf_counter() - t0)
+    restorable, combined = _combine_cases(cases.B, cases.d, cases.force, location.type, rule)
+    return LocationResult(branch, location, cases, combined, restorable, time.perf_counter() - t0,
+                          rule)  # fmt: skip
 
 
-def _combine_cases(B, d):
-    """The restorable cases (a mask, by the zero-row rule) and their combination (or None)."""
-    restorable = ~zero_rows(B)
+def _combine_cases(B, d, F, backup_type, rule):
+    """The restorable cases (a mask, by the rule's zero rows) and their combination (or None)."""
+    restorable = ~rule.zero_rows(B, rule.floors(F, backup_type))
     combined = None
     if restorable.any():
         Br, dr = B[restorable], d[restorable]
@@ -77,18 +85,19 @@ def _combine_cases(B, d):
     return restorable, combined
 
 
-def _pair_worker(Jb, active, p, R, backup_type):
+def _pair_worker(Jb, active, p, R, backup_type, rule=None):
     """One (branch, location) pair in a worker process: its cases and their combination.
 
-    Returns ``B``, ``d``, the restorable mask, the :class:`CombineResult` (or None), the
-    warnings raised (re-raised by the caller), the seconds spent, the process id and its peak
-    memory in kB.
+    Returns ``B``, ``d``, the restorable mask (by ``rule``; exact input if omitted), the
+    :class:`CombineResult` (or None), the warnings raised (re-raised by the caller), the seconds
+    spent, the process id, its peak memory in kB and the forces ``|F|`` of the cases.
     """
     t0 = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        B, d = _branch_cases(Jb, active, p, R, backup_type)
-        restorable, combined = _combine_cases(B, d)
+        B, d, F = _branch_cases(Jb, active, p, R, backup_type)
+        rule = RestorationRule() if rule is None else rule
+        restorable, combined = _combine_cases(B, d, F, backup_type, rule)
     raised = [(w.category, str(w.message)) for w in caught]
     return (
         B,
@@ -99,6 +108,7 @@ def _pair_worker(Jb, active, p, R, backup_type):
         time.perf_counter() - t0,
         os.getpid(),
         peak_memory_kb(),
+        F,
     )
 
 
@@ -127,6 +137,9 @@ def run_study(
     keep_near_singular=False,
     cond_max=COND_MAX,
     workers=None,
+    max_speed_ratio=MAX_SPEED_RATIO,
+    max_torque_ratio=MAX_TORQUE_RATIO,
+    length=None,
 ):
     """The design study over poses, branches and backup locations.
 
@@ -162,6 +175,15 @@ def run_study(
         does not depend on it beyond the last bit: each pair is computed by the same
         functions whichever process runs it, and the decisions (senses, ties, restored cases,
         ranking) are the same (tested); warnings raised in a worker are raised again here.
+    max_speed_ratio, max_torque_ratio : float, optional
+        The actuator band of :class:`ftjam.failure.RestorationRule`: a case is restored when
+        the backup turns at most ``max_speed_ratio`` times the jammed joint's rate and carries
+        at most ``max_torque_ratio`` times its torque (eq. 23 of "After the jam"), marginal when
+        restored outside the band (defaults :data:`~ftjam.checks.MAX_SPEED_RATIO`,
+        :data:`~ftjam.checks.MAX_TORQUE_RATIO`).
+    length : str or float, optional
+        The length that makes ratios unit-free for the band and the ranking
+        (:func:`ftjam.regions.characteristic_length`; the model's ``length_scale`` if omitted).
 
     Returns
     -------
@@ -226,6 +248,10 @@ def run_study(
         keep = np.ones(poses.shape[0], dtype=bool)
         keep[near] = False
         poses, J = poses[keep], J[keep]
+    L = model.length_scale if length is None else characteristic_length(model, length)
+    rule = dataclasses.replace(
+        RestorationRule.for_model(model, max_speed_ratio, max_torque_ratio), length=L
+    )
     t1 = time.perf_counter()
     pairs = [(b, loc) for b in branches for loc in locations]
     workers = _check_workers(workers, poses.shape[0], len(pairs))
@@ -233,10 +259,11 @@ def run_study(
     if workers == 1:
         results = {}
         for b, loc in _progress(pairs, show):
-            results[b, loc.name] = study_location(model, poses, b, loc, J, design_pose)
+            results[b, loc.name] = study_location(model, poses, b, loc, J, design_pose, rule)
         peaks = {}
     else:
-        results, peaks = _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show)
+        results, peaks = _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show,
+                                                 rule)  # fmt: skip
     t2 = time.perf_counter()
     timing = {"jacobians": t1 - t0, "cases_and_combine": t2 - t1, "total": t2 - t0}
     timing["workers"] = workers
@@ -249,10 +276,11 @@ def run_study(
         kept_near_singular=bool(keep_near_singular),
         cond_max=cond_max,
         model_name=model.name,
+        rule=rule,
     )
 
 
-def _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show):
+def _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show, rule=None):
     """The pairs of :func:`run_study` over ``workers`` spawned processes, in order.
 
     This process computes each pair's backup geometry (``p_r``, ``R_r``: forward kinematics,
@@ -267,16 +295,16 @@ def _study_pairs_in_workers(model, poses, J, pairs, design_pose, workers, show):
         g0 = time.perf_counter()
         p, R = loc.p_r_and_R_r(model, poses, design_pose, b)
         geometry = time.perf_counter() - g0
-        args = (J[:, b], model.active[b], p, R, loc.type)
+        args = (J[:, b], model.active[b], p, R, loc.type, rule)
         jobs.append((b, loc, geometry, pool.submit(_pair_worker, *args)))
     for b, loc, geometry, job in _progress(jobs, show):
-        B, d, restorable, combined, raised, seconds, pid, peak = job.result()
+        B, d, restorable, combined, raised, seconds, pid, peak, F = job.result()
         for category, message in raised:
             warnings.warn(message, category, stacklevel=3)
         peaks[pid] = max(peaks.get(pid, 0.0), peak) if np.isfinite(peak) else peaks.get(pid, 0.0)
-        cases = _failure_cases_of(model, b, loc, B, d, poses.shape[0])
+        cases = _failure_cases_of(model, b, loc, B, d, poses.shape[0], F)
         results[b, loc.name] = LocationResult(
-            b, loc, cases, combined, restorable, geometry + seconds
+            b, loc, cases, combined, restorable, geometry + seconds, rule
         )
     return results, peaks
 
