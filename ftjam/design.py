@@ -214,7 +214,9 @@ class LocationSearch:
     cases : LinkCases
     region : Region
     samples : dict
-        ``"params"``, ``"points"``, ``"values"`` of the dense sample.
+        ``"params"``, ``"points"``, ``"values"`` of the dense sample, and ``"starts"``: the
+        parameters of every local start (the best sample points, then the seeded random
+        ones).
     candidates : list of dict
         The description's candidate locations (and the slider on the link) scored the same
         way: ``name``, ``link``, ``type``, ``score``, ``unit``, ``unit_free``.
@@ -471,10 +473,12 @@ def search_region(cases, region, objective="product", samples=None, starts=4, se
             results.append(_local_product(cases, region, t_start, s_start, maxiter))
         else:
             results.append(_local_paper(cases, region, t_start, maxiter))
+    starts_used = np.array([t for t, _ in pairs]).reshape(-1, region.dim)
+    sampled = {"params": T, "points": X, "values": values, "starts": starts_used}
     if not results:  # every sample point loses a case
         k = int(order[0])
         return LocationSearch(objective, X[k], None, -np.inf, -np.inf, sample_best, 0, 0, None,
-                              (X[k],), cases, region, {"params": T, "points": X, "values": values},
+                              (X[k],), cases, region, sampled,
                               seconds=time.perf_counter() - t0)  # fmt: skip
     vals = np.array([r[2] for r in results])
     tied = np.flatnonzero(tied_with_best(vals, VALUE_TOL))
@@ -511,7 +515,7 @@ def search_region(cases, region, objective="product", samples=None, starts=4, se
         alternatives=alternatives,
         cases=cases,
         region=region,
-        samples={"params": T, "points": X, "values": values},
+        samples=sampled,
         seconds=time.perf_counter() - t0,
     )
 

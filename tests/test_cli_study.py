@@ -5,12 +5,15 @@ The module ``ftjam.cli.study``.
 """
 
 import json
+import re
 
 import numpy as np
 import pytest
 from study_helpers import (
     MODEL,
     _nearly_singular_pose,
+    description_toml,
+    hexaglide_description,
     poses_fixture,  # noqa: F401 (the fixture ``poses``)
 )
 
@@ -81,6 +84,10 @@ def _refused(capsys, monkeypatch, *argv):
         (["--branches", "7"], "argument --branches: 7 is not a branch of paper-3rrrs (0 to 2)"),
         (["--branches", "0", "0"], "argument --branches: 0 is given more than once"),
         (["--poses-file", "missing.csv"], "argument --poses-file: poses file 'missing.csv' does"),
+        (["--max-speed-ratio", "0"], "argument --max-speed-ratio: must be a positive number"),
+        (["--max-speed-ratio", "nan"], "argument --max-speed-ratio: must be a positive number"),
+        (["--max-torque-ratio", "-2"], "argument --max-torque-ratio: must be a positive number"),
+        (["--max-torque-ratio", "ten"], "argument --max-torque-ratio: must be a positive number"),
     ],
 )
 def test_cli_errors(capsys, monkeypatch, args, message):
@@ -189,3 +196,97 @@ def test_cli_shows_the_cases_restored_and_a_branch_without_a_restoring_location(
     rows = {row["location"]: row for row in summary["results"]}
     assert (rows["A"]["n_restored"], rows["A"]["restores_all"]) == (6, True)
     assert (rows["forearm_mid"]["n_restored"], rows["forearm_mid"]["restores_all"]) == (3, False)
+
+
+# -- the table that explains itself, the restoration rule, rankings across units ------------
+
+
+@pytest.fixture(scope="module", name="hexaglide_file")
+def hexaglide_file_fixture(tmp_path_factory):
+    """A 6-PUS description written with six digits, with revolute and prismatic backups."""
+    f = tmp_path_factory.mktemp("descriptions") / "hexaglide.toml"
+    f.write_text(description_toml(hexaglide_description(6)))
+    return f
+
+
+def _numbers(text):
+    return re.findall(r"[-+]?\d+\.?\d*(?:[eE][-+]?\d+)?", text)
+
+
+@pytest.mark.parametrize("name", [*ftjam.builtin_manipulators(), "hexaglide"])
+def test_no_negative_zero_in_the_study_output_of_any_model(capsys, name, hexaglide_file):
+    model = str(hexaglide_file) if name == "hexaglide" else name
+    args = ["study", "--model", model, "--poses", "3", "--seed", "2", "--no-progress"]
+    assert cli_main(args + ["--search-location", "0"]) == 0
+    text = capsys.readouterr().out
+    assert cli_main(args + ["--json"]) == 0
+    raw = capsys.readouterr().out
+    json.loads(raw)
+    numbers = _numbers(text) + _numbers(raw)
+    assert len(numbers) > 50
+    negative_zeros = [x for x in numbers if x.startswith("-") and float(x) == 0.0]
+    assert negative_zeros == []
+
+
+def test_the_table_states_its_score_rule_and_ranking_with_aligned_rows(capsys, hexaglide_file):
+    args = ["study", "--model", str(hexaglide_file), "--poses", "4", "--branches", "0", "1"]
+    assert cli_main(args + ["--no-progress"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert any("higher is better" in line and "log w_opt / K" in line for line in lines)
+    assert any(line.startswith("restored: f > 0 beyond the input's precision") for line in lines)
+    rules = [line for line in lines if line.startswith("ranked by the cases restored")]
+    assert len(rules) == 2 and all(
+        "ratios in different units" in r and "L = 0.2" in r for r in rules
+    )
+    header = next(line for line in lines if line.startswith("rank "))
+    rows = [line for line in lines if re.match(r"^\d+=?\s", line)]
+    assert len(rows) == 10 and any("[none]" in row for row in rows)
+    # every row's columns end where the header's do, [none] rows too
+    for column in ("restored", "unrestorable", "log w_opt/K", "unit-free/K", "min f_opt"):
+        end = header.index(column) + len(column)
+        for row in rows:
+            assert row[end - 1] != " " and (end == len(row) or row[end] == " "), (column, row)
+    leg_mid = [row for row in rows if " leg_mid " in row]
+    assert len(leg_mid) == 2 and all("0/4" in row and " R " in row for row in leg_mid)
+    units = {row.split()[-3] for row in rows}  # the unit of every row
+    assert units == {"1", "m"}
+
+
+def test_the_band_options_set_the_classes(capsys, hexaglide_file):
+    args = ["study", "--model", str(hexaglide_file), "--poses", "4", "--branches", "0", "--json"]
+    assert cli_main(args) == 0
+    wide = json.loads(capsys.readouterr().out)
+    assert cli_main(args + ["--max-speed-ratio", "2", "--max-torque-ratio", "inf"]) == 0
+    narrow = json.loads(capsys.readouterr().out)
+    assert narrow["restoration"]["max_speed_ratio"] == 2.0
+    assert narrow["restoration"]["max_torque_ratio"] is None  # no bound
+    rows = {r["location"]: r for r in narrow["results"]}
+    before = {r["location"]: r for r in wide["results"]}
+    for name, r in rows.items():
+        assert r["n_restored"] + r["n_marginal"] + r["n_unrestorable"] == r["K"]
+        assert r["n_restored_paper"] == before[name]["n_restored_paper"]
+    # slider_side's ratios are about 0.07 m: a rate 3 times the slider's, marginal at 2
+    assert before["slider_side"]["n_restored"] == 4 and rows["slider_side"]["n_marginal"] == 4
+    assert rows["leg_mid"]["n_unrestorable"] == 4 and rows["leg_mid"]["zero_rows"] == 4
+    assert narrow["ranking_rule"]["0"].startswith("ranked by the cases restored within the band")
+
+
+def test_the_location_search_ranks_a_revolute_point_and_a_slider_unit_free(capsys, hexaglide_file):
+    """A slider's jam: the revolute point found on the base has ratios in metres, the
+    prismatic candidates pure numbers; the best is the one with the larger unit-free score,
+    and the output says by which rule and length."""
+    args = ["study", "--model", str(hexaglide_file), "--poses", "6", "--branches", "0"]
+    assert cli_main(args + ["--search-location", "0", "--json"]) == 0
+    search = json.loads(capsys.readouterr().out)["location_search"][0]
+    ranking = search["ranking"]
+    slider = next(r for r in ranking if r["name"] == "slider_P")
+    found = next(r for r in ranking if r["name"] == "search")
+    assert found["unit"] == "m" and slider["unit"] == "1"
+    assert found["unit_free"] > slider["unit_free"] and found["score"] < slider["score"]
+    assert ranking[0]["name"] == "search" and ranking[0]["rank"] == "1"
+    assert {r["rank"] for r in ranking if r["type"] == "P"} == {"2="}  # two names, one slider
+    assert search["n_restored"] == search["K"] and search["restores_all"]
+    assert cli_main(args + ["--search-location", "0", "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "then the unit-free score (each ratio divided by L^e, L = 0.2)" in out
+    assert "  best: search" in out

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from importlib import resources
 
 import numpy as np
@@ -133,7 +134,7 @@ def test_joint_expansion_of_the_catalogue():
     np.testing.assert_allclose(b.axes[3:], np.eye(3))  # S axes default to world x, y, z
     g = read_description(resources.files("ftjam.manipulators").joinpath("gough-stewart.toml"))
     assert g.branches[0].joint_types == ("R", "R", "P", "R", "R", "R")
-    assert all(b.active == (2,) for b in g.branches)
+    assert len(g.branches) == 6 and all(b.active == (2,) for b in g.branches)
 
 
 def test_the_paper_file_is_the_description_built_from_the_geometry():
@@ -224,3 +225,76 @@ def test_a_branch_singular_at_home_is_refused_in_every_unit():
     for factor in (1.0, *FACTORS):
         with pytest.raises(ValueError, match="branch 0, field 'joints'.*singular at the home"):
             description_from_dict(scaled_data(data, factor))
+
+
+# -- the precision of a description --------------------------------------------------------
+
+
+def test_a_description_states_its_precision_or_has_six_digits():
+    from ftjam.checks import DEFAULT_DIGITS
+    from ftjam.description import Precision
+
+    plain = description_from_dict(GOUGH)
+    assert plain.precision == Precision() and not plain.precision.stated
+    assert plain.precision.digits == DEFAULT_DIGITS == 6
+    # six digits: half a unit of the sixth digit of a number that starts with 1
+    assert plain.precision.relative == pytest.approx(5e-6, rel=1e-12)
+    extent = max(abs(x) for b in GOUGH["branches"] for j in b["joints"] for x in j.get("point", []))
+    assert plain.coordinate_extent >= extent
+    assert plain.point_error == pytest.approx(math.sqrt(3) * 5e-6 * plain.coordinate_extent)
+    stated = description_from_dict({**GOUGH, "precision": {"digits": 4}})
+    assert stated.precision.stated and stated.point_error == pytest.approx(100 * plain.point_error)
+    absolute = description_from_dict({**GOUGH, "precision": {"length": 1e-4}})
+    assert absolute.point_error == pytest.approx(math.sqrt(3) * 1e-4)
+    assert absolute.angle_error == pytest.approx(2 * absolute.point_error / absolute.length_scale)
+
+
+def test_the_precision_is_the_same_in_millimetres():
+    def mm(d):
+        for b in d["branches"]:
+            for j in b["joints"]:
+                if "point" in j:
+                    j["point"] = [1000 * x for x in j["point"]]
+            for k in b.get("backups", []):
+                k["point"] = [1000 * x for x in k["point"]]
+            b["home_joint_values"] = [1000 * x if i == 2 else x
+                                      for i, x in enumerate(b["home_joint_values"])]  # fmt: skip
+        d["home_pose"] = d["home_pose"][:3] + [1000 * x for x in d["home_pose"][3:]]
+        for key in ("low", "high"):
+            d["workspace"][key] = d["workspace"][key][:3] + [
+                1000 * x for x in d["workspace"][key][3:]
+            ]
+
+    m, k = description_from_dict(GOUGH), description_from_dict(_changed(mm))
+    assert k.point_error == pytest.approx(1000 * m.point_error)
+    assert k.point_error / k.length_scale == pytest.approx(m.point_error / m.length_scale)
+    assert k.angle_error == pytest.approx(m.angle_error)
+
+
+@pytest.mark.parametrize(
+    ("precision", "match"),
+    [
+        (6, "description, field 'precision': must be a table such as {digits = 6}"),
+        ({}, "precision, field 'digits': the table must state digits, length or both"),
+        ({"digit": 6}, "precision, field 'digit': unknown key; the keys are"),
+        ({"digits": 0}, "precision, field 'digits': must be an integer 1..15, got 0"),
+        ({"digits": 16}, "precision, field 'digits': must be an integer 1..15, got 16"),
+        ({"digits": 6.5}, "precision, field 'digits': must be an integer 1..15, got 6.5"),
+        ({"digits": True}, "precision, field 'digits': must be an integer 1..15, got True"),
+        ({"length": 0}, "precision, field 'length': must be a positive finite length"),
+        ({"length": -1e-3}, "precision, field 'length': must be a positive finite length"),
+        ({"length": float("inf")}, "precision, field 'length': must be a positive finite length"),
+        ({"length": "1 mm"}, "precision, field 'length': must be a positive finite length"),
+    ],
+)
+def test_a_bad_precision_is_refused_naming_the_field(precision, match):
+    with pytest.raises(ValueError, match=re.escape(match)):
+        description_from_dict({**GOUGH, "precision": precision})
+
+
+def test_a_precision_table_in_a_file(tmp_path):
+    text = resources.files("ftjam.manipulators").joinpath("6-rus.toml").read_text()
+    f = tmp_path / "coarse.toml"
+    f.write_text(text + "\n[precision]\ndigits = 3\n")
+    d = read_description(f)
+    assert d.precision.digits == 3 and d.precision.stated and d.precision.length is None

@@ -53,7 +53,22 @@ def test_the_search_is_deterministic_and_seeded():
     b = search_region(cases, region, samples=7, seed=1)
     assert a.score == b.score and np.array_equal(a.point, b.point)
     np.testing.assert_array_equal(a.axis, b.axis)
+    np.testing.assert_array_equal(a.samples["starts"], b.samples["starts"])
     assert a.axis[np.flatnonzero(np.abs(a.axis) > 1e-9)[0]] > 0  # the canonical sense
+    # the seed draws the random starts: another seed starts elsewhere (the sample's best
+    # points stay), and finds the same optimum
+    other = search_region(cases, region, samples=7, seed=2)
+    n_random = 2  # search_region's random_starts
+    assert a.samples["starts"].shape == other.samples["starts"].shape == (a.n_starts, 3)
+    np.testing.assert_array_equal(
+        a.samples["starts"][:-n_random], other.samples["starts"][:-n_random]
+    )
+    assert (
+        np.abs(a.samples["starts"][-n_random:] - other.samples["starts"][-n_random:]).min() > 1e-6
+    )
+    assert other.score == pytest.approx(a.score, rel=VALUE_TOL)
+    none = search_region(cases, region, samples=7, seed=1, random_starts=0)
+    assert none.n_starts == a.n_starts - n_random
 
 
 def test_a_link_on_the_force_line_restores_nothing():
@@ -99,3 +114,52 @@ def test_bad_arguments_are_refused():
         search_region(cases, region, starts=0)
     with pytest.raises(ValueError, match="seed"):
         search_region(cases, region, seed=-1)
+
+
+# -- the three classes ---------------------------------------------------------------------
+
+
+def _hexaglide():
+    from study_helpers import hexaglide_description
+
+    model = ftjam.manipulator_from_dict(hexaglide_description(6))
+    return model, model.sample_poses(6, seed=4)
+
+
+def test_a_leg_on_its_own_line_of_force_restores_nothing_within_the_precision():
+    """The Hexaglide's leg (link 3) carries the leg's force line: every point of its segment,
+    written with six digits, lies on it within rounding, so no point restores a case (the
+    study's zero rule); the slider's carriage (link 1) beside it does."""
+    model, poses = _hexaglide()
+    leg = search_location(model, poses, 0, 3, candidates=False, samples=21)
+    assert leg.score == -np.inf and leg.axis is None and leg.n_unrestorable == leg.cases.K
+    side = next(loc for loc in model.backup_locations if loc.name == "slider_side")
+    U = model.description.branches[0].points[1]  # the universal joint on the carriage
+    P = np.asarray(side.local_point(0))
+    region = ftjam.regions.segment_region(P, U + 2 * (P - U))  # 5 to 10 cm beside it
+    carriage = search_location(model, poses, 0, 1, region=region, candidates=False, samples=21)
+    assert np.isfinite(carriage.score) and carriage.n_unrestorable == 0
+
+
+def test_the_search_classifies_its_optimum_and_ranks_it_with_the_candidates():
+    model, poses = _hexaglide()
+    r = search_location(model, poses, 0, 0, samples=41, max_speed_ratio=10, max_torque_ratio=10)
+    assert r.n_restored + r.n_marginal + r.n_unrestorable == r.cases.K
+    assert r.restores_all == (r.n_restored == r.cases.K)
+    ranking = r.ranking()
+    assert {c["name"] for c in ranking} == {"search"} | {c["name"] for c in r.candidates}
+    keys = [(c["n_restored"], c["n_restored"] + c["n_marginal"], c["unit_free"]) for c in ranking]
+    assert keys == sorted(keys, reverse=True)
+    # the optimum's lever arms are several times the platform's radius: a backup that may
+    # carry at most twice the slider's force restores them outside the band only
+    free = ftjam.failure.unit_free_ratios(
+        r.cases.rule.ratios(r.cases.rows(r.point), r.cases.d, r.cases.floors, r.axis),
+        r.cases.units, r.length,
+    )  # fmt: skip
+    assert np.median(free) > 2
+    narrow = search_location(model, poses, 0, 0, samples=41, max_torque_ratio=2,
+                             candidates=False)  # fmt: skip
+    assert narrow.n_marginal == int(np.count_nonzero(free > 2))
+    assert narrow.n_marginal > 0 and narrow.n_restored < r.n_restored
+    np.testing.assert_array_equal(narrow.point, r.point)  # the band ranks, it does not search
+    assert r.to_dict()["n_marginal"] == r.n_marginal and r.to_dict()["ranking"]

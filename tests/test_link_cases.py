@@ -157,3 +157,26 @@ def test_link_cases_do_not_depend_on_the_unit_of_length(name):
         np.testing.assert_array_equal(cases.pose_index, ref.pose_index)
         f = np.abs(cases.rows(factor * x) @ s) / cases.d
         np.testing.assert_allclose(f / factor**e, f_ref, rtol=1e-7)
+
+
+def test_the_classes_at_a_point_are_the_studys_at_that_location():
+    """classes_at (a point of a link, an axis) and the study's classes of a BackupLocation at
+    that point with the same axis agree case by case; a subset of the jams is refused (the
+    torque of eq. 23 needs every active joint's ratio)."""
+    from ftjam.link_cases import classes_at
+
+    poses = POSES[:5]
+    cases = link_cases(MODEL, poses, 1, "base")
+    x = np.array([0.05, -0.02, 0.0])
+    res = ftjam.run_study(poses, MODEL, [1], [ftjam.BackupLocation("here", "base", x)])
+    r = res.results[1, "here"]
+    np.testing.assert_array_equal(classes_at(cases, x, r.s_opt), r.classes)
+    narrow = ftjam.failure.RestorationRule.for_model(MODEL, max_speed_ratio=1.1)
+    tight = link_cases(MODEL, poses, 1, "base", rule=narrow)
+    study = ftjam.run_study(poses, MODEL, [1], [ftjam.BackupLocation("here", "base", x)],
+                            max_speed_ratio=1.1).results[1, "here"]  # fmt: skip
+    np.testing.assert_array_equal(classes_at(tight, x, r.s_opt), study.classes)
+    assert (study.classes == ftjam.failure.MARGINAL).any()
+    assert np.all(classes_at(cases, x, None) == ftjam.failure.UNRESTORABLE)
+    with pytest.raises(ValueError, match="all 2 active joints"):
+        classes_at(link_cases(MODEL, poses, 1, "base", joints=[0]), x, r.s_opt)

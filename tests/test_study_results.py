@@ -137,3 +137,79 @@ def test_tied_locations_are_flagged_and_ordered_by_name_in_the_table():
     assert [line.split()[0] for line in _table_rows(table)] == ["1=", "1=", "3"]
     assert all("4/4" in line for line in _table_rows(table))
     assert "no location restores" not in table[-1]
+
+
+# -- the restoration rule and rankings across units ----------------------------------------
+
+
+def _hexaglide():
+    from study_helpers import hexaglide_description
+
+    model = ftjam.manipulator_from_dict(hexaglide_description(6))
+    return model, model.sample_poses(12, seed=4)
+
+
+def test_locations_with_ratios_in_different_units_rank_by_the_unit_free_score():
+    """A revolute backup of a jammed slider has ratios in metres, a prismatic one pure numbers:
+    the ranking compares them divided by L^e; with a short L the revolute points come first
+    although their raw log w_opt (in log metres) is far below the slider's."""
+    model, poses = _hexaglide()
+    short = run_study(poses, model, branches=[0], length=0.05)
+    r = short.results
+    assert r[0, "slider_P"].unit == "1" and r[0, "rail_end"].unit == "m"
+    assert r[0, "slider_P"].log_w_opt > r[0, "rail_end"].log_w_opt  # raw: the slider first
+    assert short.ranking(0).index("rail_end") < short.ranking(0).index("slider_P")
+    order = short.ranking(0)
+    keys = [(r[0, n].n_restored, r[0, n].n_restored_paper, r[0, n].unit_free_log_w_restored)
+            for n in order]  # fmt: skip
+    assert keys == sorted(keys, reverse=True)
+    K = r[0, "rail_end"].cases.K
+    np.testing.assert_allclose(
+        r[0, "rail_end"].unit_free_log_w_opt, r[0, "rail_end"].log_w_opt - K * np.log(0.05)
+    )
+    assert "ratios in different units" in short.ranking_rule(
+        0
+    ) and "L = 0.05" in short.ranking_rule(0)
+    # the platform's radius, the default: the slider's unit-free score is the larger
+    default = run_study(poses, model, branches=[0])
+    assert default.rule.length == pytest.approx(model.length_scale)
+    assert default.ranking(0)[0] == "slider_P"
+    assert "L = 0.2" in location_table_text(default)
+
+
+def location_table_text(study):
+    return ftjam.study.location_table(study, study.branches[0])
+
+
+def test_the_actuator_band_makes_cases_marginal_and_ranks_within_it_first(poses):
+    default = run_study(poses, branches=[1])
+    narrow = run_study(poses, branches=[1], max_speed_ratio=1.25, max_torque_ratio=3.0)
+    assert narrow.rule.max_speed_ratio == 1.25 and narrow.rule.max_torque_ratio == 3.0
+    moved = 0
+    for name in narrow.ranking(1):
+        a, b = default.results[1, name], narrow.results[1, name]
+        assert a.n_restored + a.n_marginal + a.n_unrestorable == a.cases.K
+        assert b.n_restored + b.n_marginal + b.n_unrestorable == b.cases.K
+        np.testing.assert_array_equal(a.f_opt, b.f_opt)  # the band decides, not the ratios
+        assert b.n_restored_paper == a.n_restored_paper and b.n_restored <= a.n_restored
+        ok = b.f_opt > 0
+        inside = (b.speed_ratios <= 1.25) & (b.torque_ratios <= 3.0) & ok
+        np.testing.assert_array_equal(b.classes == ftjam.failure.RESTORED, inside)
+        moved += a.n_restored - b.n_restored
+    assert moved > 0  # the narrow band demotes some cases to marginal
+    counts = [narrow.results[1, n].n_restored for n in narrow.ranking(1)]
+    assert counts == sorted(counts, reverse=True)
+    rows = {row["location"]: row for row in narrow.to_dict()["results"]}
+    assert {"n_marginal", "n_unrestorable", "restores_all_paper", "max_torque_ratio"} <= set(
+        rows["A"]
+    )
+    assert narrow.to_dict()["restoration"]["max_speed_ratio"] == 1.25
+
+
+def test_a_branch_with_two_active_joints_carries_both_ratios_as_torque(poses):
+    """Eq. (23): the backup of the example's branch (joints 1 and 3 active) carries f_j plus
+    |alpha| = the ratio of the other joint's case at the same pose."""
+    r = run_study(poses, branches=[0], locations=[LOCATION_A]).results[0, "A"]
+    by_pose = r.pose_ratios.sum(axis=1)
+    np.testing.assert_allclose(r.torque_ratios, np.repeat(by_pose, 2))
+    assert np.all(r.torque_ratios > r.unit_free_f_opt)
