@@ -103,8 +103,9 @@ def add_arguments(p):
         type=_length,
         default="platform",
         metavar="L",
-        help="characteristic length of the unit-free scores: platform (default), workspace, "
-        "size or a positive number of metres",
+        help="the length that makes ratios unit-free, for the ranking, the actuator band and the "
+        "scores: platform (default, the platform's radius), workspace, size or a positive "
+        "number of metres",
     )
     p.add_argument(
         "--max-speed-ratio",
@@ -416,8 +417,10 @@ COMMAND = Command(
     description=(
         "Run the paper's method over c_t task poses of a manipulator (the paper's example "
         "by default) for every branch, active joint and backup location; report s_opt, "
-        "f_opt, the cases restored and log w_opt per location and rank the locations per "
-        "branch: those that restore every case first, by eq. (20)."
+        "f_opt, the cases restored (within the actuator band), marginal (restored outside "
+        "it) and unrestorable (a ratio zero within the description's precision) and log w_opt "
+        "per location, and rank the locations per branch: by the cases restored within the "
+        "band, then by the unit-free log w_opt of eq. (20)."
     ),
 )
 register, main = COMMAND.register, COMMAND.main

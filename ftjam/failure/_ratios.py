@@ -71,7 +71,11 @@ def zero_ratio(proj, norms):
     The one statement of the rule; :func:`axis_ratios`, :func:`log_weight`, the certified
     bounds of :mod:`ftjam.maxmin` and the kernel of :mod:`ftjam.combination` (on unit rows,
     where ``norms`` is 1) decide by it. Rounding noise in an orthogonal pair then gives a
-    ratio of exactly 0, never a tiny positive one.
+    ratio of exactly 0, never a tiny positive one. It decides the arithmetic's zeros; whether
+    a case counts as restored for a designer, the study, the link cases and the location
+    search decide by :class:`~ftjam.failure.RestorationRule`, whose zero rule also accounts
+    for the precision of the description (rounded inputs), and whose band for the backup's
+    speed and torque.
 
     Parameters
     ----------
