@@ -360,8 +360,8 @@ class LocationSearch:
     def to_dict(self):
         """A JSON-ready summary (``-inf`` becomes ``None``)."""
 
-        def num(x):
-            return None if x is None or not np.isfinite(x) else float(x)
+        def num(x):  # JSON: -inf as None, never a negative zero
+            return None if x is None or not np.isfinite(x) else float(x) + 0.0
 
         return {
             "objective": self.objective,
@@ -370,8 +370,8 @@ class LocationSearch:
             "region": self.region.kind,
             "K": self.cases.K,
             "unit": self.unit,
-            "point": [float(x) for x in self.point],
-            "axis": None if self.axis is None else [float(x) for x in self.axis],
+            "point": [num(x) for x in self.point],
+            "axis": None if self.axis is None else [num(x) for x in self.axis],
             "score": num(self.score),
             "paper_score": num(self.paper_score),
             "unit_free_score": num(self.unit_free_score),
@@ -381,7 +381,7 @@ class LocationSearch:
             "n_at_best": self.n_at_best,
             "axis_gap": num(self.axis_gap),
             "tie": self.tie,
-            "alternatives": [[float(x) for x in a] for a in self.alternatives],
+            "alternatives": [[num(x) for x in a] for a in self.alternatives],
             "n_restored": self.n_restored if self.classified else None,
             "n_marginal": self.n_marginal if self.classified else None,
             "n_unrestorable": self.n_unrestorable if self.classified else None,

@@ -219,7 +219,7 @@ def test_no_negative_zero_in_the_study_output_of_any_model(capsys, name, hexagli
     args = ["study", "--model", model, "--poses", "3", "--seed", "2", "--no-progress"]
     assert cli_main(args + ["--search-location", "0"]) == 0
     text = capsys.readouterr().out
-    assert cli_main(args + ["--json"]) == 0
+    assert cli_main(args + ["--search-location", "0", "--json"]) == 0
     raw = capsys.readouterr().out
     json.loads(raw)
     numbers = _numbers(text) + _numbers(raw)
