@@ -336,7 +336,7 @@ class ManipulatorDescription:
 
     @property
     def coordinate_extent(self):
-        """The largest size of a coordinate of a point, float: the scale of the rounding.
+        """The largest size of a coordinate of a point (the scale of the rounding), float.
 
         Over the joint, base, platform and backup points and the platform point of the home
         pose and of the workspace box's corners: a coordinate rounded to ``digits``

@@ -85,7 +85,11 @@ class LocationResult:
 
     @cached_property
     def classes(self):
-        """The class of every case at ``s_opt``, shape (K,) of int (:data:`CASE_CLASSES`)."""
+        """The class of every case at ``s_opt``, shape (K,) of int.
+
+        Codes of :data:`ftjam.failure.CASE_CLASSES`: restored within the actuator band,
+        marginal, unrestorable.
+        """
         c = self.cases
         return self.rule.classify(self.f_opt, c.unit, c.pose_index, c.n_active)
 
