@@ -22,6 +22,8 @@ every joint value is zero (the product-of-exponentials convention of *Modern Rob
     ]
     home_joint_values = [0, 0, 0.6, 0, 0, 0]   # optional: joint readings at home (default 0)
     base_point = [0.5, 0.0, 0.0]       # optional, for drawing: where the branch meets the base
+                                       # (default: the first joint's point, or for a branch
+                                       # starting with a slider the zero of its rail)
     platform_point = [0.2, 0.0, 0.5]   # optional, for drawing: where it meets the platform
     [[branches.backups]]               # candidate backup locations of this branch
     name = "A"
@@ -311,6 +313,20 @@ def _check_home_nonsingular(branch, i, home_P, length):
         )
 
 
+def _default_base_point(types, axes, points, home_q):
+    """Where a branch meets the base when the description does not say (for drawing).
+
+    The first joint's point if it is revolute; for a branch that starts with prismatic joints
+    (a slider on a rail), the zero of the rail: the first revolute joint's point at home moved
+    back along the sliders' axes by their home readings.
+    """
+    first = next((k for k, t in enumerate(types) if t == "R"), None)
+    if first is None:
+        return np.zeros(3)
+    back = sum(home_q[k] * axes[k] for k in range(first))
+    return points[first] - back
+
+
 def _branch(data, i, home_P):
     where = f"branch {i}"
     _check_keys(data, _BRANCH_KEYS, where)
@@ -363,7 +379,7 @@ def _branch(data, i, home_P):
     home_q = np.zeros(6)
     if "home_joint_values" in data:
         home_q = _vector(data["home_joint_values"], where, "home_joint_values", n=6)
-    base_point = points[0] if types[0] == "R" else np.zeros(3)
+    base_point = _default_base_point(types, axes, points, home_q)
     if "base_point" in data:
         base_point = _vector(data["base_point"], where, "base_point")
     platform_point = points[5] if types[5] == "R" else home_P.copy()

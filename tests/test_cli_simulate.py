@@ -6,6 +6,7 @@ import json
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -74,6 +75,13 @@ def test_simulate_reads_a_poses_file_and_writes_an_animation(tmp_path, capsys):
     page = html.read_text()
     assert page.count("data:image/png;base64,") == 6
     assert not re.search(r"(?:src|href)=\"(?:https?:)?//", page) and "https://" not in page
+    # its title names the model, the branch, the jammed joint, the location and the axis
+    title = re.search(r"<title>(.*)</title>", page).group(1)
+    assert title == (
+        "paper-3rrrs: joint 2 of branch 1 jams at t = 2 s; revolute backup at base_mid "
+        "(link 0), axis [0, 1, 0] (given)"
+    )
+    assert f"<h1>{title}</h1>" in page and 'alt="An animation of the manipulator' in page
     code, out, _ = _run(capsys, *argv, "--frames", "6", "--json")
     res = json.loads(out)
     assert res["animation"] == str(html) and res["path"] == str(f) and res["times"][-1] == 4.0
@@ -89,10 +97,57 @@ def test_simulate_reports_the_instants_it_cannot_follow(capsys):
 
 
 def test_simulate_reports_a_location_without_a_restorable_case(capsys):
+    """A leg whose force passes through A: no axis can help; it says so and names the locations
+    that can, with or without an axis, instead of asking for one."""
     argv = ["--model", "gough-stewart", "--path", "line", "--instants", "11", "--jam", "0", "2"]
     code, _, err = _run(capsys, *argv, "--at", "5", "--location", "A")
     assert code == 2
-    assert "simulate: error: location 'A': no failure case of branch 0" in err
+    assert "simulate: error: location 'A': no axis can help there" in err
+    assert "the locations of branch 0 that can: ['base_out']" in err and "give an axis" not in err
+    code, out, _ = _run(capsys, *argv, "--at", "5", "--location", "A", "--axis", "0", "0", "1")
+    assert code == 0
+    assert "no axis can help at A" in out and "the locations that can: base_out" in out
+
+
+HEXAGLIDE = str(Path(__file__).parent / "data" / "hexaglide-6pus.toml")
+
+
+@pytest.mark.parametrize(
+    ("location", "units"),
+    [
+        ("slide", ("slider (prismatic)", "m/s", "backup displacement:", " m\n")),
+        ("base_out", ("revolute", "rad/s", "backup angle:", " deg\n")),
+    ],
+)
+def test_simulate_prints_a_sliders_units_and_a_revolute_backups(capsys, location, units):
+    """A description with a slider among its candidates: the slider in m, m/s and N, its ratio
+    a pure number for a jammed slider; a revolute backup in rad/s, its ratio in metres."""
+    argv = ["--model", HEXAGLIDE, "--path", "line", "--instants", "21", "--jam", "0", "0"]
+    code, out, _ = _run(capsys, *argv, "--at", "5", "--location", location)
+    assert code == 0, out
+    kind, rate, value, suffix = units
+    assert f"backup at {location}: {kind}" in out
+    assert "the backup moves at " in out and f" {rate} and carries" in out
+    assert value in out and out.split(value)[1].split("\n")[0].endswith(suffix.strip())
+    ratio = re.search(r"ratio at the jam \(eq. 12\): f = [+-][0-9.]+(.*)\n", out).group(1)
+    assert ratio == ("" if location == "slide" else " m")
+    assert re.search(r"-0(?:\.0*)?(?![.\d])", out) is None, out  # no negative zero
+    res = json.loads(_run(capsys, *argv, "--at", "5", "--location", location, "--json")[1])
+    assert res["backup_type"] == ("P" if location == "slide" else "R")
+    assert res["backup_units"]["rate"] == rate
+
+
+def test_simulate_says_where_its_line_path_runs(capsys):
+    model = ftjam.builtin_manipulator("6-rus")
+    poses, _ = simulate_cli.PATHS["line"](model, n=30)
+    argv = ["--model", "6-rus", "--path", "line", "--instants", "30", "--jam", "0", "0"]
+    code, out, _ = _run(capsys, *argv, "--at", "5", "--location", "A")
+    assert code == 0
+    line = next(x for x in out.splitlines() if x.startswith("path line: "))
+    start = "(" + ", ".join(simulate_cli._num(x) for x in poses[0, 3:]) + ")"
+    end = "(" + ", ".join(simulate_cli._num(x) for x in poses[-1, 3:]) + ")"
+    assert f"from {start} to {end} m" in line and "30 instants over 10 s" in line
+    assert "theta_z from" in line
 
 
 def test_simulate_shows_a_progress_bar_on_a_terminal():

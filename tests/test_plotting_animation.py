@@ -124,6 +124,87 @@ def test_frame_and_strip_layouts():
         plot_jam_pose("sim", 0)
 
 
+HEXAGLIDE = ftjam.load_manipulator(Path(__file__).parent / "data" / "hexaglide-6pus.toml")
+_HP, _HT = circle_path(HEXAGLIDE, n=21)
+SLIDER = simulate_jam(HEXAGLIDE, _HP, _HT, branch=0, joint=0, at=_HT[8], location="rod_slide")
+GS = ftjam.builtin_manipulator("gough-stewart")
+_GP, _GT = circle_path(GS, n=21)
+LEG = simulate_jam(GS, _GP, _GT, branch=0, joint=2, at=_GT[8], location="base_out")
+
+
+def test_a_slider_is_drawn_as_a_rail_with_its_carriage_displaced_along_it():
+    ax = plot_jam_pose(SLIDER, 15)
+    assert {"backup rail", "backup"} <= _gids(ax) and "backup axis" not in _gids(ax)
+    carriage = next(c for c in ax.collections if c.get_gid() == "backup")
+    expected = SLIDER.backup_points[15] + SLIDER.backup_value[15] * SLIDER.backup_axes[15]
+    np.testing.assert_allclose(np.ravel(carriage._offsets3d), expected, atol=1e-12)
+    assert abs(SLIDER.backup_value[15]) > 1e-4  # the carriage is off the rail's point
+    assert "slider at" in ax.get_title() and " mm" in ax.get_title()
+
+
+def test_a_branch_starting_with_a_slider_is_drawn_from_the_zero_of_its_rail():
+    """No base point in the description: the branch starts where its rail reads zero, on the
+    slider's line through its carriage, not at the origin."""
+    lines = SLIDER.branch_polylines()
+    for i in range(HEXAGLIDE.n_branches):
+        base = lines[i][0, 0]
+        np.testing.assert_allclose(base, HEXAGLIDE.base_points[i], atol=1e-15)
+        assert np.linalg.norm(base) > 0.5
+        carriage = HEXAGLIDE.chains(HEXAGLIDE.home_pose).points[i, 1]
+        u = HEXAGLIDE.chains(HEXAGLIDE.home_pose).axes[i, 0]
+        # the carriage is the rail's zero moved along the axis by the home reading
+        np.testing.assert_allclose(carriage, base + 0.3 * u, atol=1e-6)
+
+
+def test_every_figure_is_titled_with_the_model_branch_joint_location_and_axis():
+    for sim in (SIM, SLIDER, LEG):
+        fig = plot_jam_frame(sim, 12)[0].figure
+        title = fig._suptitle.get_text().replace("\n", " ")
+        assert title.startswith(f"{sim.model.name}: joint {sim.joint} of branch {sim.branch}")
+        assert f" at {sim.location.name} (link " in title and "axis [" in title
+        strip = plot_jam_strip(sim, 3)[0].figure
+        assert strip._suptitle.get_text() == fig._suptitle.get_text().replace("\n", " ")
+    assert "slider at rod_slide" in plot_jam_strip(SLIDER, 2)[0].figure._suptitle.get_text()
+
+
+def test_the_rates_have_a_legend_with_units_and_the_backup_its_own_axis_if_its_unit_differs():
+    ax = plot_jam_series(LEG, "rates")  # a leg in m/s, a revolute backup in rad/s
+    labels = ax.get_legend().get_texts()
+    assert [t.get_text() for t in labels] == [
+        "other actuators",
+        "jammed joint, healthy [m/s]",
+        "backup [rad/s]",
+    ]
+    twin = [a for a in ax.figure.axes if a is not ax and a.bbox.bounds == ax.bbox.bounds]
+    assert len(twin) == 1 and twin[0].get_ylabel() == "backup [rad/s]"
+    assert ax.get_ylabel() == "rates [m/s]"
+    ax = plot_jam_series(SLIDER, "rates")  # a slider for a slider: one unit, one axis
+    assert [t.get_text() for t in ax.get_legend().get_texts()][-1] == "backup [m/s]"
+    assert len(ax.figure.axes) == 1
+
+
+def test_the_det_ratio_panel_holds_pure_numbers_before_and_after_the_jam():
+    ax = plot_jam_series(LEG, "det_ratio")  # the ratio of a leg and a revolute backup: metres
+    curve = next(ln for ln in ax.lines if ln.get_gid() == "det_ratio")
+    np.testing.assert_array_equal(curve.get_ydata(), LEG.unit_free_det_ratio)
+    assert "unit-free" in ax.get_ylabel() and "[m]" not in ax.get_ylabel()
+    k = LEG.jam_index
+    assert curve.get_ydata()[k] == pytest.approx(LEG.det_ratio[k] / GS.length_scale)
+
+
+def test_the_alt_text_is_written_from_the_plotted_numbers():
+    from ftjam.plotting.animation import jam_alt_text
+
+    alt = jam_alt_text(SIM, 4)
+    k = SIM.jam_index
+    after = SIM.det_ratio[k:]
+    for x in (SIM.det_ratio[k], np.nanmin(after), np.nanmax(after)):
+        assert f"{x:.3g}" in alt
+    assert alt.startswith("4 drawings of the manipulator") and "Every instant" in alt
+    page = jam_animation_html(SIM, frames=3, dpi=20)
+    assert f'<img alt="{html_module.escape(jam_alt_text(SIM), quote=True)}" id=' in page
+
+
 # --------------------------------------------------------------------------------------
 # The HTML
 # --------------------------------------------------------------------------------------
@@ -305,3 +386,28 @@ def test_the_chapters_animations_play_offline_in_chromium(built_book, chromium, 
     assert len(report["animations"]) >= 2
     for anim in report["animations"]:
         _assert_steps(anim, anim["frames"])
+
+
+def test_the_chapters_strip_alt_texts_are_the_ones_written_from_their_data():
+    """The alt texts of the chapter's three strips are :func:`jam_alt_text` of the simulations
+    the chapter draws (its cells' arguments, repeated here): a curve that changes changes them."""
+    from ftjam.plotting.animation import jam_alt_text
+
+    text = (Path(__file__).parents[1] / f"{CHAPTER}.md").read_text()
+
+    def alt(name):
+        block = re.search(r"name: " + name + r"\n(?:.*\n)*?    alt: >-\n((?:      .*\n)+)", text)
+        return " ".join(line.strip() for line in block.group(1).splitlines())
+
+    pp, pt = planar_circle_path(ROBOT, n=121)
+    planar = simulate_planar_jam(ROBOT, pp, pt, branch=0, at=5.0, point=[0.25, -0.05])
+    poses, times = circle_path(MODEL, n=201, fraction=0.3)
+    ex = simulate_jam(MODEL, poses, times, branch=0, joint=0, at=3.2, location="A")
+    pg, tg = circle_path(GS, n=201)
+    leg = simulate_jam(GS, pg, tg, branch=0, joint=2, at=5.0, location="base_out")
+    for name, sim in [
+        ("fig-aj-planar-strip", planar),
+        ("fig-aj-example-strip", ex),
+        ("fig-aj-gs-strip", leg),
+    ]:
+        assert alt(name) == jam_alt_text(sim, 4), name

@@ -17,9 +17,12 @@ from recovery_helpers import (
     MODELS,
     PATHS,
     RESTORABLE,
-    _jam_case,
     _location,
+    backup_column,
+    independent_columns,
+    independent_pose,
     jams,
+    unit_free,
 )
 
 import ftjam
@@ -32,47 +35,81 @@ from ftjam.study import failure_cases
 
 
 @given(jams())
-def test_det_ratio_at_the_jam_is_the_ratio_of_eq_12(jam):
+def test_det_ratio_at_the_jam_is_the_studys_ratio_of_that_location_and_type(jam):
+    """Every model (a description with sliders among them), branch, joint, restorable location
+    (on the base or a moving link, revolute or prismatic) and pose: the ratio of determinants at
+    the jam is the study's ``|B a| / d`` and eq. (12) with ``c_r`` built from the location's
+    link frame and the design axis, in the study's unit."""
     name, branch, joint, location, axis, k = jam
     model = MODELS[name]
     poses, times = PATHS[name]
-    B, d = _jam_case(model, poses[k], branch, joint, location)
-    f = abs(B @ axis) / d
-    assume(f > 0.05)
+    cases = failure_cases(model, poses[k][None], branch, location)
+    i = list(model.active[branch]).index(joint)
+    f = abs(cases.B[i] @ axis) / cases.d[i]
+    c_r = backup_column(model, poses[k], branch, location, axis)
+    J = model.branch_jacobians(poses[k])[branch]
+    f_c = ftjam.fault_tolerance_ratio(J, joint, c_r)
+    assert f_c == pytest.approx(f, rel=1e-9, abs=1e-12)
+    assume(unit_free(f, cases.unit[i], model) > 0.05)
     sim = simulate_jam(
         model, poses, times, branch=branch, joint=joint, at=times[k], location=location, axis=axis
     )
     assert sim.jam_index == k and sim.followed[k]
+    assert sim.backup_type == location.type and sim.unit == cases.unit[i]
     # by two determinants of J_a (the simulation) against the identity |B a| / d (the study)
     assert sim.det_ratio[k] == pytest.approx(f, rel=1e-9)
-    # and against eq. (12) by the branch identity on the healthy branch Jacobian
-    J = model.branch_jacobians(poses[k])[branch]
-    a_w, A_w = sim.backup_axes[k], sim.backup_points[k]
-    c_r = ftjam.revolute_column(a_w, poses[k, 3:] - A_w)
-    assert sim.det_ratio[k] == pytest.approx(ftjam.fault_tolerance_ratio(J, joint, c_r), rel=1e-9)
+    assert sim.det_ratio[k] == pytest.approx(f_c, rel=1e-9)
     assert abs(sim.jam_ratio) == pytest.approx(f, rel=1e-9)
     np.testing.assert_array_equal(sim.det_ratio[:k], 1.0)
+    # the backup's point and axis at the jam: the location's, carried by its link
+    np.testing.assert_allclose(
+        sim.backup_points[k], location.position(model, poses[k], branch), atol=1e-12
+    )
 
 
 @given(jams())
-def test_the_backup_turns_at_the_jammed_rate_over_the_signed_ratio(jam):
+def test_the_backup_moves_at_the_jammed_rate_over_the_signed_ratio(jam):
     name, branch, joint, location, axis, k = jam
     model = MODELS[name]
     poses, times = PATHS[name]
-    B, d = _jam_case(model, poses[k], branch, joint, location)
-    assume(abs(B @ axis) / d > 0.05)
+    J = model.branch_jacobians(poses[k])[branch]
+    N = ftjam.constraint_wrench(J, joint)
+    c_r = backup_column(model, poses[k], branch, location, axis)
+    f_s = (N @ c_r) / (N @ J[:, joint])
+    unit = ftjam.failure.ratio_unit(model.joint_types[branch][joint], location.type)
+    assume(unit_free(abs(f_s), unit, model) > 0.05)
     sim = simulate_jam(
         model, poses, times, branch=branch, joint=joint, at=times[k], location=location, axis=axis
     )
+    assert sim.jam_ratio == pytest.approx(f_s, rel=1e-9)
     jammed = sim.healthy_active_rates[k, sim.slot]
-    scale = np.abs(sim.healthy_active_rates[k]).max()
-    assert sim.backup_rate[k] == pytest.approx(jammed / sim.jam_ratio, abs=1e-9 * scale / 0.05)
+    assert sim.backup_rate[k] == pytest.approx(jammed / f_s, rel=1e-7, abs=1e-9)
     assert sim.active_rates[k, sim.slot] == sim.backup_rate[k]
-    # the sign: N^T xdot is the same before and after, N^T c_r q_r = N^T c_j q_j
+
+
+@given(jams(moving=True))
+def test_a_backup_on_a_moving_link_moves_with_it_and_turns_its_axis(jam):
+    """Locations on moving links only: ``R_r != I``, the backup's point moves with its link
+    before the jam (the location's link frame) and after it (the new chain reaches every pose,
+    checked by the model's forward kinematics and a SciPy rotation or translation)."""
+    name, branch, joint, location, axis, k = jam
+    model = MODELS[name]
+    poses, times = PATHS[name]
+    c_r = backup_column(model, poses[k], branch, location, axis)
     J = model.branch_jacobians(poses[k])[branch]
-    N = ftjam.constraint_wrench(J, joint)
-    c_r = ftjam.revolute_column(sim.backup_axes[k], poses[k, 3:] - sim.backup_points[k])
-    assert sim.jam_ratio == pytest.approx((N @ c_r) / (N @ J[:, joint]), rel=1e-9)
+    unit = ftjam.failure.ratio_unit(model.joint_types[branch][joint], location.type)
+    assume(unit_free(ftjam.fault_tolerance_ratio(J, joint, c_r), unit, model) > 0.05)
+    sim = simulate_jam(
+        model, poses, times, branch=branch, joint=joint, at=times[k], location=location, axis=axis
+    )
+    R = location.R_r(model, poses, None, branch)
+    assert np.abs(R - np.eye(3)).max() > 1e-6  # the link turns along the path
+    np.testing.assert_allclose(
+        sim.backup_points[:k], location.position(model, poses[:k], branch), atol=1e-12
+    )
+    np.testing.assert_allclose(sim.backup_axes[:k], R[:k] @ axis, atol=1e-12)
+    for i in np.flatnonzero(sim.followed & (np.arange(sim.T) >= k)):
+        assert np.abs(independent_pose(model, sim, i) - poses[i]).max() < 1e-8
 
 
 def test_the_backup_rate_follows_from_the_rate_just_before_the_jam():
@@ -91,20 +128,38 @@ def test_the_backup_rate_follows_from_the_rate_just_before_the_jam():
 
 @pytest.mark.parametrize("name", list(MODELS))
 def test_the_jammed_joint_does_not_move_and_the_others_are_healthy(name):
+    """The frozen reading is checked by forward kinematics, not by the IK that gave it: the
+    readings at the jam reach the jam pose, and with the frozen reading (and the backup's
+    motion) every later reading reaches its pose; the rates, with the jammed one's 0, give the
+    path's twist through the columns of the configuration reached."""
     model = MODELS[name]
     poses, times = line_path(model, n=41)
     branch, joint = 1, model.active[1][-1]
-    sim = simulate_jam(
-        model, poses, times, branch=branch, joint=joint, at=4.0, location=RESTORABLE[name]
-    )
+    location = _location(model, RESTORABLE[name])
+    sim = simulate_jam(model, poses, times, branch=branch, joint=joint, at=4.0, location=location)
     k = sim.jam_index
     q_healthy = model.inverse_kinematics(poses)
     frozen = sim.joint_values[k:, branch, joint]
     assert np.all(frozen == frozen[0])
-    # its value at the jam: the healthy reading at the pose of the time of the jam
-    q_at = model.inverse_kinematics(sim.jam_pose)[branch, joint]
-    assert frozen[0] == pytest.approx(q_at, abs=1e-12)
-    assert np.all(sim.joint_rates[k:, branch, joint] == 0.0)
+    # the readings the branch had at the jam reach the jam pose (forward kinematics)
+    reached = model.branch_forward_kinematics(branch, sim.chain.q_jam).pose
+    assert np.abs(reached - sim.jam_pose).max() < 1e-9
+    assert sim.chain.q_jam[joint] == frozen[0]
+    # a reading off by a little would not: the check can fail
+    off = sim.chain.q_jam.copy()
+    off[joint] += 1e-6
+    assert np.abs(model.branch_forward_kinematics(branch, off).pose - sim.jam_pose).max() > 1e-8
+    # every followed instant after the jam: the frozen reading and the backup reach the pose
+    after = np.flatnonzero(sim.followed & (np.arange(sim.T) >= k))
+    assert after.size > 20
+    for i in after:
+        assert np.abs(independent_pose(model, sim, i) - poses[i]).max() < 1e-8
+    # the rates: the columns of the configuration reached, the jammed one's rate 0 included
+    for i in after[::5]:
+        cols, c_r = independent_columns(model, sim, i)
+        twist = cols @ sim.joint_rates[i, branch] + c_r * sim.backup_rate[i]
+        scale = np.abs(sim.twists[i]).max()
+        np.testing.assert_allclose(twist, sim.twists[i], atol=1e-9 * max(scale, 1.0))
     others = [i for i in range(model.n_branches) if i != branch]
     np.testing.assert_array_equal(sim.joint_values[:, others], q_healthy[:, others])
     np.testing.assert_array_equal(sim.joint_values[:k], q_healthy[:k])
@@ -280,6 +335,8 @@ def test_the_jam_does_not_depend_on_the_unit_of_length(name):
         )
         np.testing.assert_array_equal(sim.status, ref.status, err_msg=f"{name} x {factor:g}")
         np.testing.assert_allclose(sim.backup_angle, ref.backup_angle, atol=1e-9)
+        # the condition numbers of J_a along the path are unit-free: the same in every unit
+        np.testing.assert_allclose(sim.condition, ref.condition, rtol=1e-7)
         q, q_ref = sim.joint_values[:, 0], ref.joint_values[:, 0]
         np.testing.assert_allclose(
             np.where(prismatic, q / factor, q), q_ref, atol=1e-9 * max(1.0, 1 / factor)

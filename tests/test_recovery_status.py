@@ -35,8 +35,13 @@ def test_an_axis_with_f_zero_is_a_singular_reconfiguration_not_solved():
 def test_a_location_on_the_line_of_the_leg_force_cannot_restore_the_jam():
     model = MODELS["gough-stewart"]
     poses, times = circle_path(model, n=11)
-    with pytest.raises(ValueError, match="location 'A': no failure case of branch 0"):
+    with pytest.raises(ValueError, match="location 'A': no axis can help there") as err:
         simulate_jam(model, poses, times, branch=0, joint=2, at=5.0, location="A")
+    # it says why and names the locations that can help (those where some B is nonzero)
+    assert "the line of the constraint force of every case passes through its point" in str(
+        err.value
+    )
+    assert "the locations of branch 0 that can: ['base_out']" in str(err.value)
     sim = simulate_jam(
         model, poses, times, branch=0, joint=2, at=5.0, location="A", axis=[0.0, 0.0, 1.0]
     )
@@ -112,13 +117,17 @@ def test_crossing_an_actuation_singularity_is_reported():
 
 
 def _flipped(k, make):
-    """A stand-in for ``ReconfiguredBranch.follow`` that returns ``make(J)`` from call ``k`` on."""
-    follow, calls = ReconfiguredBranch.follow, []
+    """A stand-in for ``ReconfiguredBranch.follow_steps`` whose last Jacobian is ``make(J)``
+    from call ``k`` on."""
+    follow, calls = ReconfiguredBranch.follow_steps, []
 
     def fake(chain, theta, start, pose):
         calls.append(1)
-        th, J = follow(chain, theta, start, pose)
-        return (th, make(J)) if len(calls) > k else (th, J)
+        targets, th, J = follow(chain, theta, start, pose)
+        if len(calls) > k:
+            J = J.copy()
+            J[-1] = make(J[-1])
+        return targets, th, J
 
     return fake
 
@@ -134,7 +143,7 @@ def _flipped(k, make):
 def test_a_sign_change_or_a_singular_chain_is_reported_not_followed(monkeypatch, make, status):
     model = MODELS["6-rus"]
     poses, times = circle_path(model, n=21)
-    monkeypatch.setattr(ReconfiguredBranch, "follow", _flipped(4, make))
+    monkeypatch.setattr(ReconfiguredBranch, "follow_steps", _flipped(4, make))
     sim = simulate_jam(model, poses, times, branch=0, joint=0, at=times[10], location="A")
     k = sim.jam_index
     assert np.all(sim.status[k : k + 4] == RecoveryStatus.FOLLOWED)

@@ -4,11 +4,18 @@ from __future__ import annotations
 
 import math
 import sys
+from html import escape
 
 import numpy as np
 
 from ..plotting.animation import MAX_FRAMES
-from ..recovery import RecoveryStatus, circle_path, line_path, simulate_jam
+from ..recovery import (
+    RecoveryStatus,
+    circle_path,
+    line_path,
+    restoring_locations,
+    simulate_jam,
+)
 from ._args import (
     add_count,
     add_json,
@@ -28,7 +35,15 @@ from ._args import (
 )
 from ._command import Command
 
-__all__ = ["COMMAND", "register", "add_arguments", "path_from_args", "run_command", "main"]
+__all__ = [
+    "COMMAND",
+    "register",
+    "add_arguments",
+    "path_from_args",
+    "describe_path",
+    "run_command",
+    "main",
+]
 
 #: The paths that ``--path`` generates (any other value is a poses file).
 PATHS = {"line": line_path, "circle": circle_path}
@@ -212,33 +227,106 @@ def run_command(args, parser):
     except ValueError as exc:
         return refused("simulate", exc)
     if html is not None:
+        from ..plotting.animation import jam_title
+
         head = '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-        title = f"<title>jam of joint {joint} of branch {branch}, {model.name}</title></head>"
+        title = f"<title>{escape(jam_title(sim))}</title></head>"
         with open(args.animation, "w", encoding="utf-8") as fh:
-            fh.write(f"{head}{title}\n<body>\n{html}</body></html>\n")
+            fh.write(f"{head}{title}\n<body>\n<h1>{escape(jam_title(sim))}</h1>\n{html}")
+            fh.write("</body></html>\n")
     summary = sim.to_dict(arrays=args.json)
     summary["path"] = args.path
+    summary["path_description"] = describe_path(args.path, poses, times)
     summary["animation"] = args.animation
     if args.json:
         return print_json(summary)
+    _print_summary(sim, summary, args)
+    return 0
+
+
+def describe_path(name, poses, times):
+    """Where the path runs, as text: its kind, its ends (or centre and extent) and its duration.
+
+    Parameters
+    ----------
+    name : str
+        ``"line"``, ``"circle"`` or the poses file's name.
+    poses : numpy.ndarray, shape (T, 6)
+    times : numpy.ndarray, shape (T,)
+
+    Returns
+    -------
+    str
+    """
+    T, duration = poses.shape[0], float(times[-1] - times[0])
+    if name == "line":
+        what = (
+            f"a straight line of the platform point from {_pt(poses[0, 3:])} to "
+            f"{_pt(poses[-1, 3:])} m, theta_z from {_num(poses[0, 2])} to "
+            f"{_num(poses[-1, 2])} deg, at rest at both ends"
+        )
+    elif name == "circle":
+        centre = 0.5 * (poses[:, 3:].max(axis=0) + poses[:, 3:].min(axis=0))
+        half = 0.5 * (poses[:, 3:].max(axis=0) - poses[:, 3:].min(axis=0))
+        what = (
+            f"a closed path of the platform point round the ellipse about {_pt(centre)} m with "
+            f"half-axes {_num(half[0])} m (x) and {_num(half[1])} m (y), the platform tilting "
+            "with it"
+        )
+    else:
+        what = f"the poses of {name}, from {_pt(poses[0, 3:])} to {_pt(poses[-1, 3:])} m"
+    return f"{what}; {T} instants over {_num(duration)} s"
+
+
+def _num(x):
+    """A number with four significant digits, never a negative zero."""
+    text = f"{float(x):.4g}"
+    return text[1:] if text.startswith("-") and float(text) == 0.0 else text
+
+
+def _pt(v):
+    return "(" + ", ".join(_num(round(float(x), 9)) for x in v) + ")"
+
+
+def _print_summary(sim, summary, args):
+    model, joint, branch = sim.model, sim.joint, sim.branch
     after = sim.T - sim.jam_index
     unit = "" if sim.unit == "1" else f" {sim.unit}"
+    value_u, rate_u, effort_u = sim.backup_units
+    jam_u = sim.jammed_units
+    kind = "slider (prismatic)" if sim.backup_type == "P" else "revolute"
     print(
         f"jam of joint {joint} of branch {branch} of {model.name} at t = {sim.jam_time:g} s "
-        f"(instant {sim.jam_index} of {sim.T}), path {args.path}"
+        f"(instant {sim.jam_index} of {sim.T})"
     )
-    print(f"backup at {sim.location.name}, axis {_vec(sim.axis)} ({sim.axis_source})")
+    print(f"path {args.path}: {summary['path_description']}")
+    print(
+        f"backup at {sim.location.name}: {kind}, axis {_vec(sim.axis)} ({sim.axis_source}), "
+        "in the world frame at the home pose"
+    )
     print(f"ratio at the jam (eq. 12): f = {sim.jam_ratio:+.4f}{unit}")
+    k = sim.jam_index
+    if sim.followed[k] and k >= 1:
+        print(
+            f"at the jam: the jammed joint moved at {sim.healthy_active_rates[k, sim.slot]:+.5g} "
+            f"{jam_u[1]}; the backup moves at {sim.backup_rate[k]:+.5g} {rate_u} and carries "
+            f"{sim.jam_ratio:+.4g}{unit} times the jammed joint's share of the load (in "
+            f"{effort_u} per {jam_u[2]}){_coupled(sim)}"
+        )
     print(f"followed after the jam: {summary['followed_after_jam']} of {after} instants")
     if summary["det_ratio_min_after_jam"] is not None:
         print(
             f"det ratio after the jam: {summary['det_ratio_min_after_jam']:.4f} to "
             f"{summary['det_ratio_max_after_jam']:.4f}{unit}; largest condition number of J_a "
+            f"(unit-free, L = {model.length_scale:.4g} m) "
             f"{summary['condition_max_after_jam']:.1f} (before the jam "
             f"{summary['condition_max_before_jam'] or float('nan'):.1f})"
         )
-        lo, hi = summary["backup_angle_min"], summary["backup_angle_max"]
-        print(f"backup angle: {math.degrees(lo):+.2f} to {math.degrees(hi):+.2f} deg")
+        lo, hi = summary["backup_value_min"], summary["backup_value_max"]
+        if sim.backup_type == "P":
+            print(f"backup displacement: {_num(lo)} to {_num(hi)} {value_u}")
+        else:
+            print(f"backup angle: {math.degrees(lo):+.2f} to {math.degrees(hi):+.2f} deg")
     lost = sim.failures()
     if lost:
         k, t, status, why = lost[0]
@@ -248,9 +336,24 @@ def run_command(args, parser):
         parts = ", ".join(f"{n} {RecoveryStatus(s).name.lower()}" for s, n in counts.items())
         print(f"not followed: {len(lost)} instants ({parts}); first at instant {k}, t = {t:g} s:")
         print(f"  {why}")
+        if status == RecoveryStatus.SINGULAR_RECONFIGURATION:
+            helping = restoring_locations(model, sim.poses, branch)
+            if sim.location.name not in helping:
+                others = ", ".join(helping) if helping else "none"
+                print(
+                    f"  no axis can help at {sim.location.name}: every failure case of branch "
+                    f"{branch} along the path has a zero row B there; the locations that can: "
+                    f"{others}"
+                )
     if args.animation:
         print(f"animation: {args.animation} ({min(args.frames, sim.T)} frames)")
-    return 0
+
+
+def _coupled(sim):
+    """The torque note for a branch with a second active joint (eq. 23 of the chapter)."""
+    if len(sim.model.active[sim.branch]) < 2:
+        return ""
+    return "; plus a share of the branch's other active joint's torque (a second active joint)"
 
 
 #: The ``simulate`` command: its sub-parser (:func:`register`) or a parser of its own

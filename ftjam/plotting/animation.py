@@ -29,11 +29,13 @@ from __future__ import annotations
 import hashlib
 import math
 import re
+from html import escape
 
 import numpy as np
 
 from ..checks import check_count, check_index
 from ._axes import axes2d, axes3d, equal_aspect_3d
+from ._jam_text import JAM_COLOR, _det_series, _rates, _wrap, jam_alt_text, jam_title
 from .manipulator import BRANCH_COLORS
 
 __all__ = [
@@ -48,16 +50,21 @@ __all__ = [
     "animate_jam",
     "animation_html",
     "jam_animation_html",
+    "jam_title",
+    "jam_alt_text",
 ]
 
-#: Resolution of the frames of an animation, dots per inch (a 7.5 x 7.5 inch frame: 450 px).
-FRAME_DPI = 60
+#: Resolution of the frames of an animation, dots per inch (a 6 x 6.6 inch frame: 450 x 495
+#: px, its text 10 to 12 points: 10 to 12 px).
+FRAME_DPI = 75
+#: The size of a frame, inches.
+FRAME_SIZE = (6.0, 6.6)
 #: Most frames an animation holds (its size grows with the number of frames).
 MAX_FRAMES = 80
 #: Largest HTML fragment :func:`animation_html` returns, bytes (5 MB).
 MAX_HTML_BYTES = 5_000_000
 
-_JAM = "crimson"
+_JAM = JAM_COLOR
 _LOCKED = "0.45"
 
 # Inline SVG icons for the buttons of matplotlib's HTML animation (viewBox 0 0 16 16, drawn in
@@ -164,8 +171,11 @@ def _title(sim, k):
     t = float(sim.times[k])
     if k < sim.jam_index:
         state = "healthy"
+    elif sim.followed[k] and getattr(sim, "backup_type", "R") == "P":
+        state = f"slider at {1000 * float(sim.backup_value[k]):+.1f} mm"
     elif sim.followed[k]:
-        state = f"backup at {math.degrees(float(sim.backup_angle[k])):+.1f} deg"
+        value = sim.backup_angle if _is_planar(sim) else sim.backup_value
+        state = f"backup at {math.degrees(float(value[k])):+.1f} deg"
     else:
         from ..recovery import RecoveryStatus
 
@@ -198,13 +208,19 @@ def _draw_spatial(ax, geo, k, labels):
         color = _JAM if after and sim.followed[k] else _LOCKED
         half = 0.08 * m.size
         seg = np.column_stack([A - half * a, A + half * a])
-        ax.plot(*seg, color=color, lw=2.5, gid="backup axis")
-        ax.scatter(*A, color=color, marker="D", s=40, depthshade=False, gid="backup")
+        if sim.backup_type == "P":  # a slider: its rail along the axis, the carriage on it
+            ax.plot(*seg, color=color, lw=5.0, alpha=0.6, solid_capstyle="butt", gid="backup rail")
+            slid = A + (sim.backup_value[k] if after and sim.followed[k] else 0.0) * a
+            ax.scatter(*slid, color=color, marker="s", s=60, depthshade=False, gid="backup")
+        else:
+            ax.plot(*seg, color=color, lw=2.5, gid="backup axis")
+            ax.scatter(*A, color=color, marker="D", s=40, depthshade=False, gid="backup")
         if after and sim.followed[k]:
             drive = geo.lines[sim.branch][k, sim.chain.link + 1 : sim.chain.link + 3]
             ax.plot(*drive.T, color=_JAM, lw=4.0, alpha=0.8, gid="backup link")
         if labels:
-            ax.text(*(A + [0.0, 0.0, -0.1 * m.size]), "backup", color=color, fontsize=9)
+            name = "slider" if sim.backup_type == "P" else "backup"
+            ax.text(*(A + [0.0, 0.0, -0.1 * m.size]), name, color=color, fontsize=10)
     # the jammed joint, from the jam on
     if after:
         line = geo.lines[sim.branch][k]
@@ -215,10 +231,14 @@ def _draw_spatial(ax, geo, k, labels):
         if np.all(np.isfinite(X)):
             ax.scatter(*X, color=_JAM, marker="X", s=90, depthshade=False, gid="jammed joint")
             if labels:
-                ax.text(*(X + [0.0, 0.0, 0.05 * m.size]), "jammed", color=_JAM, fontsize=9)
+                ax.text(*(X + [0.0, 0.0, 0.05 * m.size]), "jammed", color=_JAM, fontsize=10)
     equal_aspect_3d(ax, geo.bounds, margin=0.02)
-    ax.set_box_aspect((1, 1, 1), zoom=1.3)
-    ax.set_title(_title(sim, k), fontsize=10)
+    ax.set_box_aspect((1, 1, 1), zoom=1.2)
+    ax.tick_params(labelsize=8)
+    ax.set_xlabel("x [m]", fontsize=9)
+    ax.set_ylabel("y [m]", fontsize=9)
+    ax.set_zlabel("z [m]", fontsize=9)
+    ax.set_title(_title(sim, k), fontsize=11)
 
 
 def _draw_planar(ax, geo, k, labels):
@@ -261,7 +281,7 @@ def _draw_planar(ax, geo, k, labels):
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(_title(sim, k), fontsize=10)
+    ax.set_title(_title(sim, k), fontsize=11)
 
 
 def plot_jam_pose(sim, k, ax=None, labels=True):
@@ -320,8 +340,12 @@ def plot_jam_series(sim, quantity="det_ratio", k=None, ax=None):
     sim : JamSimulation or PlanarJamSimulation
     quantity : {"det_ratio", "rates"}, optional
         ``"det_ratio"``: ``|det J_a|`` in service over the healthy one (eq. 12 along the
-        path); ``"rates"``: the actuated joints' rates, the jammed slot in red (the healthy
-        rate dashed, the backup's solid after the jam), the others thin.
+        path; made unit-free by the model's length, :attr:`JamSimulation.unit_free_det_ratio
+        <ftjam.recovery.JamSimulation.unit_free_det_ratio>`, when the ratio carries a unit, so
+        that one axis holds pure numbers before and after the jam); ``"rates"``: the actuated
+        joints' rates with a legend and their units, the jammed slot in red (the healthy rate
+        dashed, the backup's solid after the jam, on a twin axis when its unit differs), the
+        others thin.
     k : int, optional
         The instant of the cursor (none if omitted).
     ax : matplotlib.axes.Axes, optional
@@ -351,44 +375,38 @@ def plot_jam_series(sim, quantity="det_ratio", k=None, ax=None):
     ax = axes2d(ax, figsize=(8.0, 2.6))
     t = sim.times
     if quantity == "det_ratio":
+        ratio, label = _det_series(sim)
         ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
-        ax.plot(t, sim.det_ratio, color="k", lw=1.6, gid="det_ratio")
-        unit = "" if planar or sim.unit == "1" else f" [{sim.unit}]"
-        ax.set_ylabel(f"|det J_a| ratio{unit}")
-        finite = sim.det_ratio[np.isfinite(sim.det_ratio)]
+        ax.plot(t, ratio, color="k", lw=1.6, gid="det_ratio")
+        ax.set_ylabel(label, fontsize=9)
+        finite = ratio[np.isfinite(ratio)]
         ax.set_ylim(0.0, 1.15 * max(1.0, float(finite.max()) if finite.size else 1.0))
     else:
-        slot = sim.branch if planar else sim.slot
-        n = sim.active_rates.shape[1]
-        for s in range(n):
-            if s != slot:
-                ax.plot(t, sim.active_rates[:, s], color="0.65", lw=0.8, gid=f"rate {s}")
-        healthy = sim.healthy_active_rates[:, slot]
-        ax.plot(t, healthy, color=_JAM, lw=1.2, ls="--", gid="jammed joint, healthy")
-        after = np.where(t >= sim.jam_time, sim.active_rates[:, slot], np.nan)
-        ax.plot(t, after, color=_JAM, lw=2.0, gid="backup rate")
-        ax.set_ylabel("actuated rates")
+        _rates(ax, sim, planar, t)
     ax.axvline(sim.jam_time, color=_JAM, lw=1.0, ls="--", gid="jam")
     if k is not None:
         ax.axvline(t[k], color="k", lw=1.2, gid="cursor")
     ax.set_xlim(t[0], t[-1])
-    ax.set_xlabel("t [s]")
+    ax.set_xlabel("t [s]", fontsize=9)
+    ax.tick_params(labelsize=8)
     return ax
 
 
-def _frame_figure(planar, dpi=None, fig=None):
+def _frame_figure(planar, dpi=None, fig=None, title=None):
     if fig is None:
         import matplotlib.pyplot as plt
 
-        fig = plt.figure(figsize=(7.5, 7.5), dpi=dpi)
+        fig = plt.figure(figsize=FRAME_SIZE, dpi=dpi)
+    if title:
+        fig.suptitle(_wrap(title), fontsize=10, y=0.995, va="top")
     grid = fig.add_gridspec(
         3,
         1,
-        height_ratios=(3.6, 1.0, 1.0),
-        hspace=0.5,
-        left=0.11,
-        right=0.97,
-        top=0.97,
+        height_ratios=(3.2, 1.0, 1.0),
+        hspace=0.55,
+        left=0.13,
+        right=0.87,
+        top=0.90,
         bottom=0.07,
     )
     top = fig.add_subplot(grid[0], projection=None if planar else "3d")
@@ -413,7 +431,7 @@ def plot_jam_frame(sim, k, fig=None):
     """
     planar = _is_planar(sim)
     k = check_index(k, sim.times.shape[0], "k", of="instants")
-    _, axes = _frame_figure(planar, fig=fig)
+    _, axes = _frame_figure(planar, fig=fig, title=jam_title(sim))
     _pose(sim, k, axes[0], True, _Geometry(sim))
     plot_jam_series(sim, "det_ratio", k=k, ax=axes[1])
     plot_jam_series(sim, "rates", k=k, ax=axes[2])
@@ -458,8 +476,11 @@ def plot_jam_strip(sim, frames=4, fig=None):
     if fig is None:
         import matplotlib.pyplot as plt
 
-        fig = plt.figure(figsize=(3.2 * idx.size, 5.2))
-    grid = fig.add_gridspec(2, idx.size, height_ratios=(3.2, 1.0), hspace=0.35, wspace=0.05)
+        fig = plt.figure(figsize=(3.2 * idx.size, 5.6))
+    fig.suptitle(jam_title(sim), fontsize=10)
+    grid = fig.add_gridspec(
+        2, idx.size, height_ratios=(3.2, 1.0), hspace=0.35, wspace=0.05, top=0.9
+    )
     geo = _Geometry(sim)
     axes = []
     for n, k in enumerate(idx):
@@ -516,7 +537,7 @@ def animate_jam(sim, frames=40, interval=150, dpi=FRAME_DPI):
         raise ValueError(f"interval must be a positive number of milliseconds, got {interval!r}")
     if not (isinstance(dpi, int | float) and math.isfinite(dpi) and dpi > 0):
         raise ValueError(f"dpi must be a positive number, got {dpi!r}")
-    fig, (top, mid, low) = _frame_figure(planar, dpi)
+    fig, (top, mid, low) = _frame_figure(planar, dpi, title=jam_title(sim))
     geo = _Geometry(sim)
     plot_jam_series(sim, "det_ratio", ax=mid)
     plot_jam_series(sim, "rates", ax=low)
@@ -538,7 +559,7 @@ def animate_jam(sim, frames=40, interval=150, dpi=FRAME_DPI):
     return anim
 
 
-def animation_html(anim, fps=None, default_mode="loop"):
+def animation_html(anim, fps=None, default_mode="loop", alt=None):
     """The HTML of an animation, playable offline: matplotlib's ``to_jshtml`` made self-contained.
 
     The Font Awesome stylesheet that ``to_jshtml`` links from a CDN is removed and every button
@@ -552,6 +573,9 @@ def animation_html(anim, fps=None, default_mode="loop"):
     fps : float, optional
         Frames per second when played (from the animation's interval if omitted).
     default_mode : {"loop", "once", "reflect"}, optional
+    alt : str, optional
+        The alt text of the frames' image (and the label of the fragment), e.g.
+        :func:`jam_alt_text`.
 
     Returns
     -------
@@ -588,6 +612,9 @@ def animation_html(anim, fps=None, default_mode="loop"):
         raise ValueError("matplotlib's animation template changed: no animation identifier")
     ident = hashlib.sha256(html.replace(match.group(1), "").encode()).hexdigest()[:32]
     html = html.replace(match.group(1), ident)
+    if alt:
+        tag = f'<img id="_anim_img{ident}"'
+        html = html.replace(tag, f'<img alt="{escape(alt, quote=True)}" id="_anim_img{ident}"')
     out = f'<div class="ftjam-animation">\n{_PRINT_STYLE}{html}\n</div>\n'
     if len(out.encode()) > MAX_HTML_BYTES:
         raise ValueError(
@@ -633,6 +660,6 @@ def jam_animation_html(sim, frames=40, fps=6, dpi=FRAME_DPI):
         raise ValueError(f"fps must be a positive number of frames per second, got {fps!r}")
     anim = animate_jam(sim, frames=frames, interval=1000.0 / fps, dpi=dpi)
     try:
-        return animation_html(anim, fps=fps)
+        return animation_html(anim, fps=fps, alt=jam_alt_text(sim))
     finally:
         plt.close(anim._fig)

@@ -16,12 +16,16 @@ manipulator cannot follow is refused.
 **The jam.** Active joint ``joint`` of branch ``branch`` jams at time ``at``; its reading is
 frozen at its value at ``at`` (the pose at ``at`` is interpolated between its neighbouring
 instants, linearly in the pose coordinates, when ``at`` is not an instant of the path). The
-backup of :class:`~ftjam.backups.BackupLocation` ``location``, a revolute joint on link ``k`` of
-that branch, is released with angle 0. The branch is now a new serial chain
+backup of :class:`~ftjam.backups.BackupLocation` ``location``, on link ``k`` of that branch, is
+released with value 0: a revolute joint (``type = "R"``, screw ``[a; a x (P - A)]``, its value an
+angle in radians) or a slider along the design direction (``type = "P"``, screw ``[0; a]``, its
+value a displacement in metres, its rate in m/s, its effort a force in newtons); any other type
+is refused. The branch is now a new serial chain
 (:class:`ReconfiguredBranch`): joints ``1..k``, the backup, joints ``k+1..6``, with the jammed
 joint rigid. Its forward kinematics is the product of exponentials of
 :func:`ftjam.kinematics.products_of_exponentials` with the jam configuration as the reference
-(every screw is the joint's screw at the jam, every value ``theta`` is measured from it):
+(every screw is the joint's screw at the jam, every value ``theta`` is measured from it; the
+slider's screw is prismatic):
 
 .. math::
 
@@ -45,19 +49,26 @@ home pose. An instant that cannot be followed is reported with its reason (:clas
 *unreachable* (Newton's method does not converge), *singular* (the new chain's unit-free Jacobian,
 :func:`ftjam.screws.unit_free_jacobian`, has ``sigma_min <= SINGULAR_RCOND sigma_max``, the model's
 criterion), *another working mode* (its determinant changed sign since the jam: the chain crossed a
-singularity), *actuation singular* (the stacked rows of ``J_a^{-1}`` of the manipulator in service,
-made unit-free, are singular, the criterion of
-:meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`, or their determinant has the other
-sign than at the jam: the path crossed an actuation singularity, where the platform can move with
-every actuator locked, between the jam and that instant). A backup whose column is dependent on the
-other columns at the jam (ratio ``f = 0`` of eq. 12) is a *singular reconfiguration*: it is reported
-at every instant from the jam on, and nothing is solved.
+singularity), *actuation singular*: the continuation from the last instant followed reached or
+crossed an actuation singularity, where the platform can move with every actuator locked. A
+manipulator does not pass one under control, so following **stops at the first**: that instant
+and every later one are reported (``JamSimulation.stopped_at``), even where the path crosses back.
+A crossing is detected by the smallest singular value of the stacked rows of ``J_a^{-1}`` in
+service, made unit-free and signed by their determinant (the criterion of
+:meth:`~ftjam.kinematics.ParallelManipulator.parallel_jacobian`, or the other sign than at the
+jam), at every instant, at the midpoint of every interval, and at its smallest between samples
+wherever it has a local minimum (:data:`CROSSING_PROBES`, :data:`CROSSING_ZOOMS`), so that a
+crossing and a crossing back between two instants are caught too. A backup whose column is
+dependent on the other columns at the jam (ratio ``f = 0`` of eq. 12) is a *singular
+reconfiguration*: it is reported at every instant from the jam on, and nothing is solved.
 
 **What is measured.** At every instant: the joint readings, the backup's angle, the rates of
 every joint (``iJ^{-1} xdot`` of each branch) and of the six actuated joints
 (``J_a^{-1} xdot``; after the jam the backup's rate takes the jammed joint's slot), the ratio
 ``|det J_a|`` of the manipulator in service over that of the healthy one at the same pose (eq.
-12 along the path: 1 before the jam) and the condition number of ``J_a``. At the jam, with the
+12 along the path: 1 before the jam; in the unit of :func:`ftjam.failure.ratio_unit`, and made a
+pure number by :attr:`JamSimulation.unit_free_det_ratio`) and the condition number of ``J_a``,
+unit-free (the model's ``length_scale``: the same in any unit of length). At the jam, with the
 constraint wrench ``N`` of eq. (7), the signed ratio
 
 .. math::
@@ -66,10 +77,10 @@ constraint wrench ``N`` of eq. (7), the signed ratio
     \dot q_r = \frac{\dot q_j}{f_s},\qquad
     \tau_r = f_s\,\tau_j + \alpha\,\tau_l
 
-says that the backup turns at ``1/f`` of the rate the jammed joint had for the same twist, and
-carries ``f`` times the jammed joint's share of the load (plus, in a branch with a second active
-joint ``l``, a share ``alpha = (iJ^{-1})_l c_r`` of that joint's torque; the chapter "After the
-jam" derives both).
+says that the backup moves at ``1/f`` of the rate the jammed joint had for the same twist and,
+in a branch with one active joint, carries ``f`` times the jammed joint's torque (in a branch
+with a second active joint ``l``, plus a share ``alpha = (iJ^{-1})_l c_r`` of that joint's
+torque; the chapter "After the jam" derives both).
 
 Quantities at an instant that is not followed are undefined: the jammed branch's readings, the
 backup's angle, the rates, ``det_ratio`` and ``condition`` hold NaN there, and ``status`` and
@@ -79,9 +90,9 @@ backup's angle, the rates, ``det_ratio`` and ``condition`` hold NaN there, and `
 from __future__ import annotations
 
 # The package's parts, imported one way: _status (the statuses and their criteria), _path (the
-# path's checks, twists and generators) and _chain (the reconfigured branch) <- _result (the
-# simulation's result) <- _simulation (simulate_jam); _planar_jam (the planar 3-RRR) uses
-# _status and _path.
+# path's checks, twists and generators) and _chain (the reconfigured branch) <- _crossing (the
+# actuation singularities between instants), _result (the simulation's result) <- _simulation
+# (simulate_jam); _planar_jam (the planar 3-RRR) uses _status and _path.
 # The Newton step's cap is the model's IK's, written once there; still importable from here.
 from ..kinematics import MAX_NEWTON_STEP  # noqa: F401
 from ._chain import (
@@ -90,15 +101,18 @@ from ._chain import (
     ReconfiguredBranch,
     ReconfiguredKinematics,
 )
+from ._crossing import CROSSING_PROBES, CROSSING_ZOOMS
 from ._path import circle_path, line_path, path_twists
 from ._planar_jam import PlanarJamSimulation, planar_circle_path, simulate_planar_jam
 from ._result import JamSimulation
-from ._simulation import simulate_jam
+from ._simulation import restoring_locations, simulate_jam
 from ._status import REASONS, RecoveryStatus
 
 __all__ = [
     "NEWTON_ITERATIONS",
     "RETRY_FACTOR",
+    "CROSSING_PROBES",
+    "CROSSING_ZOOMS",
     "RecoveryStatus",
     "REASONS",
     "path_twists",
@@ -108,6 +122,7 @@ __all__ = [
     "ReconfiguredKinematics",
     "JamSimulation",
     "simulate_jam",
+    "restoring_locations",
     "PlanarJamSimulation",
     "simulate_planar_jam",
     "planar_circle_path",

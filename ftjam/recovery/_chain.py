@@ -1,6 +1,7 @@
 """The reconfigured branch: the chain after the jam as a product of exponentials from the jam.
 
-The jammed joint is rigid and the backup a new revolute joint on its link; every screw is the
+The jammed joint is rigid and the backup a new joint on its link (revolute, or prismatic: a
+slider along the design direction); every screw is the
 joint's screw at the jam and every value is measured from it. Its inverse kinematics is
 Newton's method by continuation from the jam configuration (:meth:`ReconfiguredBranch.follow`).
 """
@@ -63,13 +64,14 @@ class ReconfiguredKinematics(ChainKinematics):
 
 @dataclass(frozen=True, eq=False)
 class ReconfiguredBranch:
-    r"""A branch after the jam: the jammed joint rigid, the backup a new active revolute joint.
+    r"""A branch after the jam: the jammed joint rigid, the backup a new active joint.
 
     The chain runs from the base through the joints of the branch in order, with the backup
     inserted on link ``link`` (after joint ``link``, 1-based) and the jammed joint frozen. Its
     six moving joints (the five that did not jam and the backup) have the screws they have at
-    the jam; their values ``theta`` are measured from the jam, so that ``theta = 0`` is the jam
-    configuration, and
+    the jam (a revolute backup ``[a; a x (P - A)]``, a prismatic one ``[0; a]``); their values
+    ``theta`` are measured from the jam (radians, or metres for a prismatic joint), so that
+    ``theta = 0`` is the jam configuration, and
 
     .. math::
 
@@ -90,6 +92,7 @@ class ReconfiguredBranch:
     axes, points : numpy.ndarray, shape (6, 3)
         Their axes and points at the jam (world frame).
     prismatic : numpy.ndarray of bool, shape (6,)
+        Which moving joints are prismatic (the backup's entry: a slider, ``type = "P"``).
     jam_R : numpy.ndarray, shape (3, 3)
         The platform's rotation at the jam.
     jam_P : numpy.ndarray, shape (3,)
@@ -129,13 +132,37 @@ class ReconfiguredBranch:
         """Index of the backup among the moving joints, int."""
         return self.order.index(-1)
 
+    @property
+    def backup_type(self):
+        """The backup's joint type: ``"R"`` (revolute) or ``"P"`` (prismatic, a slider), str."""
+        return "P" if bool(self.prismatic[self.backup_position]) else "R"
+
+    def backup_frame(self, theta):
+        """The backup's point and axis in the world at values ``theta`` of the new chain.
+
+        The point is fixed on the link that carries the backup (it moves with the joints before
+        it in the chain); for a slider, the carriage is at ``point + theta_r axis``.
+
+        Parameters
+        ----------
+        theta : array_like, shape (N, 6)
+
+        Returns
+        -------
+        point, axis : numpy.ndarray, shape (N, 3)
+        """
+        fk = self.kinematics(theta)
+        r = self.backup_position
+        point = np.einsum("nij,j->ni", fk.link_R[:, r], self.points[r]) + fk.link_t[:, r]
+        return point, fk.axes[:, r]
+
     def theta(self, backup_angle, joint_values):
         """The moving joints' values from the jam, in chain order, from readings and angle.
 
         Parameters
         ----------
         backup_angle : array_like, shape (...)
-            The backup's angle (radians, 0 at the jam).
+            The backup's value (radians, or metres for a slider; 0 at the jam).
         joint_values : array_like, shape (..., 6)
             The branch's joint readings (the jammed joint's entry is ignored: it is frozen).
 
@@ -198,7 +225,7 @@ class ReconfiguredBranch:
         Parameters
         ----------
         backup_angle : array_like, shape () or (M,)
-            Radians, 0 at the jam.
+            Radians (metres for a slider), 0 at the jam.
         joint_values : array_like, shape (6,) or (M, 6)
             The branch's readings.
 
@@ -271,7 +298,7 @@ class ReconfiguredBranch:
         Along the straight line of poses between them, in steps of at most
         :data:`~ftjam.kinematics.STEP_ANGLE` degrees and :data:`~ftjam.kinematics.STEP_LENGTH`
         times :attr:`size`, each solved by Newton's method; a failure is retried once with
-        steps :data:`RETRY_FACTOR` times shorter.
+        steps :data:`RETRY_FACTOR` times shorter (:meth:`follow_steps` gives every step).
 
         Parameters
         ----------
@@ -285,6 +312,25 @@ class ReconfiguredBranch:
             The values ``theta`` (6,) at ``pose`` and the Jacobian (6, 6) there, or None if
             Newton's method does not converge.
         """
+        out = self.follow_steps(theta, start_pose, pose)
+        return None if out is None else (out[1][-1], out[2][-1])
+
+    def follow_steps(self, theta, start_pose, pose):
+        """:meth:`follow`, with the poses, values and Jacobians of every continuation step.
+
+        Parameters
+        ----------
+        theta : array_like, shape (6,)
+            The new chain's values at ``start_pose``.
+        start_pose, pose : array_like, shape (6,)
+
+        Returns
+        -------
+        tuple of numpy.ndarray or None
+            ``targets`` (n, 6), the poses of the steps (the last one ``pose``), ``thetas``
+            (n, 6) and ``jacobians`` (n, 6, 6) there; None if Newton's method does not
+            converge.
+        """
         theta = check_array(theta, "theta", shape=(6,))
         start = check_array(start_pose, "start_pose", shape=(6,))
         pose = check_array(pose, "pose", shape=(6,))
@@ -295,14 +341,33 @@ class ReconfiguredBranch:
         )
         n = max(1, math.ceil(n - 1e-12))
         for steps in (n, RETRY_FACTOR * n):
-            th, out = theta, None
+            th, targets, thetas, jacobians = theta, [], [], []
             for s in range(1, steps + 1):
                 target = start + (s / steps) * delta
-                R_t = platform_rotation(*target[:3])
-                out = self._newton(th, R_t, target[3:])
+                out = self.solve(th, target)
                 if out is None:
                     break
                 th = out[0]
-            if out is not None:
-                return out
+                targets.append(target)
+                thetas.append(out[0])
+                jacobians.append(out[1])
+            else:
+                return np.array(targets), np.array(thetas), np.array(jacobians)
         return None
+
+    def solve(self, theta, pose):
+        """Newton's method of the new chain from ``theta`` to ``pose`` (one continuation step).
+
+        Parameters
+        ----------
+        theta : array_like, shape (6,)
+            A starting configuration close to the solution.
+        pose : array_like, shape (6,)
+
+        Returns
+        -------
+        tuple of (numpy.ndarray, numpy.ndarray) or None
+            The values (6,) and the Jacobian (6, 6) there, or None if it does not converge.
+        """
+        pose = np.asarray(pose, dtype=float)
+        return self._newton(np.asarray(theta, dtype=float), platform_rotation(*pose[:3]), pose[3:])

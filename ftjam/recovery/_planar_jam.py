@@ -18,6 +18,7 @@ from ..failure import constraint_wrench
 from ..jacobians import branch_jacobian
 from ..planar import Planar3RRR, cross2
 from ..planar._robot import _rot2  # the planar robot's rotation (one definition)
+from ..screws import unit_free_inverse
 from ._path import _check_instants, _check_path, _jam_instant
 from ._status import RecoveryStatus, _actuation_singular, _branch_singular
 
@@ -96,7 +97,8 @@ class PlanarJamSimulation:
     active_rates, healthy_active_rates : numpy.ndarray, shape (T, 3)
         ``J_a^{-1} xdot`` in service and of the healthy robot (the backup in the jammed slot).
     det_ratio, condition : numpy.ndarray, shape (T,)
-        ``|det J_a|`` in service over the healthy one; the condition number of ``J_a``.
+        ``|det J_a|`` in service over the healthy one; the condition number of ``J_a``, unit-free
+        (the rows of ``J_a^{-1}`` made pure numbers by the platform's radius, as in space).
     followed : numpy.ndarray of bool, shape (T,)
     status : numpy.ndarray of int, shape (T,)
         :class:`RecoveryStatus` values.
@@ -238,7 +240,7 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
     backup_rate = np.zeros(T)
     active_rates = active_h.copy()
     det_ratio = np.ones(T)
-    condition = np.linalg.cond(rows_h)
+    condition = np.linalg.cond(unit_free_inverse(rows_h, L, angular=1))
     J0 = branch_jacobian([1, 1, 1], [Q, E0, C0], jam_pose[:2])
     angle0 = math.atan2(*(E0 - Q)[::-1])
     pts_jam = robot.joint_points(jam_pose)
@@ -272,8 +274,9 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
             inv_n = np.linalg.inv(Jn)
             rows[branch] = inv_n[0]
             if _actuation_singular(rows, L, angular=1) or np.sign(np.linalg.det(rows)) != sign_a:
-                status[k] = RecoveryStatus.ACTUATION_SINGULAR
-                continue
+                # a manipulator does not pass an actuation singularity under control: stop here
+                status[k:] = RecoveryStatus.ACTUATION_SINGULAR
+                break
             status[k] = RecoveryStatus.FOLLOWED
             turn = math.atan2(*(E - Q)[::-1]) - angle0
             last = turn = last + (turn - last + math.pi) % (2 * math.pi) - math.pi
@@ -282,7 +285,7 @@ def simulate_planar_jam(robot, poses, times, *, branch=0, at, point, joint=0):
             backup_rate[k] = inv_n[0] @ twists[k]
             active_rates[k] = rows @ twists[k]
             det_ratio[k] = abs(np.linalg.det(rows_h[k]) / np.linalg.det(rows))
-            condition[k] = np.linalg.cond(rows)
+            condition[k] = np.linalg.cond(unit_free_inverse(rows, L, angular=1))
     lost = np.flatnonzero((np.arange(T) >= jam_index) & (status != RecoveryStatus.FOLLOWED))
     pts[lost, branch] = np.nan
     backup_angle[lost] = backup_rate[lost] = np.nan

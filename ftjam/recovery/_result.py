@@ -33,12 +33,14 @@ class JamSimulation:
         ``[omega; v_P]`` of the path (:func:`path_twists`).
     joint_values : numpy.ndarray, shape (T, n_branches, 6)
         Joint readings; the jammed joint keeps its reading at the jam from ``jam_index`` on.
-    backup_angle : numpy.ndarray, shape (T,)
-        The backup's angle, radians: 0 before and at the jam.
+    backup_value : numpy.ndarray, shape (T,)
+        The backup's joint value from the jam: its angle in radians (a revolute backup) or its
+        displacement in metres along its axis (a slider, ``backup_type == "P"``); 0 before and
+        at the jam (:attr:`backup_units`). :attr:`backup_angle` is the same for a revolute one.
     joint_rates : numpy.ndarray, shape (T, n_branches, 6)
         ``iJ^{-1} xdot`` of every branch (the jammed joint's rate is 0 after the jam).
     backup_rate : numpy.ndarray, shape (T,)
-        Radians per second, 0 before the jam.
+        Radians per second (metres per second for a slider), 0 before the jam.
     active_rates : numpy.ndarray, shape (T, 6)
         ``J_a^{-1} xdot`` of the manipulator in service, branch by branch in the order of the
         model's ``active``; after the jam the backup's rate is in slot :attr:`slot`.
@@ -48,7 +50,9 @@ class JamSimulation:
         ``|det J_a|`` in service over ``|det J_a|`` of the healthy manipulator (1 before the
         jam): eq. (12) along the path, by determinants.
     condition : numpy.ndarray, shape (T,)
-        2-norm condition number of ``J_a`` in service.
+        2-norm condition number of ``J_a`` in service, unit-free: of
+        ``D_t J_a D_a`` with the model's ``length_scale`` (:func:`ftjam.screws.unit_free_inverse`
+        of ``J_a^{-1}``: the same in any unit of length).
     followed : numpy.ndarray of bool, shape (T,)
     status : numpy.ndarray of int, shape (T,)
         :class:`RecoveryStatus` values.
@@ -71,7 +75,14 @@ class JamSimulation:
     jam_ratio : float
         The signed ratio ``f_s = N^T c_r / N^T c_j`` at the jam (``|f_s|`` is eq. 12).
     unit : str
-        Unit of the ratio: ``"1"``, or ``"m"`` for a jammed prismatic joint.
+        Unit of the ratio (:func:`ftjam.failure.ratio_unit` of the jammed and backup types):
+        ``"1"``, ``"m"`` (a revolute backup for a jammed prismatic joint) or ``"1/m"`` (a slider
+        for a jammed revolute joint).
+    backup_type : str
+        ``"R"`` (revolute) or ``"P"`` (prismatic: a slider along the design direction).
+    stopped_at : int or None
+        The first instant at which the continuation reached or crossed an actuation
+        singularity (reported ``ACTUATION_SINGULAR`` with every later instant), or None.
     parallel_jacobians : numpy.ndarray, shape (T, 6, 6)
         ``J_a`` of the manipulator in service.
     healthy_parallel_jacobians : numpy.ndarray, shape (T, 6, 6)
@@ -85,7 +96,7 @@ class JamSimulation:
     poses: np.ndarray
     twists: np.ndarray
     joint_values: np.ndarray
-    backup_angle: np.ndarray
+    backup_value: np.ndarray
     joint_rates: np.ndarray
     backup_rate: np.ndarray
     active_rates: np.ndarray
@@ -107,6 +118,8 @@ class JamSimulation:
     backup_points: np.ndarray
     jam_ratio: float
     unit: str
+    backup_type: str
+    stopped_at: int | None
     parallel_jacobians: np.ndarray = field(repr=False)
     healthy_parallel_jacobians: np.ndarray = field(repr=False)
     chain: ReconfiguredBranch = field(repr=False)
@@ -116,6 +129,48 @@ class JamSimulation:
     def T(self):
         """Number of instants."""
         return self.times.shape[0]
+
+    @property
+    def backup_angle(self):
+        """The revolute backup's angle, radians, shape (T,) (:attr:`backup_value`).
+
+        Raises
+        ------
+        ValueError
+            For a prismatic backup, whose value is a displacement in metres.
+        """
+        if self.backup_type == "P":
+            raise ValueError(
+                "backup_angle: the backup is prismatic (a slider); its value is a displacement "
+                "in metres, backup_value"
+            )
+        return self.backup_value
+
+    @property
+    def backup_units(self):
+        """Units of the backup's value, rate and effort: ``("rad", "rad/s", "N m")`` or
+        ``("m", "m/s", "N")`` for a slider, tuple of str."""
+        return ("m", "m/s", "N") if self.backup_type == "P" else ("rad", "rad/s", "N m")
+
+    @property
+    def unit_free_det_ratio(self):
+        r"""``det_ratio`` made a pure number by the model's length ``L``, shape (T,).
+
+        The ratio of the determinants of the unit-free ``J~_a``
+        (:func:`ftjam.screws.unit_free_inverse` of the stacked rows, in service over healthy):
+        after the jam ``f / L`` for a ratio in metres, ``f L`` for one in inverse metres, ``f``
+        itself when it is a pure number; 1 before the jam. One axis can show it before and
+        after the jam, whatever the joints' kinds.
+        """
+        power = {"1": 0, "m": 1, "1/m": -1}[self.unit]
+        after = np.arange(self.T) >= self.jam_index
+        return np.where(after, self.det_ratio / self.model.length_scale**power, self.det_ratio)
+
+    @property
+    def jammed_units(self):
+        """Units of the jammed joint's value, rate and effort, tuple of str."""
+        prismatic = self.model.joint_types[self.branch][self.joint] == "P"
+        return ("m", "m/s", "N") if prismatic else ("rad", "rad/s", "N m")
 
     def reason(self, k):
         """Why instant ``k`` is not followed, as text (``""`` when it is).
@@ -196,7 +251,7 @@ class JamSimulation:
                 if np.any(after & self.followed):
                     pts = pts.copy()
                     th = self.chain.theta(
-                        np.nan_to_num(self.backup_angle), np.nan_to_num(self.joint_values[:, i])
+                        np.nan_to_num(self.backup_value), np.nan_to_num(self.joint_values[:, i])
                     )
                     fk = self.chain.kinematics(th)
                     rows = after & self.followed
@@ -252,6 +307,9 @@ class JamSimulation:
             "jam_index": self.jam_index,
             "jam_ratio": r(self.jam_ratio),
             "unit": self.unit,
+            "backup_type": self.backup_type,
+            "backup_units": dict(zip(("value", "rate", "effort"), self.backup_units, strict=True)),
+            "stopped_at": self.stopped_at,
             "followed_after_jam": int(ok.sum()),
             "not_followed": [
                 {"index": k, "time": r(t), "status": s.name.lower(), "reason": why}
@@ -261,14 +319,14 @@ class JamSimulation:
             "det_ratio_max_after_jam": extreme(np.max, self.det_ratio, ok),
             "condition_max_after_jam": extreme(np.max, self.condition, ok),
             "condition_max_before_jam": extreme(np.max, self.condition, ~after),
-            "backup_angle_min": extreme(np.min, self.backup_angle, ok),
-            "backup_angle_max": extreme(np.max, self.backup_angle, ok),
+            "backup_value_min": extreme(np.min, self.backup_value, ok),
+            "backup_value_max": extreme(np.max, self.backup_value, ok),
         }
         if arrays:
             out["times"] = series(self.times)
             out["status"] = [RecoveryStatus(int(s)).name.lower() for s in self.status]
             out["det_ratio"] = series(self.det_ratio)
             out["condition"] = series(self.condition)
-            out["backup_angle"] = series(self.backup_angle)
+            out["backup_value"] = series(self.backup_value)
             out["backup_rate"] = series(self.backup_rate)
         return out

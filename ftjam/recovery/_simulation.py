@@ -12,11 +12,12 @@ import sys
 import numpy as np
 
 from ..backups import BackupLocation
-from ..checks import check_axis, check_index
+from ..checks import TOL, check_axis, check_index
 from ..failure import constraint_wrench, ratio_unit
 from ..kinematics import ParallelManipulator
-from ..screws import revolute_column
+from ..screws import prismatic_column, revolute_column, unit_free_inverse
 from ._chain import ReconfiguredBranch
+from ._crossing import ServiceRows, _service_rows, _stacked_rows, crossed
 from ._path import (
     _check_path,
     _jam_instant,
@@ -26,27 +27,38 @@ from ._path import (
 from ._result import JamSimulation
 from ._status import RecoveryStatus, _actuation_singular, _branch_singular
 
-__all__ = ["simulate_jam"]
+__all__ = ["simulate_jam", "restoring_locations"]
 
 
-def _stacked_rows(inv, active):
-    """The rows of ``J_a^{-1}`` (eq. 6) from the branch inverses ``inv`` (T, nb, 6, 6)."""
-    return np.concatenate([inv[:, i, list(a), :] for i, a in enumerate(active)], axis=1)
+def _follow_interval(chain, service, theta, start, pose, inv_mid, inv_end):
+    """Continue the new chain from ``start`` to ``pose`` through the interval's midpoint.
 
-
-def _service_rows(inv_h, inv_n, active, branch, joint, order):
-    """``J_a^{-1}`` in service: the healthy rows, with the jammed branch's from its new chain.
-
-    ``inv_h`` (n, nb, 6, 6) are the healthy branch inverses, ``inv_n`` (n, 6, 6) the new
-    chain's (rows in chain ``order``); the branch's other active joints keep their slots and
-    the backup (``-1`` in ``order``) takes the jammed joint's.
+    Returns the steps' poses, values and Jacobians and ``g`` at each (the midpoint always among
+    them: the smallest singular value is sampled between the instants), or None if Newton's
+    method does not converge. ``inv_mid``, ``inv_end``: the healthy branch inverses at the
+    midpoint (None: computed here) and at ``pose``. A step the healthy branches miss gives no
+    evidence there (``g = inf``); the instant itself, on the path, is always measured.
     """
-    rows = _stacked_rows(inv_h, active)
-    first = sum(len(a) for a in active[:branch])
-    for a_idx, j in enumerate(active[branch]):
-        src = order.index(-1) if j == joint else order.index(j)
-        rows[:, first + a_idx] = inv_n[:, src]
-    return rows
+    mid = 0.5 * (start + pose)
+    first = chain.follow_steps(theta, start, mid)
+    if first is None:
+        return None
+    second = chain.follow_steps(first[1][-1], mid, pose)
+    if second is None:
+        return None
+    targets, ths, Js = (np.concatenate([a, b]) for a, b in zip(first, second, strict=True))
+    n1 = len(first[0])
+    g = np.full(len(targets), np.inf)
+    g[-1] = service.measure(targets[-1:], Js[-1:], inv_end[None])[0]
+    known = None if inv_mid is None else inv_mid[None]
+    try:
+        g[n1 - 1] = service.measure(targets[n1 - 1 : n1], Js[n1 - 1 : n1], known)[0]
+        others = [i for i in range(len(targets) - 1) if i != n1 - 1]
+        if others:
+            g[others] = service.measure(targets[others], Js[others])
+    except ValueError:  # an intermediate pose out of the healthy branches' reach
+        pass
+    return targets, ths, Js, g
 
 
 def _progress(iterable, show, total, desc):
@@ -70,11 +82,56 @@ def _resolve_location(model, location, branch):
         raise ValueError(
             f"location must be a BackupLocation or a location name, got {type(location).__name__}"
         )
+    if location.type not in ("R", "P"):  # the simulation models a revolute joint or a slider
+        raise ValueError(
+            f"location {location.name!r}: its backup type {location.type!r} cannot be simulated; "
+            "a backup is 'R' (revolute) or 'P' (prismatic)"
+        )
     try:
         location.local_point(branch)
     except ValueError as exc:
         raise ValueError(f"location: {exc}") from None
     return location
+
+
+def restoring_locations(model, poses, branch):
+    """The backup locations of ``branch`` where some jam along the path can be restored.
+
+    A location helps when some failure case of the branch at the poses has a nonzero row ``B``
+    (eqs. 9-10; the zero-row rule of :func:`ftjam.checks.zero_rows`): at the others no axis can
+    help (a revolute backup whose point lies on the line of the constraint force of every case,
+    a slider where the force is zero).
+
+    Parameters
+    ----------
+    model : ParallelManipulator
+    poses : array_like, shape (T, 6)
+    branch : int
+        0-based branch.
+
+    Returns
+    -------
+    list of str
+        The locations' names, in the model's order.
+
+    Examples
+    --------
+    >>> import ftjam
+    >>> gs = ftjam.builtin_manipulator("gough-stewart")
+    >>> restoring_locations(gs, circle_path(gs, n=5)[0], 0)
+    ['base_out']
+    """
+    from ..study import study_location
+
+    names = []
+    for loc in model.backup_locations:
+        try:
+            loc.local_point(branch)
+        except ValueError:
+            continue
+        if study_location(model, poses, branch, loc).restorable.any():
+            names.append(loc.name)
+    return names
 
 
 def _default_axis(model, poses, branch, location):
@@ -83,9 +140,21 @@ def _default_axis(model, poses, branch, location):
 
     res = study_location(model, poses, branch, location)
     if res.combined is None:
+        others = [n for n in restoring_locations(model, poses, branch) if n != location.name]
+        where = (
+            f"the locations of branch {branch} that can: {others}"
+            if others
+            else f"no location of branch {branch} can"
+        )
+        why = (
+            "the constraint force of every case is zero"
+            if location.type == "P"
+            else "the line of the constraint force of every case passes through its point"
+        )
         raise ValueError(
-            f"location {location.name!r}: no failure case of branch {branch} along the path is "
-            "restorable there (every row B is zero), so it has no s_opt; give an axis"
+            f"location {location.name!r}: no axis can help there: every failure case of branch "
+            f"{branch} along the path has a zero row B ({why}), so a backup there restores no "
+            f"jam whatever its axis; {where}"
         )
     return res.combined.s_opt
 
@@ -175,8 +244,8 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     inv_h = np.linalg.inv(J_h)
     rows_h = _stacked_rows(inv_h, model.active)
     L = model.length_scale
-    # the prismatic rows of J_a^-1 (healthy, and in service: the revolute backup's row in the
-    # jammed joint's slot), for the unit-free tests of singularity
+    # the prismatic rows of J_a^-1 (healthy, and in service: the backup's row in the jammed
+    # joint's slot, prismatic for a slider), for the unit-free tests and condition numbers
     act_h = model._active_prismatic
     bad = np.flatnonzero(_actuation_singular(rows_h, L, act_h))
     if bad.size:
@@ -191,10 +260,11 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     active_h = np.einsum("tij,tj->ti", rows_h, twists)
     Ja_h = np.linalg.inv(rows_h)
     slot = sum(len(a) for a in model.active[:branch]) + model.active[branch].index(joint)
+    slider = location.type == "P"
     act_n = act_h.copy()
-    act_n[slot] = False
+    act_n[slot] = slider
 
-    # -- the jam and the new chain
+    # -- the jam and the new chain: the backup inserted after joint k_link, the jammed joint rigid
     ch = model.chains(jam_pose)
     axes_b, points_b = ch.axes[branch], ch.points[branch]
     q_jam = ch.q[branch].copy()
@@ -208,7 +278,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     c_points = points_b[sel].copy()
     c_prismatic = prismatic_b[sel].copy()
     pos_r = order.index(-1)
-    c_axes[pos_r], c_points[pos_r], c_prismatic[pos_r] = a_w, A_w, False
+    c_axes[pos_r], c_points[pos_r], c_prismatic[pos_r] = a_w, A_w, slider
     chain = ReconfiguredBranch(
         branch=branch,
         joint=joint,
@@ -225,44 +295,71 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         size=model.size,
         length_scale=L,
     )
-    J_jam = model.branch_jacobians(jam_pose)[branch]
+    J_jam_all = model.branch_jacobians(jam_pose)
+    J_jam = J_jam_all[branch]
     N = constraint_wrench(J_jam, joint)
-    c_r = revolute_column(a_w, jam_pose[3:] - A_w)
+    # the backup's column at the jam: a slider [0; a] (eq. 5 without rotation), or [a; a x p_r]
+    c_r = prismatic_column(a_w) if slider else revolute_column(a_w, jam_pose[3:] - A_w)
     jam_ratio = float(N @ c_r) / float(N @ J_jam[:, joint])
 
-    # -- continuation after the jam
+    # -- continuation after the jam, stopped at the first actuation singularity
     status = np.where(np.arange(T) < jam_index, RecoveryStatus.HEALTHY, 0).astype(np.int8)
     thetas = np.zeros((T, 6))
     J0 = chain.kinematics(np.zeros((1, 6))).J[0]
+    service = ServiceRows(model, chain, act_n)
+    stopped = None
     if _branch_singular(J0, L, c_prismatic):
         status[jam_index:] = RecoveryStatus.SINGULAR_RECONFIGURATION
     else:
         sign0 = np.sign(np.linalg.det(J0))
-        theta, start = np.zeros(6), jam_pose
+        g0 = service.measure(jam_pose[None], J0[None], np.linalg.inv(J_jam_all)[None])
+        service.sign = float(np.sign(g0[0])) or 1.0
+        trail = [(jam_pose, np.zeros(6), abs(float(g0[0])))]
+        theta, start, start_k = np.zeros(6), jam_pose, jam_index - 1
+        # the healthy branches at the midpoints of the path's intervals after the jam, at once
+        ends = np.vstack([jam_pose[None], poses[jam_index:]])
+        try:
+            inv_mids = np.linalg.inv(model.branch_jacobians(0.5 * (ends[:-1] + ends[1:])))
+        except ValueError:  # a midpoint out of the healthy branches' reach: one at a time
+            inv_mids = None
         steps = _progress(range(jam_index, T), progress, T - jam_index, "simulate")
         for k in steps:
-            out = chain.follow(theta, start, poses[k])
+            if trail[-1][2] <= TOL:  # the rows in service are singular at the jam itself
+                stopped = k
+                break
+            on_path = inv_mids is not None and start_k == k - 1
+            inv_mid = inv_mids[k - jam_index] if on_path else None
+            out = _follow_interval(chain, service, theta, start, poses[k], inv_mid, inv_h[k])
             if out is None:
                 status[k] = RecoveryStatus.UNREACHABLE
                 continue
-            th, J = out
+            targets, ths, Js, g = out
+            th, J = ths[-1], Js[-1]
             if _branch_singular(J, L, c_prismatic):
                 status[k] = RecoveryStatus.SINGULAR
-            elif np.sign(np.linalg.det(J)) != sign0:
+                continue
+            if np.sign(np.linalg.det(J)) != sign0:
                 status[k] = RecoveryStatus.WORKING_MODE
-            else:
-                status[k] = RecoveryStatus.FOLLOWED
-                thetas[k], theta, start = th, th, poses[k]
+                continue
+            fresh = [(targets[i], ths[i], float(g[i])) for i in range(len(g))]
+            if crossed(service, trail, fresh):
+                stopped = k
+                break
+            status[k] = RecoveryStatus.FOLLOWED
+            thetas[k], theta, start, start_k = th, th, poses[k], k
+            trail = (trail + fresh)[-2:]
+        if stopped is not None:
+            status[stopped:] = RecoveryStatus.ACTUATION_SINGULAR
 
     # -- everything measured at the followed instants, at once
     joint_values = q_h.copy()
     joint_rates = rates_h.copy()
-    backup_angle = np.zeros(T)
+    backup_value = np.zeros(T)
     backup_rate = np.zeros(T)
     active_rates = active_h.copy()
     det_ratio = np.ones(T)
     Ja = Ja_h.copy()
-    condition = np.linalg.cond(rows_h)
+    condition = np.linalg.cond(unit_free_inverse(rows_h, L, act_h))
     if location.on_base(model):
         backup_axes, backup_points = np.tile(a_w, (T, 1)), np.tile(A_w, (T, 1))
     else:  # on its link, carried by the healthy branch
@@ -283,30 +380,18 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         joint_values[done, branch, joint] = q_jam[joint]
         joint_rates[np.ix_(done, [branch], moving)] = r_n[:, None, where]
         joint_rates[done, branch, joint] = 0.0
-        backup_angle[done] = thetas[done, pos_r]
+        backup_value[done] = thetas[done, pos_r]
         backup_rate[done] = r_n[:, pos_r]
-        backup_axes[done] = fk.axes[:, pos_r]
-        backup_points[done] = fk.points[:, pos_r]
+        backup_points[done], backup_axes[done] = chain.backup_frame(thetas[done])
         rows_n = _service_rows(inv_h[done], inv_n, model.active, branch, joint, order)
-        # the sign of det J_a^-1 in service at the jam itself (theta = 0, the pose at `at`)
-        inv_jam = np.linalg.inv(model.branch_jacobians(jam_pose))[None]
-        inv_r = np.linalg.inv(J0)[None]
-        rows_jam = _service_rows(inv_jam, inv_r, model.active, branch, joint, order)
-        crossed = np.sign(np.linalg.det(rows_n)) != np.sign(np.linalg.det(rows_jam[0]))
-        singular = _actuation_singular(rows_n, L, act_n) | crossed
-        status[done[singular]] = RecoveryStatus.ACTUATION_SINGULAR
-        keep = ~singular
-        d_ok = done[keep]
-        rows_ok = rows_n[keep]
-        det_ratio[d_ok] = np.abs(np.linalg.det(rows_h[d_ok]) / np.linalg.det(rows_ok))
-        active_rates[d_ok] = np.einsum("tij,tj->ti", rows_ok, twists[d_ok])
-        Ja[d_ok] = np.linalg.inv(rows_ok)
-        condition[d_ok] = np.linalg.cond(rows_ok)
-        lost = np.concatenate([lost, done[singular]])
+        det_ratio[done] = np.abs(np.linalg.det(rows_h[done]) / np.linalg.det(rows_n))
+        active_rates[done] = np.einsum("tij,tj->ti", rows_n, twists[done])
+        Ja[done] = np.linalg.inv(rows_n)
+        condition[done] = np.linalg.cond(unit_free_inverse(rows_n, L, act_n))
     if lost.size:
         joint_values[lost, branch] = np.nan
         joint_rates[lost, branch] = np.nan
-        backup_angle[lost] = backup_rate[lost] = np.nan
+        backup_value[lost] = backup_rate[lost] = np.nan
         active_rates[lost] = np.nan
         det_ratio[lost] = condition[lost] = np.nan
         Ja[lost] = np.nan
@@ -317,7 +402,7 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         poses=poses,
         twists=twists,
         joint_values=joint_values,
-        backup_angle=backup_angle,
+        backup_value=backup_value,
         joint_rates=joint_rates,
         backup_rate=backup_rate,
         active_rates=active_rates,
@@ -338,7 +423,9 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         backup_axes=backup_axes,
         backup_points=backup_points,
         jam_ratio=jam_ratio,
-        unit=ratio_unit(model.joint_types[branch][joint]),
+        unit=ratio_unit(model.joint_types[branch][joint], location.type),
+        backup_type=location.type,
+        stopped_at=stopped,
         parallel_jacobians=Ja,
         healthy_parallel_jacobians=Ja_h,
         chain=chain,

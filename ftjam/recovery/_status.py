@@ -30,8 +30,9 @@ class RecoveryStatus(enum.IntEnum):
     SINGULAR = 3
     #: The new chain's Jacobian changed the sign of its determinant since the jam.
     WORKING_MODE = 4
-    #: The stacked active rows of the manipulator in service are singular, or their determinant
-    #: changed sign since the jam (the path crossed an actuation singularity).
+    #: The continuation reached or crossed an actuation singularity at this instant or before:
+    #: the simulation stops following at the first one (a manipulator does not pass one under
+    #: control), and reports that instant and every later one.
     ACTUATION_SINGULAR = 5
     #: The backup's column depends on the other columns at the jam: f = 0 of eq. (12).
     SINGULAR_RECONFIGURATION = 6
@@ -47,10 +48,11 @@ REASONS = {
     "(sigma_min <= SINGULAR_RCOND sigma_max, unit-free)",
     RecoveryStatus.WORKING_MODE: "another working mode: the reconfigured branch's Jacobian "
     "changed the sign of its determinant since the jam (it crossed a singularity)",
-    RecoveryStatus.ACTUATION_SINGULAR: "actuation singular: the stacked active rows J_a^-1 of "
-    "the manipulator in service are singular, or their determinant has the other sign than at "
-    "the jam (the path crossed an actuation singularity, where the platform can move with every "
-    "actuator locked)",
+    RecoveryStatus.ACTUATION_SINGULAR: "actuation singular: at this instant or before it, the "
+    "manipulator in service reached or crossed an actuation singularity (the stacked active rows "
+    "J_a^-1, unit-free, lost rank: their smallest singular value reached zero at an instant or "
+    "between two, where the platform can move with every actuator locked); a manipulator does "
+    "not pass one under control, so the simulation stops following at the first",
     RecoveryStatus.SINGULAR_RECONFIGURATION: "singular reconfiguration: at the jam the backup's "
     "column depends on the other columns of the branch (f = 0 of eq. 12); nothing is solved",
 }
