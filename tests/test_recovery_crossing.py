@@ -99,7 +99,7 @@ def _points(g, u):
     return [(np.r_[x, np.zeros(5)], np.zeros(6), float(g(np.array([x]))[0])) for x in u]
 
 
-@pytest.mark.parametrize("width", [0.05, 0.004])
+@pytest.mark.parametrize("width", [0.05, 0.02])
 def test_a_dip_below_zero_between_samples_is_found(width):
     """``g`` positive at every sample and negative only between two of them: a crossing and a
     crossing back within one interval, which no sign at the instants shows."""

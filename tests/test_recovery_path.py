@@ -9,7 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from ftjam.kinematics import platform_rotation
 from ftjam.methods import max_min_method
-from ftjam.recovery import circle_path, line_path, path_twists, simulate_jam
+from ftjam.recovery import REASONS, circle_path, line_path, path_twists, simulate_jam
 from ftjam.study import study_location
 
 
@@ -39,7 +39,10 @@ def test_the_generated_paths_are_reachable_and_followed_after_a_mid_path_jam(nam
     default = simulate_jam(model, poses, times, branch=0, joint=joint, at=5.0, location=location)
     assert default.axis_source == "s_opt" and default.jam_index == 50
     assert default.followed[: default.jam_index + 1].all()
-    assert all(reason for *_, reason in default.failures())
+    failures = default.failures()  # every instant not followed, each with its own reason
+    assert len(failures) == int((~default.followed).sum())
+    for _, _, status, reason in failures:
+        assert reason and reason == REASONS[status]
     # with the max-min axis of the path's cases (every ratio kept high) the whole path is
     # followed; the default s_opt can meet the edge of the new chain's reach (the example's
     # full circle, joint 1: unreachable from t = 7.7 s)

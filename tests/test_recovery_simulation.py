@@ -252,13 +252,28 @@ def test_a_backup_on_the_jammed_joints_own_axis_reproduces_the_healthy_motion(na
 
 
 def test_the_default_axis_is_the_combined_optimum_over_the_path():
+    """The default axis is ``combine`` of the path's cases, with the cases built here from the
+    branch Jacobians by an SVD (eq. 7) and eq. (9)-(10) by hand, not by the study's cases."""
     model = MODELS["paper-3rrrs"]
     poses, times = circle_path(model, n=15)
     sim = simulate_jam(model, poses, times, branch=2, joint=0, at=3.0, location="base_mid")
-    cases = failure_cases(model, poses, 2, _location(model, "base_mid"))
-    expected = ftjam.combine(cases.B, cases.d).s_opt
-    np.testing.assert_allclose(sim.axis, expected, atol=1e-12)
+    loc = _location(model, "base_mid")
+    B, d = [], []
+    for pose in poses:
+        J = model.branch_jacobians(pose)[2]
+        for j in model.active[2]:
+            others = np.delete(J, j, axis=1)
+            N = np.linalg.svd(others.T)[2][-1]  # the wrench reciprocal to the other columns
+            p = model.platform_origin(pose) - loc.position(model, pose, 2)
+            B.append(N[:3] + np.cross(p, N[3:]))  # a backup on the base: R_r = I
+            d.append(abs(N @ J[:, j]))
+    B, d = np.array(B), np.array(d)
+    expected = ftjam.combine(B, d).s_opt  # N's sign is free: the combination realigns it
+    np.testing.assert_allclose(sim.axis, expected, atol=1e-9)
     assert sim.axis_source == "s_opt"
+    # and another location's optimum is another axis: the check can fail
+    other = simulate_jam(model, poses, times, branch=2, joint=0, at=3.0, location="A")
+    assert np.abs(other.axis - sim.axis).max() > 1e-3
 
 
 # --------------------------------------------------------------------------------------
@@ -315,7 +330,7 @@ def test_a_path_the_healthy_manipulator_cannot_follow_is_refused():
 # -- the unit of length ---------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("name", sorted(MODELS))
+@pytest.mark.parametrize("name", sorted(ftjam.builtin_manipulators()))
 def test_the_jam_does_not_depend_on_the_unit_of_length(name):
     """Every length times 1e-3, 1e3 or 0.0254 (the description, the path, the backup): the same
     status at every instant, the same backup angles and revolute joint values, prismatic

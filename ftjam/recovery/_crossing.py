@@ -35,10 +35,10 @@ __all__ = ["CROSSING_PROBES", "CROSSING_ZOOMS"]
 
 #: Poses at which the search for the smallest ``g`` between continuation steps evaluates it
 #: at once (one batched inverse kinematics of the healthy branches).
-CROSSING_PROBES = 9
+CROSSING_PROBES = 7
 #: Times the search narrows its bracket to the neighbours of the smallest probe (by
-#: ``(CROSSING_PROBES - 1) / 2 = 4`` each: 4 zooms resolve 1/128 of the two intervals).
-CROSSING_ZOOMS = 4
+#: ``(CROSSING_PROBES - 1) / 2 = 3`` each: 3 zooms resolve 1/27 of the two intervals).
+CROSSING_ZOOMS = 3
 
 
 def _stacked_rows(inv, active):

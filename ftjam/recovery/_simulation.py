@@ -30,35 +30,36 @@ from ._status import RecoveryStatus, _actuation_singular, _branch_singular
 __all__ = ["simulate_jam", "restoring_locations"]
 
 
-def _follow_interval(chain, service, theta, start, pose, inv_mid, inv_end):
-    """Continue the new chain from ``start`` to ``pose`` through the interval's midpoint.
+def _sample_interval(chain, service, theta, start, pose, out, inv_mid, inv_end):
+    """``g`` along one interval of the continuation ``out`` from ``start`` to ``pose``.
 
-    Returns the steps' poses, values and Jacobians and ``g`` at each (the midpoint always among
-    them: the smallest singular value is sampled between the instants), or None if Newton's
-    method does not converge. ``inv_mid``, ``inv_end``: the healthy branch inverses at the
-    midpoint (None: computed here) and at ``pose``. A step the healthy branches miss gives no
-    evidence there (``g = inf``); the instant itself, on the path, is always measured.
+    Returns the points of the interval in order (the continuation's steps; for a single step,
+    the interval's midpoint first, solved by Newton's method from the mean of its ends'
+    values, so that the smallest singular value is sampled between the instants): their poses,
+    values and ``g``. ``inv_mid``, ``inv_end``: the healthy branch inverses at the midpoint
+    (None: computed here) and at ``pose``. A point the healthy branches or Newton's method miss
+    gives no evidence there (``g = inf``); the instant itself, on the path, is always measured.
     """
-    mid = 0.5 * (start + pose)
-    first = chain.follow_steps(theta, start, mid)
-    if first is None:
-        return None
-    second = chain.follow_steps(first[1][-1], mid, pose)
-    if second is None:
-        return None
-    targets, ths, Js = (np.concatenate([a, b]) for a, b in zip(first, second, strict=True))
-    n1 = len(first[0])
+    targets, ths, Js = out
     g = np.full(len(targets), np.inf)
     g[-1] = service.measure(targets[-1:], Js[-1:], inv_end[None])[0]
-    known = None if inv_mid is None else inv_mid[None]
-    try:
-        g[n1 - 1] = service.measure(targets[n1 - 1 : n1], Js[n1 - 1 : n1], known)[0]
-        others = [i for i in range(len(targets) - 1) if i != n1 - 1]
-        if others:
-            g[others] = service.measure(targets[others], Js[others])
-    except ValueError:  # an intermediate pose out of the healthy branches' reach
-        pass
-    return targets, ths, Js, g
+    if len(targets) > 1:  # several steps already sample the interval
+        try:
+            g[:-1] = service.measure(targets[:-1], Js[:-1])
+        except ValueError:  # an intermediate pose out of the healthy branches' reach
+            pass
+        return targets, ths, g
+    mid = 0.5 * (start + pose)
+    solved = chain.solve(0.5 * (theta + ths[0]), mid)
+    g_mid = np.inf
+    if solved is not None:
+        try:
+            known = None if inv_mid is None else inv_mid[None]
+            g_mid = service.measure(mid[None], solved[1][None], known)[0]
+        except ValueError:  # the midpoint is out of the healthy branches' reach
+            pass
+    theta_mid = ths[0] if solved is None else solved[0]
+    return np.stack([mid, targets[0]]), np.stack([theta_mid, ths[0]]), np.array([g_mid, g[0]])
 
 
 def _progress(iterable, show, total, desc):
@@ -329,18 +330,20 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
                 break
             on_path = inv_mids is not None and start_k == k - 1
             inv_mid = inv_mids[k - jam_index] if on_path else None
-            out = _follow_interval(chain, service, theta, start, poses[k], inv_mid, inv_h[k])
+            out = chain.follow_steps(theta, start, poses[k])
             if out is None:
                 status[k] = RecoveryStatus.UNREACHABLE
                 continue
-            targets, ths, Js, g = out
-            th, J = ths[-1], Js[-1]
+            th, J = out[1][-1], out[2][-1]
             if _branch_singular(J, L, c_prismatic):
                 status[k] = RecoveryStatus.SINGULAR
                 continue
             if np.sign(np.linalg.det(J)) != sign0:
                 status[k] = RecoveryStatus.WORKING_MODE
                 continue
+            targets, ths, g = _sample_interval(
+                chain, service, theta, start, poses[k], out, inv_mid, inv_h[k]
+            )
             fresh = [(targets[i], ths[i], float(g[i])) for i in range(len(g))]
             if crossed(service, trail, fresh):
                 stopped = k
