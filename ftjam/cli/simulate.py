@@ -185,8 +185,13 @@ def _check(args, parser, times):
     return branch, joint
 
 
+def _signed(x, digits):
+    """``x`` with a sign and ``digits`` decimals, never a negative zero."""
+    return f"{round(float(x), digits) + 0.0:+.{digits}f}"
+
+
 def _vec(v):
-    return "[" + ", ".join(f"{x:+.3f}" for x in v) + "]"
+    return "[" + ", ".join(_signed(x, 3) for x in v) + "]"
 
 
 def run_command(args, parser):
@@ -304,7 +309,7 @@ def _print_summary(sim, summary, args):
         f"backup at {sim.location.name}: {kind}, axis {_vec(sim.axis)} ({sim.axis_source}), "
         "in the world frame at the home pose"
     )
-    print(f"ratio at the jam (eq. 12): f = {sim.jam_ratio:+.4f}{unit}")
+    print(f"ratio at the jam (eq. 12): f = {_signed(sim.jam_ratio, 4)}{unit}")
     k = sim.jam_index
     if sim.followed[k] and k >= 1:
         print(
@@ -326,7 +331,8 @@ def _print_summary(sim, summary, args):
         if sim.backup_type == "P":
             print(f"backup displacement: {_num(lo)} to {_num(hi)} {value_u}")
         else:
-            print(f"backup angle: {math.degrees(lo):+.2f} to {math.degrees(hi):+.2f} deg")
+            lo, hi = _signed(math.degrees(lo), 2), _signed(math.degrees(hi), 2)
+            print(f"backup angle: {lo} to {hi} deg")
     lost = sim.failures()
     if lost:
         k, t, status, why = lost[0]
