@@ -134,7 +134,7 @@ class ReconfiguredBranch:
 
     @property
     def backup_type(self):
-        """The backup's joint type: ``"R"`` (revolute) or ``"P"`` (prismatic, a slider), str."""
+        """The backup's joint type, ``"R"`` (revolute) or ``"P"`` (prismatic, a slider), str."""
         return "P" if bool(self.prismatic[self.backup_position]) else "R"
 
     def backup_frame(self, theta):

@@ -148,8 +148,10 @@ class JamSimulation:
 
     @property
     def backup_units(self):
-        """Units of the backup's value, rate and effort: ``("rad", "rad/s", "N m")`` or
-        ``("m", "m/s", "N")`` for a slider, tuple of str."""
+        """Units of the backup's value, rate and effort, tuple of str.
+
+        ``("rad", "rad/s", "N m")`` for a revolute backup, ``("m", "m/s", "N")`` for a slider.
+        """
         return ("m", "m/s", "N") if self.backup_type == "P" else ("rad", "rad/s", "N m")
 
     @property
