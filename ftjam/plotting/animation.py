@@ -4,13 +4,18 @@ For a :class:`~ftjam.recovery.JamSimulation` (any manipulator, in 3-D) or a
 :class:`~ftjam.recovery.PlanarJamSimulation` (the planar 3-RRR):
 
 * :func:`plot_jam_pose`: the manipulator at one instant, with the platform's path traced up to
-  it, the jammed joint marked (a red cross, from the jam on), the backup drawn (a diamond with
-  its axis: grey while locked, red once released; the link it drives in red) and the backup's
-  angle in the title;
+  it, the jammed joint marked (a red cross, from the jam on), the backup drawn (a revolute one as
+  a diamond with its axis, a slider as its rail with a square carriage displaced along it: grey
+  while locked, red once released; the link it drives in red) and the backup's angle or
+  displacement in the title;
 * :func:`plot_jam_series`: ``det_ratio(t)`` (eq. 12 along the path) or the actuated joints'
   rates, with a time cursor;
 * :func:`plot_jam_frame`: the three panels of one frame; :func:`plot_jam_strip`: a strip of
-  frames, the static figure for print;
+  frames, the static figure for print; both, and every animation, titled by :func:`jam_title`
+  (the model, the branch, the jammed joint, the location, the backup's kind and axis), the
+  rates with a legend and their units, the ratio of determinants unit-free when it carries a
+  unit, and the animation's frames with the alt text of :func:`jam_alt_text`, written from the
+  plotted numbers;
 * :func:`animate_jam`: a :class:`matplotlib.animation.FuncAnimation` of the frames, and
   :func:`jam_animation_html` its HTML page fragment.
 
