@@ -111,7 +111,7 @@ def test_one_numbering_in_the_command_line_and_the_figures(capsys):
     out = capsys.readouterr().out
     label = branch_label(1, "paper-3rrrs")
     assert label == "branch 1 (the paper's branch 2)"
-    assert f"\n{label}:" in out  # the heading of the branch given as --branches 1
+    assert f"\n{label}\n" in out  # the heading of the branch given as --branches 1
     result = run_study(sample_poses(3, seed=0), branches=[1])
     ax = plot_location_ranking(result, 1)
     assert ax.get_title() == f"paper-3rrrs, {label}: backup locations ranked by eq. (20)"
