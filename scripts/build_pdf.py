@@ -10,46 +10,45 @@ Two steps:
    page (into ``<path-output>/_build/singlehtml``, printed from ``ftjam-book.html`` there).
    Run after ``make book`` with the same ``--path-output``, Sphinx reuses the environment of
    that build and only writes the page.
-2. Headless Chromium opens the page from the file system, with name resolution disabled so that
-   nothing comes from the network, lets MathJax (the copy kept in the repository) typeset the
-   math within a virtual-time budget, and prints the page to PDF. Figure and equation numbers
-   are part of the HTML, so they survive.
+2. Headless Chromium, driven through the DevTools protocol (``scripts/devtools.py``), opens the
+   page from the file system, with name resolution disabled so that nothing comes from the
+   network, waits until MathJax (the copy kept in the repository) has typeset the math, the
+   fonts are loaded and every image is decoded, and prints the page to PDF
+   (``Page.printToPDF``). The wait is for the page, with a generous deadline in real time,
+   not for a clock. Figure and equation numbers are part of the HTML, so they survive.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
+from devtools import OFFLINE, Browser, find_chromium
+
 ROOT = Path(__file__).resolve().parents[1]
 
-#: Chromium flags: headless, offline, reproducible (a fresh user-data dir is added).
-CHROMIUM_FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--host-resolver-rules=MAP * ~NOTFOUND",
-    "--no-pdf-header-footer",
-    "--run-all-compositor-stages-before-draw",
-]
+#: Seconds the page may take to load and typeset its math before the PDF fails (real time).
+TYPESET_TIMEOUT = 600
 
+#: True once the page is loaded, MathJax has typeset it, the fonts are in and every image is
+#: decoded (MathJax's startup promise resolves after the first typesetting).
+_READY_TO_PRINT = """(async () => {
+  if (document.readyState !== "complete") { return false; }
+  const mj = window.MathJax;
+  if (!(mj && mj.startup && mj.startup.promise)) { return false; }
+  await mj.startup.promise;
+  await document.fonts.ready;
+  return Array.from(document.images).every((img) => img.complete);
+})()"""
 
-def find_chromium():
-    """The path of a Chromium (or Chrome) executable, or None."""
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
+_STATE = """JSON.stringify({readyState: document.readyState,
+  mathjax: !!(window.MathJax && window.MathJax.startup),
+  images: Array.from(document.images).filter((img) => !img.complete).length})"""
 
 
 def build_singlehtml(path_output=ROOT):
@@ -91,8 +90,12 @@ def _for_print(html):
     return html[: match.start()] + _MATHJAX_FOR_PRINT + html[match.start() :]
 
 
-def print_pdf(page, output, chromium=None, budget_ms=60000):
-    """Print an HTML page to PDF with headless Chromium; return the PDF's path."""
+def print_pdf(page, output, chromium=None, timeout=TYPESET_TIMEOUT):
+    """Print an HTML page to PDF with headless Chromium once its math is typeset.
+
+    Returns the PDF's path. Raises ``RuntimeError`` when Chromium is missing, or the page is
+    not ready to print (loaded, typeset, fonts and images in) within ``timeout`` seconds.
+    """
     chromium = chromium or find_chromium()
     if chromium is None:
         raise RuntimeError(
@@ -104,14 +107,15 @@ def print_pdf(page, output, chromium=None, budget_ms=60000):
     if output.exists():
         output.unlink()
     with tempfile.TemporaryDirectory() as profile:
-        cmd = [chromium, *CHROMIUM_FLAGS, f"--user-data-dir={profile}"]
-        cmd += [f"--virtual-time-budget={int(budget_ms)}", f"--print-to-pdf={output}"]
-        cmd.append(Path(page).resolve().as_uri())
-        result = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        with Browser(chromium, profile, flags=[OFFLINE]) as browser:
+            tab = browser.new_page()
+            tab.navigate(Path(page).resolve().as_uri())
+            if not tab.wait_for(_READY_TO_PRINT, timeout, interval=0.5):
+                state = json.loads(tab.evaluate(_STATE))
+                raise RuntimeError(f"the page was not ready to print within {timeout} s: {state}")
+            tab.print_pdf(output, timeout=timeout)
     if not output.is_file() or output.stat().st_size == 0:
-        raise RuntimeError(
-            f"Chromium wrote no PDF (exit {result.returncode}):\n{result.stderr[-3000:]}"
-        )
+        raise RuntimeError("Chromium wrote no PDF")
     return output
 
 
@@ -124,10 +128,15 @@ def main(argv=None):
         default=ROOT,
         help="where the book's _build folder is (as jupyter-book build --path-output)",
     )
-    parser.add_argument("--budget-ms", type=int, default=60000, help="Chromium virtual time")
+    parser.add_argument(
+        "--timeout",
+        type=float,
+        default=TYPESET_TIMEOUT,
+        help="seconds the page may take to typeset its math (real time)",
+    )
     args = parser.parse_args(argv)
     page = build_singlehtml(args.path_output)
-    pdf = print_pdf(page, args.output, budget_ms=args.budget_ms)
+    pdf = print_pdf(page, args.output, timeout=args.timeout)
     print(pdf)
 
 

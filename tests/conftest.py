@@ -10,6 +10,12 @@ Hypothesis profiles (chosen by the environment variable ``FTJAM_HYPOTHESIS_PROFI
     1000 examples per property, a fresh random draw every run, failures remembered in
     ``.hypothesis/``: for a longer local search,
     ``FTJAM_HYPOTHESIS_PROFILE=dev .venv/bin/pytest tests``.
+``portable``
+    :data:`PORTABLE_EXAMPLES` examples per property, derandomized: the portable check
+    (``make test-portable``) runs the numeric tests again under other numeric environments,
+    where what matters is that the same computations give the same results, not a new search
+    (``ci`` has searched on this machine); ``FTJAM_HYPOTHESIS_PROFILE=dev make test-portable``
+    still runs the long search there.
 
 Random manipulators are built from hypothesis strategies of bounded floats (axes and points of
 the joints via :mod:`hypothesis.extra.numpy`), never from an integer seed, so that shrinking
@@ -19,7 +25,6 @@ moves toward simple axes and points.
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -27,6 +32,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from devtools import find_chromium
 from hypothesis import HealthCheck, assume, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -36,12 +42,17 @@ import ftjam
 # The notebooks' kernels: MPLBACKEND is removed by the root conftest.py (loaded by every run).
 
 # -- hypothesis ---------------------------------------------------------------------------------
+#: Examples per property of the ``portable`` profile (``make test-portable``).
+PORTABLE_EXAMPLES = 20
 _COMMON = {
     "deadline": None,
     "suppress_health_check": [HealthCheck.too_slow, HealthCheck.filter_too_much],
 }
 settings.register_profile("ci", max_examples=60, derandomize=True, database=None, **_COMMON)
 settings.register_profile("dev", max_examples=1000, derandomize=False, **_COMMON)
+settings.register_profile(
+    "portable", max_examples=PORTABLE_EXAMPLES, derandomize=True, database=None, **_COMMON
+)
 PROFILE_VARIABLE = "FTJAM_HYPOTHESIS_PROFILE"
 settings.load_profile(os.environ.get(PROFILE_VARIABLE, "ci"))
 
@@ -437,15 +448,6 @@ def built_book(book_build):
     return book_build / "_build" / "html"
 
 
-def find_chromium():
-    """The path of a Chromium (or Chrome) executable, or None."""
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
 #: Why the browser tests skip when no Chromium is found (shown by ``pytest -ra``).
 CHROMIUM_MISSING = (
     "Chromium not found: the browser tests (built book, PDF, JupyterLab) need it "
@@ -475,3 +477,18 @@ def chromium():
 def rng():
     """A seeded generator for tests that need a few random numbers."""
     return np.random.default_rng(12345)
+
+
+# -- the book's tests ---------------------------------------------------------------------------
+
+#: The marker of every test that needs the session's book build (given by the fixtures it uses).
+BOOK_MARKER = "book"
+BOOK_FIXTURES = frozenset({"book_build", "built_book"})
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark ``book`` every test that uses the session's book build, whatever its file, so that
+    ``make test`` can run them (``pytest -m book``) beside the rest (``-m "not book"``)."""
+    for item in items:
+        if BOOK_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(BOOK_MARKER)

@@ -4,7 +4,10 @@ The build runs once per test session (a session-scoped fixture of conftest.py) w
 command (``jupyter-book build . -W -n --keep-going``) into a temporary directory. The browser
 test opens every built page in headless Chromium from the file system, with name resolution
 disabled so that nothing can come from the network, and asserts that MathJax typeset the math
-and that every image and other resource loaded. It skips, saying why, when Chromium is missing.
+and that every image and other resource loaded. Chromium is driven through the DevTools
+protocol (``scripts/devtools.py``): each page is waited for until it reports, with a generous
+deadline in real time, so a loaded machine makes the check slower, never wrong. It skips, saying
+why, when Chromium is missing.
 """
 
 from __future__ import annotations
@@ -14,16 +17,17 @@ import json
 import os
 import re
 import shutil
-import signal
 import subprocess
 import sys
-import warnings
+import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from devtools import OFFLINE, Browser, DevToolsError
 
 from ftjam.equations import EQUATIONS
 
@@ -32,22 +36,8 @@ BOOK = ROOT / "book"
 MATHJAX = BOOK / "_extra" / "mathjax"
 LABELS = [f"eq-{n:02d}" for n in range(1, 21)]
 
-#: Pages checked at once by the browser test: a bounded pool, not one Chromium per page.
+#: Browsers checking pages at once (one per core of a 2-core machine), a tab per page.
 BROWSER_WORKERS = 2
-
-#: Chromium flags for a headless, offline, reproducible page load (a user-data dir is added).
-CHROMIUM_FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--host-resolver-rules=MAP * ~NOTFOUND",
-    "--virtual-time-budget=10000",
-    "--dump-dom",
-]
 
 
 def _toc_files():
@@ -377,69 +367,107 @@ _CHECK_SCRIPT = r"""<script>
 })();
 </script>"""
 
-_REPORT = re.compile(r'<pre id="ftjam-browser-check">(.*?)</pre>', re.S)
+#: Seconds a page may take to report (load, MathJax, fonts), in real time: generous, for a
+#: loaded machine; a page that has not reported by then fails, saying what it was doing.
+PAGE_TIMEOUT = 300
+
+_REPORT_TEXT = """(() => {
+  const el = document.getElementById("ftjam-browser-check");
+  return el ? el.textContent : null;
+})()"""
+
+_STATE = """JSON.stringify({readyState: document.readyState,
+  mathjax: !!(window.MathJax && window.MathJax.startup)})"""
 
 
-#: Seconds one Chromium may take for one page before it is stopped (the page then fails).
-PAGE_TIMEOUT = 120
-#: Further attempts at a page for which Chromium finished without printing the report.
-NO_REPORT_RETRIES = 2
+def report_of(browser, page, timeout=PAGE_TIMEOUT):
+    """Open the page file in a new tab of ``browser`` and wait for its report (real time).
 
-
-def _open_in_chromium(chromium, page, profile, timeout=PAGE_TIMEOUT):
-    """Open one page in a fresh headless Chromium; return its report or the reason it has none.
-
-    Returns ``{"no_report": reason}`` when Chromium finished without printing the report (the
-    only outcome that :func:`check_page` retries), ``{"error": reason}`` when it had to be
-    stopped after ``timeout`` seconds or printed an unreadable report, else the report.
+    Returns the report (the JSON of the element ``#ftjam-browser-check`` that the page's check
+    script adds), or ``{"error": reason}`` when none came within ``timeout`` seconds (with the
+    document's state then) or the browser failed.
     """
-    cmd = [chromium, *CHROMIUM_FLAGS, f"--user-data-dir={profile}", page.as_uri()]
-    # a session of its own, so that a timeout stops Chromium's helper processes too
-    proc = subprocess.Popen(
-        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
-    )
     try:
-        stdout, stderr = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
+        tab = browser.new_page()
+    except DevToolsError as exc:
+        return {"error": f"no tab: {exc}"}
+    try:
+        tab.navigate(Path(page).resolve().as_uri())
+        text = tab.wait_for(_REPORT_TEXT, timeout)
+        if text is None:
+            return {"error": f"no report within {timeout} s (then: {tab.evaluate(_STATE)})"}
+        return json.loads(text)
+    except (DevToolsError, ValueError) as exc:
+        return {"error": f"{type(exc).__name__}: {exc}"}
+    finally:
         try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:  # it ended just now
+            tab.close()
+        except DevToolsError:
             pass
-        proc.communicate()
-        return {"error": f"Chromium did not finish within {timeout} s (stopped)"}
-    match = _REPORT.search(stdout)
-    if match is None:
-        tail = " | ".join(stderr.strip().splitlines()[-2:])
-        return {"no_report": f"no report from Chromium (exit {proc.returncode})" + (
-            f"; stderr: {tail}" if tail else "")}  # fmt: skip
-    try:
-        return json.loads(html.unescape(match.group(1)))
-    except ValueError as exc:
-        return {"error": f"unreadable report from Chromium: {exc}"}
 
 
-def check_page(chromium, page, profile, timeout=PAGE_TIMEOUT, retries=NO_REPORT_RETRIES):
-    """The report of one page, retrying (with a fresh profile) only when Chromium printed none.
+def check_page(chromium, page, profile, timeout=PAGE_TIMEOUT):
+    """The report of one page file (:func:`report_of`), in a headless Chromium of its own."""
+    with Browser(chromium, profile, flags=[OFFLINE]) as browser:
+        return report_of(browser, page, timeout)
 
-    Returns ``(report, notes)``: ``notes`` gives the reason of every retry, and is printed;
-    after ``retries`` further attempts without a report, the report is ``{"error": ...}``.
+
+def check_pages(chromium, pages, profile, workers=BROWSER_WORKERS, timeout=PAGE_TIMEOUT):
+    """The reports of many page files, in their order: ``workers`` browsers, one tab per page.
+
+    A browser that died (its pages then report the error) is replaced for the pages after.
     """
-    notes = []
-    for attempt in range(1, retries + 2):
-        rep = _open_in_chromium(chromium, page, Path(profile) / f"attempt-{attempt}", timeout)
-        if "no_report" not in rep:
-            return rep, notes
-        notes.append(f"{page.name}: attempt {attempt} of {retries + 1}: {rep['no_report']}")
-        print(f"browser check: {notes[-1]}", file=sys.stderr)
-    return {"error": f"{rep['no_report']}, {retries + 1} attempts"}, notes
+    pages = list(pages)
+    reports = [None] * len(pages)
+    todo = iter(range(len(pages)))
+    lock = threading.Lock()
+
+    def work(w):
+        browser, started = None, 0
+        try:
+            while True:
+                with lock:
+                    k = next(todo, None)
+                if k is None:
+                    return
+                if browser is None or browser.poll() is not None:
+                    if browser is not None:
+                        browser.close()
+                    started += 1
+                    browser = Browser(chromium, Path(profile) / f"{w}-{started}", flags=[OFFLINE])
+                reports[k] = report_of(browser, pages[k], timeout)
+        finally:
+            if browser is not None:
+                browser.close()
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        list(pool.map(work, range(workers)))
+    return reports
 
 
-def _fake_chromium(tmp_path, script):
-    """An executable standing in for Chromium, for the tests of the page check itself."""
-    path = tmp_path / "fake-chromium"
-    path.write_text("#!/bin/sh\n" + script)
-    path.chmod(0o755)
-    return str(path)
+def page_problems(name, rep):
+    """What is wrong with one page's report (a list of sentences; empty when nothing)."""
+    if "error" in rep:
+        return [f"page {name}: {rep['error']}"]
+    problems = [f"{name}: failed to load {what}" for what in rep["failed"]]
+    problems += [f"{name}: image did not load: {im['src']}" for im in rep["images"] if not im["ok"]]
+    problems += [f"{name}: font failed: {family}" for family in rep["fonts"]]
+    problems += [f"{name}: raw TeX left: {snippet!r}" for snippet in rep["raw"]]
+    if rep["math"] and not rep["mathjax"]:
+        problems.append(f"{name}: has math but MathJax did not load")
+    if rep["typeset"] != rep["math"]:
+        problems.append(f"{name}: {rep['math'] - rep['typeset']} of {rep['math']} math untypeset")
+    return problems
+
+
+def _site_with_check_script(built_book, site):
+    """A copy of the built book whose every page runs :data:`_CHECK_SCRIPT` first; its pages."""
+    shutil.copytree(built_book, site)
+    pages = _pages(site)
+    for page in pages:
+        text = page.read_text()
+        page.write_text(text.replace("<head>", "<head>\n" + _CHECK_SCRIPT, 1))
+    return pages
 
 
 @pytest.mark.parametrize("ci", [None, "true", "1", "yes"])
@@ -458,84 +486,90 @@ def test_browser_tests_skip_only_when_chromium_is_absent_whatever_ci(monkeypatch
     assert chromium_or_skip() == "/opt/bin/chromium"
 
 
-def test_check_page_retries_only_a_missing_report_and_says_why(tmp_path):
-    page = tmp_path / "index.html"
-    page.write_text("<html></html>")
-    report = '<pre id="ftjam-browser-check">{"failed": []}</pre>'
-    counter = tmp_path / "count"
-    # no report twice (exit 0), then the report
-    fake = _fake_chromium(
-        tmp_path,
-        f'echo x >> "{counter}"\n'
-        f'if [ $(wc -l < "{counter}") -le 2 ]; then echo "crashed" >&2; exit 0; fi\n'
-        f"echo '{report}'\n",
-    )
-    rep, notes = check_page(fake, page, tmp_path / "p1", timeout=30, retries=2)
-    assert rep == {"failed": []}
-    assert len(notes) == 2 and all("no report from Chromium (exit 0)" in n for n in notes)
-    assert "index.html" in notes[0] and "crashed" in notes[0]
-    # never a report: a clear failure naming the page's reason, after the bounded retries
-    fake = _fake_chromium(tmp_path, "exit 3\n")
-    rep, notes = check_page(fake, page, tmp_path / "p2", timeout=30, retries=1)
-    assert rep == {"error": "no report from Chromium (exit 3), 2 attempts"} and len(notes) == 2
+def _stand_in_page(tmp_path, delay_ms):
+    """A page whose check script reports ``delay_ms`` after its load (never, for None)."""
+    page = tmp_path / "stand-in.html"
+    report = 'var p = document.createElement("pre"); p.id = "ftjam-browser-check";'
+    report += " p.textContent = JSON.stringify({failed: [], late: true});"
+    report += " document.body.appendChild(p);"
+    script = "" if delay_ms is None else (
+        f'window.addEventListener("load", function () {{ setTimeout(function () {{ {report} }},'
+        f" {delay_ms}); }});"
+    )  # fmt: skip
+    page.write_text(f"<html><head><script>{script}</script></head><body>page</body></html>")
+    return page
 
 
-def test_check_page_stops_a_hanging_chromium_and_does_not_retry_it(tmp_path):
-    page = tmp_path / "slow.html"
-    page.write_text("<html></html>")
-    counter = tmp_path / "count"
-    fake = _fake_chromium(tmp_path, f'echo x >> "{counter}"\nsleep 30\n')
-    rep, notes = check_page(fake, page, tmp_path / "p", timeout=1, retries=2)
-    assert rep == {"error": "Chromium did not finish within 1 s (stopped)"}
-    assert notes == [] and counter.read_text().count("x") == 1
+@pytest.mark.browser
+def test_check_page_waits_for_a_late_report_in_real_time(chromium, tmp_path):
+    """A page that reports 3 s after its load is waited for: the report comes, and no sooner
+    than 3 s of real time (a virtual-time budget would have run the page's clock ahead)."""
+    page = _stand_in_page(tmp_path, 3000)
+    t0 = time.monotonic()
+    rep = check_page(chromium, page, tmp_path / "profile", timeout=120)
+    assert rep == {"failed": [], "late": True}
+    assert time.monotonic() - t0 >= 3.0
+
+
+@pytest.mark.browser
+def test_check_page_gives_up_at_its_deadline_and_says_why(chromium, tmp_path):
+    page = _stand_in_page(tmp_path, None)
+    rep = check_page(chromium, page, tmp_path / "profile", timeout=2)
+    assert rep["error"].startswith("no report within 2 s (then: "), rep
+    assert '"readyState":"complete"' in rep["error"]
 
 
 @pytest.mark.browser
 def test_pages_in_a_browser_typeset_math_and_load_every_image(built_book, chromium, tmp_path):
-    """Every page, at most BROWSER_WORKERS at a time (more Chromiums starve a loaded machine)."""
+    """Every page, in BROWSER_WORKERS browsers (more Chromiums starve a loaded machine), each
+    page waited for until it reports."""
     site = tmp_path / "html"
-    shutil.copytree(built_book, site)
-    pages = _pages(site)
-    for page in pages:
-        text = page.read_text()
-        page.write_text(text.replace("<head>", "<head>\n" + _CHECK_SCRIPT, 1))
-    # A bounded pool of BROWSER_WORKERS Chromiums (one per core of a 2-core machine), each page
-    # with its own profile, time limit and retries; the reports keep the pages' order.
-    with ThreadPoolExecutor(max_workers=BROWSER_WORKERS) as pool:
-        results = list(
-            pool.map(
-                lambda k: check_page(chromium, pages[k], tmp_path / f"profile-{k}"),
-                range(len(pages)),
-            )
-        )
-    reports = [rep for rep, _ in results]
-    retried = [note for _, notes in results for note in notes]
-    if retried:
-        warnings.warn("browser check retried: " + "; ".join(retried), stacklevel=1)
-
+    pages = _site_with_check_script(built_book, site)
+    reports = check_pages(chromium, pages, tmp_path / "profiles")
     problems = []
     n_math = n_images = 0
     for page, rep in zip(pages, reports, strict=True):
-        name = page.relative_to(site).as_posix()
-        if "error" in rep:
-            problems.append(f"page {name}: {rep['error']}")
-            continue
-        problems += [f"{name}: failed to load {what}" for what in rep["failed"]]
-        problems += [
-            f"{name}: image did not load: {im['src']}" for im in rep["images"] if not im["ok"]
-        ]
-        problems += [f"{name}: font failed: {family}" for family in rep["fonts"]]
-        problems += [f"{name}: raw TeX left: {snippet!r}" for snippet in rep["raw"]]
-        if rep["math"] and not rep["mathjax"]:
-            problems.append(f"{name}: has math but MathJax did not load")
-        if rep["typeset"] != rep["math"]:
-            problems.append(
-                f"{name}: {rep['math'] - rep['typeset']} of {rep['math']} math untypeset"
-            )
-        n_math += rep["math"]
-        n_images += len(rep["images"])
+        problems += page_problems(page.relative_to(site).as_posix(), rep)
+        if "error" not in rep:
+            n_math += rep["math"]
+            n_images += len(rep["images"])
     print(f"browser check: {len(pages)} pages, {n_math} math elements, {n_images} images")
-    if retried:
-        print("retries: " + "; ".join(retried))
     assert not problems, "\n".join(problems)
     assert n_math > 0
+
+
+def _heaviest_pages(site):
+    """The pages that took longest to report under load: the API pages, the general and the
+    module index, the search page, and the chapter with the most math."""
+    indexes = [site / name for name in ("genindex.html", "py-modindex.html", "search.html")]
+    api = sorted((site / "book" / "api").glob("*.html"))
+    chapters = [p for p in _pages(site / "book") if "api" not in p.relative_to(site).parts]
+    most_math = max(chapters, key=lambda p: p.read_text().count('class="math'))
+    return indexes + api + [most_math]
+
+
+@pytest.mark.browser
+def test_the_heaviest_pages_report_with_every_core_busy(built_book, chromium, tmp_path):
+    """Beside CPU-bound processes, one per core, the heaviest pages still report and pass:
+    the check waits for each page, not for a clock."""
+    site = tmp_path / "html"
+    _site_with_check_script(built_book, site)
+    pages = _heaviest_pages(site)
+    assert len(pages) >= 20
+    busy = [
+        subprocess.Popen([sys.executable, "-c", "while True: pass"])
+        for _ in range(os.cpu_count() or 2)
+    ]
+    try:
+        reports = check_pages(chromium, pages, tmp_path / "profiles")
+    finally:
+        for proc in busy:
+            proc.kill()
+            proc.wait()
+    problems = [
+        problem
+        for page, rep in zip(pages, reports, strict=True)
+        for problem in page_problems(page.relative_to(site).as_posix(), rep)
+    ]
+    assert not problems, "\n".join(problems)
+    assert sum(rep["typeset"] for rep in reports) > 0

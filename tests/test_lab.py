@@ -7,11 +7,11 @@ the server's log shows no exception its handlers did not catch. The server
 tests open a notebook of ``notebooks/`` and every MyST chapter of ``book/`` through the contents
 API (a chapter must come back as a notebook: jupytext), run their cells in a kernel that the
 server started, talking to it over the kernel's websocket, and save a chapter back. The browser
-test opens the lab page in headless Chromium through the DevTools protocol, checks that the
-application shell loads with no console error, opens a chapter as a double click does, and runs
-a tiny ipywidgets notebook: the slider renders, follows the kernel, and a value typed into it
-reaches the kernel. It skips, saying why, when Chromium is missing. The lab runs with an empty
-home directory, which must stay empty.
+test opens the lab page in headless Chromium, driven through the DevTools protocol
+(``scripts/devtools.py``), checks that the application shell loads with no console error, opens
+a chapter as a double click does, and runs a tiny ipywidgets notebook: the slider renders,
+follows the kernel, and a value typed into it reaches the kernel. It skips, saying why, when
+Chromium is missing. The lab runs with an empty home directory, which must stay empty.
 
 One server error is excused, and only as often as the server's log shows it: jupyter_server's
 race of listing a kernel in the instant it starts (a 500 of ``GET /api/kernels`` that the
@@ -41,6 +41,7 @@ import psutil
 import pytest
 import websocket
 import yaml
+from devtools import Browser
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -533,113 +534,11 @@ def test_lab_opens_notebooks_and_chapters_and_runs_their_cells(tmp_path, lab_dir
 # The browser: the lab page in headless Chromium, driven through the DevTools protocol.
 # --------------------------------------------------------------------------------------
 
-#: Chromium flags as in tests/test_book.py, with remote debugging instead of --dump-dom.
-CHROMIUM_FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
+#: Chromium flags added to those of scripts/devtools.py: offline but for the lab's own address.
+LAB_CHROMIUM_FLAGS = [
     "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
-    "--remote-debugging-address=127.0.0.1",
-    "--remote-debugging-port=0",
     "--window-size=1280,900",
 ]
-
-
-class DevTools:
-    """One headless Chromium page, driven over the DevTools protocol; console errors recorded."""
-
-    def __init__(self, chromium, profile):
-        self.process = subprocess.Popen(
-            [chromium, *CHROMIUM_FLAGS, f"--user-data-dir={profile}", "about:blank"],
-            env={**os.environ, "HOME": str(profile.parent / "chromium-home")},
-            stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-            start_new_session=True,
-        )
-        self.ws, self.next_id, self.errors = None, 0, []
-        try:
-            active = profile / "DevToolsActivePort"
-            deadline = time.monotonic() + 60
-            while not (active.is_file() and active.read_text().strip()):
-                if self.process.poll() is not None or time.monotonic() > deadline:
-                    raise RuntimeError("Chromium did not open its DevTools port")
-                time.sleep(0.1)
-            port = int(active.read_text().split()[0])
-            with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as r:
-                targets = json.loads(r.read())
-            page = next(t for t in targets if t["type"] == "page")
-            self.ws = websocket.create_connection(
-                page["webSocketDebuggerUrl"], timeout=PAGE, suppress_origin=True
-            )
-            for domain in ("Runtime", "Log", "Page"):
-                self.call(f"{domain}.enable")
-        except BaseException:
-            self.close()
-            raise
-
-    def _event(self, msg):
-        method, params = msg.get("method"), msg.get("params", {})
-        if method == "Runtime.consoleAPICalled" and params["type"] in ("error", "assert"):
-            args = [a.get("value", a.get("description", "")) for a in params["args"]]
-            self.errors.append(f"console.{params['type']}: {' '.join(map(str, args))}")
-        elif method == "Runtime.exceptionThrown":
-            details = params["exceptionDetails"]
-            text = details.get("exception", {}).get("description", details.get("text"))
-            self.errors.append(f"uncaught: {text}")
-        elif method == "Log.entryAdded" and params["entry"]["level"] == "error":
-            entry = params["entry"]
-            self.errors.append(f"log: {entry['text']} {entry.get('url', '')}".strip())
-
-    def call(self, method, **params):
-        self.next_id += 1
-        self.ws.send(json.dumps({"id": self.next_id, "method": method, "params": params}))
-        while True:
-            msg = json.loads(self.ws.recv())
-            if msg.get("id") == self.next_id:
-                if "error" in msg:
-                    raise RuntimeError(f"{method}: {msg['error']}")
-                return msg["result"]
-            self._event(msg)
-
-    def evaluate(self, expression):
-        result = self.call(
-            "Runtime.evaluate", expression=expression, awaitPromise=True, returnByValue=True
-        )
-        if "exceptionDetails" in result:
-            raise RuntimeError(f"{expression[:80]!r}: {result['exceptionDetails']}")
-        return result["result"].get("value")
-
-    def wait_for(self, expression, seconds):
-        """Poll ``expression`` until it is truthy (returns it) or ``seconds`` pass (None)."""
-        deadline = time.monotonic() + seconds
-        while time.monotonic() < deadline:
-            value = self.evaluate(expression)
-            if value:
-                return value
-            time.sleep(0.25)
-        return None
-
-    def close(self):
-        """Close the browser; then end whatever is left of its process group."""
-        if self.ws is not None:
-            try:
-                self.call("Browser.close")
-            except (RuntimeError, websocket.WebSocketException, OSError):
-                pass
-        try:
-            self.process.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            pass
-        try:
-            os.killpg(self.process.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        self.process.wait(timeout=20)
 
 
 #: True once JupyterLab's application shell is up: #main is the lab shell, the launcher shows.
@@ -725,12 +624,19 @@ def test_lab_page_loads_in_chromium_and_a_widget_renders_and_responds(chromium, 
     relative = path.relative_to(ROOT).as_posix()
 
     with running_lab(tmp_path) as lab:
-        browser = DevTools(chromium, tmp_path / "profile")
+        home = tmp_path / "chromium-home"
+        browser = Browser(
+            chromium,
+            tmp_path / "profile",
+            flags=LAB_CHROMIUM_FLAGS,
+            env={**os.environ, "HOME": str(home)},
+        )
         kernel = None
         try:
-            browser.call("Page.navigate", url=f"{lab.url}/lab?token={lab.token}")
-            assert browser.wait_for(_SHELL_READY, PAGE), "the JupyterLab shell did not load"
-            plugins = json.loads(browser.evaluate(_PLUGINS))
+            page = browser.new_page()
+            page.call("Page.navigate", url=f"{lab.url}/lab?token={lab.token}")
+            assert page.wait_for(_SHELL_READY, PAGE), "the JupyterLab shell did not load"
+            plugins = json.loads(page.evaluate(_PLUGINS))
             for name, found in plugins.items():
                 assert found, f"no {name} plugin in the running lab"
                 inactive = [pid for pid, active in found if not active]
@@ -739,14 +645,14 @@ def test_lab_page_loads_in_chromium_and_a_widget_renders_and_responds(chromium, 
             # A chapter opens as a notebook with a double click (jupytext is its default viewer).
             chapter = next(c for c in _toc_chapters() if _is_text_notebook(c))
             name = json.dumps(chapter)
-            shown = json.loads(browser.evaluate(_OPEN_DEFAULT % (name, name)))
+            shown = json.loads(page.evaluate(_OPEN_DEFAULT % (name, name)))
             assert shown["factory"] == "Jupytext Notebook", shown
             assert shown["notebook"] and shown["code"] > 0, f"{chapter} opened as {shown}"
 
             # Open the notebook and run all: the slider renders, and shows the kernel's 7.
-            assert browser.evaluate(_OPEN_AND_RUN % json.dumps(relative)) == "ok"
-            browser.wait_for(f"{_READOUT} === '7'", CELL)
-            assert browser.evaluate(_READOUT) == "7", "the slider did not render the kernel's value"
+            assert page.evaluate(_OPEN_AND_RUN % json.dumps(relative), timeout=CELL) == "ok"
+            page.wait_for(f"{_READOUT} === '7'", CELL)
+            assert page.evaluate(_READOUT) == "7", "the slider did not render the kernel's value"
 
             # The same kernel, reached through the server: a value set there shows in the page,
             # a value typed into the page reaches the kernel.
@@ -757,9 +663,9 @@ def test_lab_page_loads_in_chromium_and_a_widget_renders_and_responds(chromium, 
             assert _kernel_value(kernel) == "7"
             reply, _ = kernel.execute("slider.value = 9")
             assert reply["status"] == "ok", reply
-            browser.wait_for(f"{_READOUT} === '9'", CELL)
-            assert browser.evaluate(_READOUT) == "9", "the slider did not follow the kernel"
-            assert browser.evaluate(_TYPE_INTO_READOUT % 5)
+            page.wait_for(f"{_READOUT} === '9'", CELL)
+            assert page.evaluate(_READOUT) == "9", "the slider did not follow the kernel"
+            assert page.evaluate(_TYPE_INTO_READOUT % 5)
             deadline = time.monotonic() + CELL
             while _kernel_value(kernel) != "5" and time.monotonic() < deadline:
                 time.sleep(0.25)
@@ -768,8 +674,8 @@ def test_lab_page_loads_in_chromium_and_a_widget_renders_and_responds(chromium, 
             )
 
             time.sleep(1)  # let late console messages arrive
-            browser.evaluate("1")
-            errors = console_errors(browser.errors, lab)
+            page.evaluate("1")
+            errors = console_errors(page.errors, lab)
             assert not errors, (
                 "console errors:\n" + "\n".join(errors) + "\nserver log:\n" + lab.log_tail()
             )

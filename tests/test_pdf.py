@@ -1,23 +1,20 @@
 """`make pdf`: one PDF of the whole book, offline, with the math typeset.
 
 Reuses the session's book build (conftest.py): the single-page build with the same
-``--path-output`` only writes the page, then headless Chromium prints it. Skips, saying why,
-when Chromium is missing.
+``--path-output`` reuses its executions, then headless Chromium prints it once MathJax has
+typeset it (``scripts/build_pdf.py``). Skips, saying why, when Chromium is missing.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import re
 from pathlib import Path
 
+import build_pdf  # scripts/ (the pytest configuration puts it on the path)
 import pytest
 from pypdf import PdfReader
 
 ROOT = Path(__file__).resolve().parents[1]
-_spec = importlib.util.spec_from_file_location("build_pdf", ROOT / "scripts" / "build_pdf.py")
-build_pdf = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(build_pdf)
 
 
 def _title_of_chapter_with(label):

@@ -240,7 +240,7 @@ _STEP_SCRIPT = r"""<script>
 def _check_in_chromium(chromium, page, tmp_path):
     text = page.read_text()
     page.write_text(text.replace("<head>", "<head>\n" + _STEP_SCRIPT, 1))
-    report, _ = check_page(chromium, page, Path(tmp_path) / "profile")
+    report = check_page(chromium, page, Path(tmp_path) / "profile")
     assert "error" not in report, report
     return report
 
