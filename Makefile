@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test test-suite test-portable lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
+.PHONY: venv test test-parts test-suite test-book test-rest test-portable check check-notebooks check-derivations lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
 
 venv: $(STAMP)
 
@@ -51,21 +51,62 @@ book-nosolutions: venv
 pdf: venv browser-deps
 	$(BIN)/python scripts/build_pdf.py --output _build/pdf/ftjam-book.pdf
 
-# `make test`: lint, then the whole suite (pytest: unit, property, doctest, nbval, book, browser,
-# PDF and lab tests; it runs `python -m ftjam reproduce` and `verify-derivations` as tests) and,
-# at the same time, the portable check. Each part's output is printed when it is done.
-test: venv lint browser-deps lab-setup
-	@$(MAKE) --no-print-directory -j2 --output-sync=target test-suite test-portable
+# `make test`: the venv (when missing), lint, then three parts at once, each part's output
+# printed when it is done, and at the end the wall time of the whole command:
+#   test-book      the tests of the book (pytest -m book: the build with -W -n that executes every
+#                  chapter, its pages, every page in headless Chromium, the PDF), at normal
+#                  priority: the longest chain, it keeps a core;
+#   test-rest      the rest of the suite (pytest -m "not book": unit, property, doctest, nbval of
+#                  every notebook, `python -m ftjam reproduce` and `verify-derivations`, the lab);
+#   test-portable  the portable check (below).
+# The last two run at a lower priority (nice), sharing the other core.
+NICE := nice -n 10
 
+test:
+	@start=$$(date +%s); status=0; \
+	$(MAKE) --no-print-directory test-parts || status=$$?; \
+	verdict=passed; [ $$status -eq 0 ] || verdict=FAILED; \
+	echo "make test: $$verdict in $$(( $$(date +%s) - start )) s of wall time"; \
+	exit $$status
+
+test-parts: venv lint browser-deps lab-setup
+	@$(MAKE) --no-print-directory -j3 --output-sync=target test-book test-rest test-portable
+
+# The whole suite in one process (what `make test` runs as test-book and test-rest).
 test-suite: venv lab-setup
 	$(BIN)/python -m pytest --durations=12
+
+test-book: venv lab-setup
+	$(BIN)/python -m pytest -m book --durations=12
+
+test-rest: venv lab-setup
+	$(NICE) $(BIN)/python -m pytest -m "not book" --durations=12
+
+# `make check`: the students' check of the derivations, in a few minutes: every notebook under
+# nbval (their stored outputs equal a fresh execution) and `verify-derivations` (the paper's
+# equations re-derived symbolically and checked numerically), at once; no book, PDF or lab.
+check: venv
+	@start=$$(date +%s); status=0; \
+	$(MAKE) --no-print-directory -j2 --output-sync=target check-notebooks check-derivations \
+		|| status=$$?; \
+	verdict=passed; [ $$status -eq 0 ] || verdict=FAILED; \
+	echo "make check: $$verdict in $$(( $$(date +%s) - start )) s of wall time"; \
+	exit $$status
+
+check-notebooks: venv
+	$(BIN)/python -m pytest -q notebooks
+
+check-derivations: venv
+	$(BIN)/python -m ftjam verify-derivations
 
 # The portable check: the results must not depend on the processor. Every notebook (nbval), the
 # numeric unit tests with the doctests (test_verify.py runs `verify-derivations`) under numeric
 # environments other than this machine's own: numpy without its top SIMD targets and one BLAS
 # thread (scripts/numeric_variants.py; `--list` shows what a machine offers, and its blas-avx
 # variant is for running by hand: CI must not set OPENBLAS_CORETYPE). MPLBACKEND=Agg on the way:
-# the notebooks must not depend on it either.
+# the notebooks must not depend on it either. The property tests run the `portable` hypothesis
+# profile (fewer examples: the same computations under another environment, the search itself
+# is the `ci` profile's, in test-rest); FTJAM_HYPOTHESIS_PROFILE=dev make test-portable keeps dev.
 PORTABLE_TESTS := ftjam notebooks tests/test_checks*.py tests/test_screws.py \
 	tests/test_jacobians.py tests/test_failure*.py tests/test_combination*.py tests/test_cli_study.py \
 	tests/test_equations.py tests/test_methods*.py tests/test_planar*.py tests/test_description.py \
@@ -74,7 +115,8 @@ PORTABLE_TESTS := ftjam notebooks tests/test_checks*.py tests/test_screws.py \
 PORTABLE_VARIANTS := no-top-simd,one-thread
 
 test-portable: venv lab-setup
-	MPLBACKEND=Agg $(BIN)/python scripts/numeric_variants.py --jobs 2 --only $(PORTABLE_VARIANTS) \
+	MPLBACKEND=Agg FTJAM_HYPOTHESIS_PROFILE=$${FTJAM_HYPOTHESIS_PROFILE:-portable} \
+		$(NICE) $(BIN)/python scripts/numeric_variants.py --jobs 2 --only $(PORTABLE_VARIANTS) \
 		-- $(BIN)/python -m pytest -q $(PORTABLE_TESTS)
 
 # JupyterLab from the venv (the `lab` extra, part of `dev`). Its config, data and runtime dirs,

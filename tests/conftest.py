@@ -27,6 +27,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -412,12 +413,28 @@ def toc_documents():
 BOOK_BUILD_MPLBACKEND = "Agg"
 
 
+#: The PDF of the session's book build, being printed in the background: {output root: future}.
+_BOOK_PDFS = {}
+
+
+def _print_book_pdf(out, chromium):
+    """``make pdf`` on the session's book build: its single page (reusing the build's
+    executions), printed by headless Chromium; the PDF's path."""
+    import build_pdf
+
+    page = build_pdf.build_singlehtml(out)
+    return build_pdf.print_pdf(page, out / "pdf" / "ftjam-book.pdf", chromium=chromium)
+
+
 @pytest.fixture(scope="session")
-def book_build(tmp_path_factory):
+def book_build(tmp_path_factory, request):
     """Build the book once per test session with the README's command; return the output root.
 
     The HTML is in ``<root>/_build/html``; a later build with another builder and the same
-    ``--path-output`` (the PDF's single page) reuses its environment.
+    ``--path-output`` (the PDF's single page) reuses its environment. When a test of the
+    session needs the PDF (:func:`book_pdf`) and Chromium is there, the PDF is started in the
+    background as soon as the HTML is built, so that it is printed while the other tests of the
+    book (the browser check of every page) run.
     """
     missing = [
         doc
@@ -439,7 +456,21 @@ def book_build(tmp_path_factory):
     if result.returncode != 0:
         log = (result.stdout + result.stderr)[-6000:]
         pytest.fail(f"the book build failed (exit {result.returncode}):\n{log}")
+    chromium = find_chromium()
+    wanted = any("book_pdf" in getattr(item, "fixturenames", ()) for item in request.session.items)
+    if wanted and chromium is not None:
+        pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="book-pdf")
+        _BOOK_PDFS[out] = pool.submit(_print_book_pdf, out, chromium)
+        pool.shutdown(wait=False)
     return out
+
+
+@pytest.fixture(scope="session")
+def book_pdf(book_build, chromium):
+    """The PDF of the session's book build (``scripts/build_pdf.py``), started by
+    :func:`book_build` in the background when it could be, else printed now."""
+    future = _BOOK_PDFS.get(book_build)
+    return future.result() if future is not None else _print_book_pdf(book_build, chromium)
 
 
 @pytest.fixture(scope="session")

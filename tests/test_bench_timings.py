@@ -29,7 +29,7 @@ def test_the_jam_simulation_benchmark_line(capsys):
         }
     )
     assert set(met) >= {"simulate_seconds", "animation_seconds"}
-    argv = ["--poses", "20", "--no-study", "--no-ik", "--instants", "12"]
+    argv = ["--poses", "20", "--no-study", "--no-ik", "--no-scaling", "--instants", "12"]
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert re.search(

@@ -2,7 +2,8 @@
 
 Reuses the session's book build (conftest.py): the single-page build with the same
 ``--path-output`` reuses its executions, then headless Chromium prints it once MathJax has
-typeset it (``scripts/build_pdf.py``). Skips, saying why, when Chromium is missing.
+typeset it (``scripts/build_pdf.py``), in the background while the other tests of the book run.
+Skips, saying why, when Chromium is missing.
 """
 
 from __future__ import annotations
@@ -27,10 +28,9 @@ def _title_of_chapter_with(label):
 
 
 @pytest.fixture(scope="module")
-def pdf(book_build, chromium, tmp_path_factory):
-    page = build_pdf.build_singlehtml(book_build)
-    out = tmp_path_factory.mktemp("pdf") / "book.pdf"
-    return build_pdf.print_pdf(page, out, chromium=chromium)
+def pdf(book_pdf):
+    """The PDF of the session's book build (conftest.book_pdf: ``build_pdf`` on it)."""
+    return book_pdf
 
 
 def _contains_title(page_text, next_text, title):
@@ -68,3 +68,15 @@ def test_pdf_has_the_whole_book_with_typeset_math(pdf):
         text += " " + re.sub(r"\s+", " ", reader.pages[k].extract_text() or "").strip()
         k += 1
     assert "Exercise 1 " in text, "no numbered exercise in the PDF"
+
+
+@pytest.mark.browser
+def test_a_page_whose_math_never_typesets_is_not_printed(chromium, tmp_path):
+    """The PDF waits for MathJax's typesetting (not for a clock): a page without MathJax is a
+    clear error at the deadline, saying what the page was doing, and no PDF is written."""
+    page = tmp_path / "page.html"
+    page.write_text("<html><body><p>\\(x\\) and no MathJax</p></body></html>")
+    out = tmp_path / "page.pdf"
+    with pytest.raises(RuntimeError, match=r"not ready to print within 2 s: .*'mathjax': False"):
+        build_pdf.print_pdf(page, out, chromium=chromium, timeout=2)
+    assert not out.exists()
