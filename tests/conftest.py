@@ -10,6 +10,12 @@ Hypothesis profiles (chosen by the environment variable ``FTJAM_HYPOTHESIS_PROFI
     1000 examples per property, a fresh random draw every run, failures remembered in
     ``.hypothesis/``: for a longer local search,
     ``FTJAM_HYPOTHESIS_PROFILE=dev .venv/bin/pytest tests``.
+``portable``
+    :data:`PORTABLE_EXAMPLES` examples per property, derandomized: the portable check
+    (``make test-portable``) runs the numeric tests again under other numeric environments,
+    where what matters is that the same computations give the same results, not a new search
+    (``ci`` has searched on this machine); ``FTJAM_HYPOTHESIS_PROFILE=dev make test-portable``
+    still runs the long search there.
 
 Random manipulators are built from hypothesis strategies of bounded floats (axes and points of
 the joints via :mod:`hypothesis.extra.numpy`), never from an integer seed, so that shrinking
@@ -19,14 +25,15 @@ moves toward simple axes and points.
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from devtools import find_chromium
 from hypothesis import HealthCheck, assume, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -36,12 +43,17 @@ import ftjam
 # The notebooks' kernels: MPLBACKEND is removed by the root conftest.py (loaded by every run).
 
 # -- hypothesis ---------------------------------------------------------------------------------
+#: Examples per property of the ``portable`` profile (``make test-portable``).
+PORTABLE_EXAMPLES = 20
 _COMMON = {
     "deadline": None,
     "suppress_health_check": [HealthCheck.too_slow, HealthCheck.filter_too_much],
 }
 settings.register_profile("ci", max_examples=60, derandomize=True, database=None, **_COMMON)
 settings.register_profile("dev", max_examples=1000, derandomize=False, **_COMMON)
+settings.register_profile(
+    "portable", max_examples=PORTABLE_EXAMPLES, derandomize=True, database=None, **_COMMON
+)
 PROFILE_VARIABLE = "FTJAM_HYPOTHESIS_PROFILE"
 settings.load_profile(os.environ.get(PROFILE_VARIABLE, "ci"))
 
@@ -401,12 +413,28 @@ def toc_documents():
 BOOK_BUILD_MPLBACKEND = "Agg"
 
 
+#: The PDF of the session's book build, being printed in the background: {output root: future}.
+_BOOK_PDFS = {}
+
+
+def _print_book_pdf(out, chromium):
+    """``make pdf`` on the session's book build: its single page (reusing the build's
+    executions), printed by headless Chromium; the PDF's path."""
+    import build_pdf
+
+    page = build_pdf.build_singlehtml(out)
+    return build_pdf.print_pdf(page, out / "pdf" / "ftjam-book.pdf", chromium=chromium)
+
+
 @pytest.fixture(scope="session")
-def book_build(tmp_path_factory):
+def book_build(tmp_path_factory, request):
     """Build the book once per test session with the README's command; return the output root.
 
     The HTML is in ``<root>/_build/html``; a later build with another builder and the same
-    ``--path-output`` (the PDF's single page) reuses its environment.
+    ``--path-output`` (the PDF's single page) reuses its environment. When a test of the
+    session needs the PDF (:func:`book_pdf`) and Chromium is there, the PDF is started in the
+    background as soon as the HTML is built, so that it is printed while the other tests of the
+    book (the browser check of every page) run.
     """
     missing = [
         doc
@@ -428,22 +456,27 @@ def book_build(tmp_path_factory):
     if result.returncode != 0:
         log = (result.stdout + result.stderr)[-6000:]
         pytest.fail(f"the book build failed (exit {result.returncode}):\n{log}")
+    chromium = find_chromium()
+    wanted = any("book_pdf" in getattr(item, "fixturenames", ()) for item in request.session.items)
+    if wanted and chromium is not None:
+        pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="book-pdf")
+        _BOOK_PDFS[out] = pool.submit(_print_book_pdf, out, chromium)
+        pool.shutdown(wait=False)
     return out
+
+
+@pytest.fixture(scope="session")
+def book_pdf(book_build, chromium):
+    """The PDF of the session's book build (``scripts/build_pdf.py``), started by
+    :func:`book_build` in the background when it could be, else printed now."""
+    future = _BOOK_PDFS.get(book_build)
+    return future.result() if future is not None else _print_book_pdf(book_build, chromium)
 
 
 @pytest.fixture(scope="session")
 def built_book(book_build):
     """The HTML directory of the session's book build."""
     return book_build / "_build" / "html"
-
-
-def find_chromium():
-    """The path of a Chromium (or Chrome) executable, or None."""
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
 
 
 #: Why the browser tests skip when no Chromium is found (shown by ``pytest -ra``).
@@ -475,3 +508,18 @@ def chromium():
 def rng():
     """A seeded generator for tests that need a few random numbers."""
     return np.random.default_rng(12345)
+
+
+# -- the book's tests ---------------------------------------------------------------------------
+
+#: The marker of every test that needs the session's book build (given by the fixtures it uses).
+BOOK_MARKER = "book"
+BOOK_FIXTURES = frozenset({"book_build", "built_book"})
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark ``book`` every test that uses the session's book build, whatever its file, so that
+    ``make test`` can run them (``pytest -m book``) beside the rest (``-m "not book"``)."""
+    for item in items:
+        if BOOK_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(BOOK_MARKER)
