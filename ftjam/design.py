@@ -44,7 +44,7 @@ from .checks import (
     check_array,
     check_count,
     check_seed,
-    lexicographic_first,
+    lexicographic_largest,
     tied_with_best,
 )
 from .failure import zero_ratio
@@ -310,7 +310,7 @@ def search_region(cases, region, objective="product", samples=None, starts=4, se
     A dense sample of the region (:meth:`ftjam.regions.Region.sample`), then local optimization
     (SLSQP) from the ``starts`` best sample points and ``random_starts`` seeded random points
     of the region; tied optima (values within :data:`VALUE_TOL`, points apart by more than
-    :data:`POINT_TOL` of the region's size) are listed and the lexicographically first point is
+    :data:`POINT_TOL` of the region's size) are listed and the lexicographically largest point is
     returned.
 
     Parameters
@@ -389,7 +389,7 @@ def search_region(cases, region, objective="product", samples=None, starts=4, se
         p = region.point(results[k][0])
         if all(np.linalg.norm(p - q) > POINT_TOL * region.size for q, _ in pts):
             pts.append((p, k))
-    first = lexicographic_first(np.array([p for p, _ in pts]), POINT_TOL)
+    first = lexicographic_largest(np.array([p for p, _ in pts]), POINT_TOL)
     point, k_best = pts[first]
     alternatives = (point,) + tuple(p for i, (p, _) in enumerate(pts) if i != first)
     axis, score = results[k_best][1], float(results[k_best][2])

@@ -45,7 +45,7 @@ from .checks import (
     canonical_axis,
     check_array,
     check_index,
-    lexicographic_first,
+    lexicographic_largest,
     tied_with_best,
     zero_rows,
 )
@@ -396,7 +396,7 @@ def single_force_optimum(cases, region):
         \mathbf{s}^* \parallel R_r^T\left((\mathbf{X} - \mathbf{A})\times\mathbf{F}\right),
         \qquad f^* = \frac{\|\mathbf{F}\|\operatorname{dist}(\mathbf{A}, \ell)}{d}
 
-    (module notes). Ties between corners go to the lexicographically first corner.
+    (module notes). Ties between corners go to the lexicographically largest corner.
 
     Parameters
     ----------
@@ -427,7 +427,7 @@ def single_force_optimum(cases, region):
     perp = (A - X) - np.outer((A - X) @ u, u)
     dist = np.linalg.norm(perp, axis=1)
     tied = tied_with_best(dist)
-    k = np.flatnonzero(tied)[lexicographic_first(region.vertices[tied])]
+    k = np.flatnonzero(tied)[lexicographic_largest(region.vertices[tied])]
     moment = np.cross(X - A[k], F)
     axis = canonical_axis(cases.R_r[0].T @ moment, "axis")
     return region.vertices[k].copy(), axis, float(nF * dist[k] / cases.d[0])

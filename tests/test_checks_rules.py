@@ -1,8 +1,9 @@
 """The sense rule of ftjam.checks._rules (the tie rule is tested with its users)."""
 
 import numpy as np
+import pytest
 
-from ftjam.checks import TOL, canonical_sign
+from ftjam.checks import TOL, canonical_sign, lexicographic_first, lexicographic_largest
 
 
 def test_canonical_sign_is_sign_invariant_and_ignores_noise():
@@ -26,3 +27,14 @@ def test_canonical_sign_signs_each_row_of_a_batch_on_its_own():
         expected = v if not len(nonzero) or v[nonzero[0]] > 0 else -v
         np.testing.assert_array_equal(s, expected + 0.0)
     assert canonical_sign(np.zeros((2, 0))).shape == (2, 0)
+
+
+def test_lexicographic_largest_returns_the_largest_row_and_the_old_name_warns():
+    """The tie rule's pick is the lexicographically largest row (its name says so); the old
+    name ``lexicographic_first`` still works, warns, and returns the same index."""
+    rows = np.array([[0.5, -0.8, 0.1], [0.5, 0.8, 0.1], [0.4, 0.9, 0.0]])
+    k = lexicographic_largest(rows)
+    assert k == 1
+    assert tuple(rows[k]) == max(tuple(r) for r in rows)  # largest, not first
+    with pytest.warns(DeprecationWarning, match="lexicographic_largest"):
+        assert lexicographic_first(rows) == k

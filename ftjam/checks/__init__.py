@@ -6,10 +6,13 @@ and the problem, never with a silent NaN or a bare NumPy error deep inside a com
 
 Tolerances
 ----------
-Every decision "is this zero, are these equal" (the rank of a Jacobian, a zero ratio, a tie in
-the sense choice) uses the one relative tolerance :data:`TOL`, scaled by the size of the
-quantity compared. The other tolerances of the package derive from it or bound something else
-(a residual, a rounding, a margin); each is named where it is used:
+Every decision "is this zero, are these equal" (the rank of a Jacobian, a zero ratio, an exact
+tie in the sense choice) uses the relative tolerance :data:`TOL`, scaled by the size of the
+quantity compared. It is not the only tolerance that decides: :data:`REALIGN_TOL` decides
+whether a sense choice of eqs. (17)-(18) is *fragile* (a margin above ``TOL`` but below it),
+and so which senses :func:`ftjam.combination.combine` adds. The other tolerances derive from
+``TOL`` or bound something else (a residual, a rounding, a margin); each is named where it is
+used:
 
 =====================  ==========  ===============================================================
 name                   value       what it decides (and its scale)
@@ -56,11 +59,17 @@ that noise could flip deterministic:
 
 * **The sense rule** (:func:`canonical_sign`, :func:`canonical_axis`): an axis or a null-space
   vector is defined up to sign; the package returns the sense whose first non-negligible
-  component is positive. Every axis a public function returns passes through it.
+  component (larger than ``TOL`` times the largest) is positive. Every axis a public function
+  returns passes through it. Two arrays keep a sense on purpose, because eqs. (17)-(18) add
+  their columns: ``CombineResult.S``, the columns ``B_k / |B_k|`` of eq. (13) in the senses of
+  ``B`` (which follow from the sense rule applied to the constraint wrench ``N``, not to the
+  axis), and ``CombineResult.S_aligned``, the realigned senses. Their columns are printed as
+  axes only through :func:`canonical_axis`.
 * **The tie rule** (:func:`tied_with_best`, :func:`choose_axis`): two scores are tied when they
   differ by at most ``TOL * max(1, |best|)``. Among tied axes the package picks the
   lexicographically largest in the canonical sense, comparing components within ``TOL``
-  (:func:`lexicographic_first`); among tied named items (backup locations) it picks by name.
+  (:func:`lexicographic_largest`; the old name ``lexicographic_first`` is deprecated); among
+  tied named items (backup locations) it picks by name.
   A result that resolved a tie says so and lists the tied alternatives.
 """
 
@@ -72,6 +81,7 @@ from ._rules import (
     choose_axis,
     distinct_axes,
     lexicographic_first,
+    lexicographic_largest,
     rank_by_score,
     tied_with_best,
 )
@@ -114,6 +124,7 @@ __all__ = [
     "canonical_sign",
     "canonical_axis",
     "tied_with_best",
+    "lexicographic_largest",
     "lexicographic_first",
     "choose_axis",
     "distinct_axes",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from ._tolerances import TOL
@@ -11,6 +13,7 @@ __all__ = [
     "canonical_sign",
     "canonical_axis",
     "tied_with_best",
+    "lexicographic_largest",
     "lexicographic_first",
     "choose_axis",
     "distinct_axes",
@@ -111,10 +114,11 @@ def tied_with_best(values, tol=TOL):
     return v >= top - tol * max(1.0, abs(top))
 
 
-def lexicographic_first(vectors, tol=TOL):
+def lexicographic_largest(vectors, tol=TOL):
     """Index of the lexicographically largest row, components within ``tol`` counting as equal.
 
-    The tie rule's deterministic choice: keep the rows whose first component is within ``tol``
+    The tie rule's deterministic choice (the largest, not the first, in lexicographic order):
+    keep the rows whose first component is within ``tol``
     (times the largest magnitude) of the largest first component, then the same on the second
     component among them, and so on; of the rows left (equal within ``tol``), the first.
 
@@ -130,7 +134,7 @@ def lexicographic_first(vectors, tol=TOL):
 
     Examples
     --------
-    >>> lexicographic_first([[0.5, -0.8, 0.1], [0.5, 0.8, 0.1], [0.4, 0.9, 0.0]])
+    >>> lexicographic_largest([[0.5, -0.8, 0.1], [0.5, 0.8, 0.1], [0.4, 0.9, 0.0]])
     1
     """
     V = check_array(vectors, "vectors", ndim=2)
@@ -142,6 +146,30 @@ def lexicographic_first(vectors, tol=TOL):
         col = V[keep, c]
         keep = keep[col >= col.max() - tol * scale]
     return int(keep[0])
+
+
+def lexicographic_first(vectors, tol=TOL):
+    """Deprecated name of :func:`lexicographic_largest` (which it calls), kept for old code.
+
+    The name said "first" of a rule that returns the lexicographically *largest* row; it warns
+    with a :class:`DeprecationWarning`.
+
+    Parameters
+    ----------
+    vectors : array_like, shape (n, m)
+    tol : float, optional
+
+    Returns
+    -------
+    int
+    """
+    warnings.warn(
+        "lexicographic_first is deprecated; use lexicographic_largest (the same rule: the "
+        "lexicographically largest row)",
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    return lexicographic_largest(vectors, tol)
 
 
 def distinct_axes(axes, tol=TOL):
@@ -180,7 +208,7 @@ def choose_axis(axes, values=None, tol=TOL):
 
     With ``values``, the candidates are the axes whose value is tied with the best
     (:func:`tied_with_best`); they are reduced to distinct lines (:func:`distinct_axes`) and
-    ordered by :func:`lexicographic_first` in the canonical sense: the first row is the one
+    ordered by :func:`lexicographic_largest` in the canonical sense: the first row is the one
     the package returns, the others are its tied alternatives (e.g. mirror twins of a
     symmetric manipulator).
 
@@ -216,7 +244,7 @@ def choose_axis(axes, values=None, tol=TOL):
     order = []
     rest = list(range(U.shape[0]))
     while rest:
-        k = rest[lexicographic_first(U[rest], tol)]
+        k = rest[lexicographic_largest(U[rest], tol)]
         order.append(k)
         rest.remove(k)
     return U[order]

@@ -1,4 +1,4 @@
-"""The package's tolerances: the one decision tolerance ``TOL`` and the realignment's."""
+"""The package's tolerances: ``TOL`` (zero and equal) and the realignment's ``REALIGN_TOL``."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ __all__ = [
     "REALIGN_TOL",
 ]
 
-#: The one tolerance of the package: relative to the scale of the quantity compared.
+#: The decision tolerance of "is this zero, are these equal": relative to the scale of the
+#: quantity compared (the realignment's fragility is decided by :data:`REALIGN_TOL`).
 TOL = 1e-9
 
 #: The realignment's decision tolerance (relative): a sense choice of eqs. (17)-(18) whose

@@ -18,7 +18,7 @@ from ..checks import (
     check_array,
     check_polygon,
     check_vector,
-    lexicographic_first,
+    lexicographic_largest,
     tied_with_best,
 )
 from ..combination import log_weight_opt
@@ -182,7 +182,7 @@ def best_location_single(w, b, d, region):
     # the tie rule: vertices equally far from the force line (a region symmetric about it) are
     # tied; the lexicographically largest is returned, whatever rounding noise says
     tied = np.flatnonzero(tied_with_best(f))
-    k = int(tied[lexicographic_first(V[tied])])
+    k = int(tied[lexicographic_largest(V[tied])])
     return V[k].copy(), float(f[k])
 
 
@@ -383,7 +383,7 @@ def _cell_maximum(V, W, b, d):
         candidates.append(V[k] + t * e)
     values = np.array([F(y) for y in candidates])
     tied = np.flatnonzero(tied_with_best(values))
-    best = int(tied[lexicographic_first(np.array(candidates)[tied])])
+    best = int(tied[lexicographic_largest(np.array(candidates)[tied])])
     x, value = candidates[best], float(values[best])
     slope = float(np.max((V - x) @ grad(x))) if np.isfinite(value) else np.inf
     return x, value, value + max(slope, 0.0)
@@ -443,7 +443,7 @@ def best_location(W, b, d, region):
     # the tie rule: cells whose optima are tied (a symmetric arrangement) give way to the
     # lexicographically largest location, so rounding noise cannot pick among mirror images
     tied = np.flatnonzero(tied_with_best([cell.log_product for cell in cells]))
-    best = cells[int(tied[lexicographic_first(np.array([cells[k].A for k in tied]))])]
+    best = cells[int(tied[lexicographic_largest(np.array([cells[k].A for k in tied]))])]
     f_opt = np.abs(W @ best.A + b) / d
     log_product = log_weight_opt(f_opt)  # eq. (20): log w_opt = sum_k log f_k
     return PlanarLocationResult(
