@@ -109,3 +109,31 @@ def test_the_disk_grid_samples_the_square_and_unprojects_inside_the_disk():
     back = lambert_project(s[strictly])
     np.testing.assert_allclose(back, np.column_stack([X[strictly], Y[strictly]]), atol=1e-12)
     assert np.all(s[~inside] == [0.0, 0.0, 1.0])  # outside: the pole, masked by the maps
+
+
+def _marker_path(collection):
+    return collection.get_paths()[0].vertices.round(6).tobytes()
+
+
+def test_each_named_axis_has_one_marker_whatever_else_is_drawn():
+    """One legend for every hemisphere map: the max-min axis has the same marker (and colour)
+    alone, after a mirror axis or after the global maximum, and no other name takes it."""
+    from ftjam.plotting.hemisphere import OTHER_MARKERS, other_markers
+
+    r = ftjam.combine([[0.3, 0.8, 0.5], [0.9, -0.2, 0.1]], [0.5, 0.4])
+    seen = {}
+    for others in (
+        {"max-min axis": [1.0, 0.0, 0.0]},
+        {"mirror axis": [0.0, 1.0, 0.0], "max-min axis": [1.0, 0.0, 0.0]},
+        {"global max of w": [0.0, 0.0, 1.0], "max-min axis": [1.0, 0.0, 0.0], "new": [1, 1, 0]},
+    ):
+        ax = plot_axis_hemisphere(r, others=others)
+        for k, name in enumerate(others):
+            (col,) = by_gid(ax.collections, f"other_{k}")
+            look = (_marker_path(col), tuple(col.get_facecolor()[0].round(6)))
+            assert seen.setdefault(name, look) == look, name
+        plt.close("all")
+    assert len(set(seen.values())) == len(seen)  # different names, different markers
+    assert other_markers({"x": [1, 0, 0]})["x"][0] not in {m for m, _ in OTHER_MARKERS.values()}
+    with pytest.raises(ValueError, match="OTHER_MARKERS"):
+        other_markers({f"axis {k}": [1, 0, 0] for k in range(9)})

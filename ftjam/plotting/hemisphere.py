@@ -47,6 +47,8 @@ __all__ = [
     "plot_hemisphere_field",
     "plot_hemisphere_axes",
     "plot_axis_hemisphere",
+    "other_markers",
+    "OTHER_MARKERS",
 ]
 
 #: Elevations (degrees above the horizontal plane) of the drawn circles.
@@ -282,6 +284,53 @@ def plot_hemisphere_axes(
     return ax
 
 
+#: The one legend of the hemisphere maps: each named axis has its own marker and colour in every
+#: figure (a square is always the max-min axis, a plus the global maximum of ``w``).
+OTHER_MARKERS = {
+    "max-min axis": ("s", "C2"),
+    "global max of w": ("P", "C3"),
+    "mirror axis": ("D", "0.55"),
+}
+
+#: Markers for names outside :data:`OTHER_MARKERS`, in order; never one of its markers.
+SPARE_MARKERS = (("X", "C4"), ("v", "C5"), ("h", "C6"), ("p", "C8"))
+
+
+def other_markers(others):
+    """The marker and colour of each named axis of :func:`plot_axis_hemisphere`'s ``others``.
+
+    A name of :data:`OTHER_MARKERS` always gets its own marker, whatever else is drawn; other
+    names get the :data:`SPARE_MARKERS` in order, none of which means anything else.
+
+    Parameters
+    ----------
+    others : dict of str to array_like shape (3,)
+
+    Returns
+    -------
+    dict of str to (str, str)
+        ``name -> (marker, colour)``, in the order of ``others``.
+
+    Raises
+    ------
+    ValueError
+        If there are more unknown names than :data:`SPARE_MARKERS`.
+
+    Examples
+    --------
+    >>> other_markers({"mirror axis": [0, 0, 1], "max-min axis": [1, 0, 0]})
+    {'mirror axis': ('D', '0.55'), 'max-min axis': ('s', 'C2')}
+    """
+    unknown = [name for name in others if name not in OTHER_MARKERS]
+    if len(unknown) > len(SPARE_MARKERS):
+        raise ValueError(
+            f"others names {len(unknown)} axes outside OTHER_MARKERS; at most "
+            f"{len(SPARE_MARKERS)} can be drawn with markers of their own"
+        )
+    spare = dict(zip(unknown, SPARE_MARKERS, strict=False))
+    return {name: OTHER_MARKERS.get(name, spare.get(name)) for name in others}
+
+
 def plot_axis_hemisphere(
     result, ax=None, others=None, field="log_w", labels=None, legend=True, floor=-6.0
 ):
@@ -291,7 +340,8 @@ def plot_axis_hemisphere(
     ``w(s)``). On it: the candidates ``s_k`` (eq. 13) as circles whose size and colour show
     ``log10 w_k`` (eq. 16; a zero weight is an open grey circle), ``u1(S_w)`` as a black
     triangle (omitted when undefined), ``s_opt`` (eq. 18) as a red star, and any other axes given
-    in ``others`` as labelled squares.
+    in ``others`` with the one legend of :func:`other_markers` (the max-min axis a green square,
+    the global maximum of ``w`` a red plus, a mirror axis a grey diamond).
 
     Parameters
     ----------
@@ -393,13 +443,12 @@ def plot_axis_hemisphere(
         linewidths=0.6,
         label=r"$\mathbf{s}_{opt}$ (eq. 18)",
     )
-    markers = ("s", "P", "X", "D", "v", "h")
-    for k, (name, axis) in enumerate(others.items()):
+    for k, (name, (marker, color)) in enumerate(other_markers(others).items()):
         plot_hemisphere_axes(
-            axis,
+            others[name],
             ax,
-            marker=markers[k % len(markers)],
-            color=f"C{k + 2}",
+            marker=marker,
+            color=color,
             size=110,
             edgecolors="k",
             linewidths=0.6,
