@@ -289,11 +289,11 @@ def plot_hemisphere_axes(
 OTHER_MARKERS = {
     "max-min axis": ("s", "C2"),
     "global max of w": ("P", "C3"),
-    "mirror axis": ("D", "0.55"),
+    "mirror axis": ("X", "0.55"),
 }
 
 #: Markers for names outside :data:`OTHER_MARKERS`, in order; never one of its markers.
-SPARE_MARKERS = (("X", "C4"), ("v", "C5"), ("h", "C6"), ("p", "C8"))
+SPARE_MARKERS = (("v", "C4"), ("h", "C5"), ("p", "C6"), ("<", "C8"))
 
 
 def other_markers(others):
@@ -319,7 +319,7 @@ def other_markers(others):
     Examples
     --------
     >>> other_markers({"mirror axis": [0, 0, 1], "max-min axis": [1, 0, 0]})
-    {'mirror axis': ('D', '0.55'), 'max-min axis': ('s', 'C2')}
+    {'mirror axis': ('X', '0.55'), 'max-min axis': ('s', 'C2')}
     """
     unknown = [name for name in others if name not in OTHER_MARKERS]
     if len(unknown) > len(SPARE_MARKERS):
@@ -341,7 +341,7 @@ def plot_axis_hemisphere(
     ``log10 w_k`` (eq. 16; a zero weight is an open grey circle), ``u1(S_w)`` as a black
     triangle (omitted when undefined), ``s_opt`` (eq. 18) as a red star, and any other axes given
     in ``others`` with the one legend of :func:`other_markers` (the max-min axis a green square,
-    the global maximum of ``w`` a red plus, a mirror axis a grey diamond).
+    the global maximum of ``w`` a red plus, a mirror axis a grey cross).
 
     Parameters
     ----------

@@ -1,0 +1,396 @@
+"""The built book says only what is true: one check for each kind of error its readers found.
+
+Each test reads the HTML of the session's book build (the ``built_book`` fixture of
+conftest.py) or the sources, and fails on the kind of statement a student found untrue or
+confusing: a figure without caption, alt text or width; a heading numbered twice; a list marker
+inside a sentence; a citation label shared by two works or a reference number of the paper
+quoted as if it were the book's; equation numbers beyond (20) not said to be the book's own; a
+printed axis outside the one sense rule; a number of a caption or an alt text that is not the
+data's.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+from bs4 import BeautifulSoup
+
+import ftjam
+from conftest import toc_documents
+from ftjam.checks import canonical_axis
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Narrowest figure the pages show (pixels of the PNG).
+MIN_FIGURE_WIDTH = 900
+
+#: Fewest words of a real alt text.
+MIN_ALT_WORDS = 5
+
+#: Chapters whose figures are held to the figure rule by their own open fixes today (narrow maps,
+#: animations drawn by JavaScript without alt text); remove a name when its chapter is fixed.
+FIGURES_FIXED_ELSEWHERE = frozenset(
+    {"book/where_and_what_kind", "notebooks/own_manipulator", "book/after_the_jam"}
+)
+
+
+def _soup(built_book, doc):
+    return BeautifulSoup((built_book / f"{doc}.html").read_text(), "html.parser")
+
+
+def _article(built_book, doc):
+    article = _soup(built_book, doc).select_one("article")
+    assert article is not None, doc
+    return article
+
+
+def _png_width(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    assert head[:8] == b"\x89PNG\r\n\x1a\n", path
+    return struct.unpack(">I", head[16:20])[0]
+
+
+def _prose(element):
+    """The text of ``element`` without code, code outputs and math."""
+    copy = BeautifulSoup(str(element), "html.parser")
+    for node in copy.select("pre, div.cell_output, div.cell_input, code, span.math, div.math"):
+        node.decompose()
+    return copy.get_text(" ", strip=True).replace("\u2019", "'")  # smart quotes
+
+
+# -- figures ---------------------------------------------------------------------------------
+
+
+def test_every_figure_has_a_caption_real_alt_text_and_at_least_900_px(built_book):
+    problems = []
+    for doc in toc_documents():
+        if doc in FIGURES_FIXED_ELSEWHERE:
+            continue
+        page = built_book / f"{doc}.html"
+        for img in _article(built_book, doc).find_all("img"):
+            src, alt = img.get("src", ""), " ".join(img.get("alt", "").split())
+            where = f"{doc}: {src or img}"
+            if not src:
+                problems.append(f"{where}: an image without a file")
+                continue
+            figure = img.find_parent("figure")
+            caption = figure.find("figcaption") if figure is not None else None
+            if caption is None or not caption.get_text(strip=True):
+                problems.append(f"{where}: no caption")
+            name = Path(src).name
+            if len(alt.split()) < MIN_ALT_WORDS or name in alt or alt.startswith(".."):
+                problems.append(f"{where}: no real alt text ({alt[:40]!r})")
+            path = (page.parent / src).resolve()
+            if path.suffix == ".png" and _png_width(path) < MIN_FIGURE_WIDTH:
+                problems.append(f"{where}: {_png_width(path)} px wide")
+    assert not problems, "\n".join(problems)
+
+
+# -- headings and lists ----------------------------------------------------------------------
+
+#: A heading text that carries a numbering of its own after the book's section number.
+_OWN_NUMBER = re.compile(r"^(\(?\d+[.):]|\(?[ivxIVX]+[.)]\s|step\s+\d+|part\s+\d+)", re.IGNORECASE)
+
+
+def test_no_heading_is_numbered_twice(built_book):
+    problems = []
+    for doc in toc_documents():
+        for h in _article(built_book, doc).find_all(["h1", "h2", "h3", "h4", "h5", "h6"]):
+            number = h.find("span", class_="section-number")
+            text = h.get_text("", strip=True).removesuffix("#").strip()
+            if number is not None:
+                text = text.removeprefix(number.get_text().strip()).strip()
+            if number is not None and _OWN_NUMBER.match(text):
+                problems.append(f"{doc}: {h.get_text(' ', strip=True)}")
+    assert not problems, "\n".join(problems)
+
+
+def _markdown_sources():
+    """``(path, text)`` of every MyST chapter and every markdown cell of the notebooks."""
+    for path in sorted((ROOT / "book").rglob("*.md")):
+        yield path, path.read_text()
+    for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        for cell in json.loads(path.read_text())["cells"]:
+            if cell["cell_type"] == "markdown":
+                yield path, "".join(cell["source"])
+
+
+_LIST_START = re.compile(r"\s*(\d+[.)]|[-*+])\s")
+
+
+def test_no_numbered_list_starts_inside_a_paragraph_of_the_sources():
+    """A line of a wrapped sentence that begins with "1." starts a list in the middle of the
+    sentence (CommonMark lets such a list interrupt a paragraph): the number is lost and the rest
+    of the sentence becomes an item. A list must follow a blank line."""
+    problems = []
+    for path, text in _markdown_sources():
+        fence = False
+        lines = text.splitlines()
+        for i, line in enumerate(lines):
+            if line.strip().startswith(("```", "~~~")):
+                fence = not fence
+            if fence or i == 0 or not re.match(r"\s*1[.)]\s", line):
+                continue
+            prev = lines[i - 1].strip()
+            if prev and not _LIST_START.match(prev) and not prev.startswith((":::", "|", "#", "<")):
+                problems.append(f"{path.relative_to(ROOT)}: {prev[-50:]!r} / {line[:40]!r}")
+    assert not problems, "\n".join(problems)
+
+
+def test_no_list_marker_inside_a_sentence_of_the_built_pages(built_book):
+    """A list whose first item starts a new sentence (a capital) right after a paragraph that
+    ends without terminal punctuation is a sentence cut by a list marker."""
+    problems = []
+    for doc in toc_documents():
+        if doc.startswith("book/api/"):
+            continue  # field lists of the docstrings
+        for lst in _article(built_book, doc).find_all(["ol", "ul"]):
+            prev = lst.find_previous_sibling()
+            if prev is None or prev.name != "p" or "admonition-title" in prev.get("class", []):
+                continue
+            before, first = prev.get_text(" ", strip=True), lst.get_text(" ", strip=True)
+            if before and first[:1].isupper() and not re.search(r"[.:;!?][)\"”’]*$", before):
+                problems.append(f"{doc}: {before[-50:]!r} / {first[:40]!r}")
+    assert not problems, "\n".join(problems)
+
+
+# -- citations -------------------------------------------------------------------------------
+
+
+def test_every_citation_label_names_one_bibliography_entry(built_book):
+    """One author-year label, one entry, both ways; every link lands on an entry."""
+    entries = {
+        div["id"]: div.get_text(" ", strip=True)
+        for div in _article(built_book, "book/bibliography").select("div.citation")
+    }
+    assert entries
+    targets, labels = {}, {}
+    for doc in toc_documents():
+        for span in _article(built_book, doc).select("span.bibtex-citation, span.citation"):
+            for a in span.find_all("a", href=True):
+                target = a["href"].split("#")[-1]
+                label = " ".join(a.get_text(" ", strip=True).split())
+                assert target in entries, f"{doc}: {label} links to no entry"
+                targets.setdefault(label, set()).add(target)
+                labels.setdefault(target, set()).add(label)
+    assert targets
+    shared = {label: t for label, t in targets.items() if len(t) > 1}
+    assert not shared, f"labels naming several works: {shared}"
+    several = {t: lab for t, lab in labels.items() if len(lab) > 1}
+    assert not several, f"works cited under several labels: {several}"
+
+
+def test_no_two_bibliography_entries_share_an_author_year_label():
+    from pybtex.database import parse_file
+
+    seen = {}
+    for key, entry in parse_file(ROOT / "book" / "references.bib").entries.items():
+        people = entry.persons.get("author", [])
+        names = [" ".join(p.last_names) for p in people]
+        label = (names[0] + " et al." if len(names) > 2 else " and ".join(names)) + ", "
+        label += entry.fields.get("year", "n.d.")
+        assert label not in seen, f"{key} and {seen[label]} both render {label!r}"
+        seen[label] = key
+
+
+#: A reference number in brackets: the paper's, unless the text says so.
+_REF_NUMBER = re.compile(r"\bRefs?\.\s*\[\d+\]")
+
+
+def test_the_papers_reference_numbers_are_quoted_as_the_papers(built_book):
+    """The book's bibliography numbers its own list; "Ref. [4]" in a chapter must say it is the
+    paper's number. The API pages quote the docstrings, whose numbers the API index explains."""
+    problems = []
+    api_quotes = False
+    for doc in toc_documents():
+        text = _prose(_article(built_book, doc))
+        for m in _REF_NUMBER.finditer(text):
+            if doc.startswith("book/api/"):
+                api_quotes = True
+                continue
+            around = text[max(0, m.start() - 12) : m.end() + 14]
+            if "paper's Ref" not in around and "of the paper" not in around:
+                problems.append(f"{doc}: {around!r}")
+    assert not problems, "\n".join(problems)
+    if api_quotes:
+        index = _prose(_article(built_book, "book/api/index"))
+        assert "the paper's reference numbers" in index
+
+
+# -- equation numbers ------------------------------------------------------------------------
+
+
+def test_equation_numbers_beyond_20_are_stated_as_the_books_own(built_book):
+    numbers = set()
+    for doc in toc_documents():
+        for span in _article(built_book, doc).select("span.eqno"):
+            m = re.match(r"\((\d+)\)", span.get_text(strip=True))
+            if m:
+                numbers.add(int(m.group(1)))
+    assert set(range(1, 21)) <= numbers
+    assert max(numbers) > 20  # the chapter after the jam numbers its own
+    problems = []
+    for doc in toc_documents():
+        for p in _article(built_book, doc).find_all("p"):
+            text = " ".join(_prose(p).split())
+            claims = re.search(r"(equation numbers|keep the paper's numbers|Equations keep)", text)
+            if claims and "paper" in text and not ("beyond (20)" in text and "own" in text):
+                problems.append(f"{doc}: {text[:120]!r}")
+    assert not problems, "\n".join(problems)
+    intro = " ".join(_prose(_article(built_book, "book/intro")).split())
+    assert "beyond (20)" in intro and "book's own" in intro
+
+
+# -- the sense rule ----------------------------------------------------------------------------
+
+_NUM = r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?"
+_VEC = _NUM + r"(?:\s*,?\s+|\s*,\s*)" + _NUM + r"(?:\s*,?\s+|\s*,\s*)" + _NUM
+_LABELLED = re.compile(
+    r"(?P<label>[A-Za-z][\w'\- ()/|]*?)\s*(?:=|:|computed)\s*\[\s*(?P<v>" + _VEC + r")\s*\]"
+)
+#: Labels of returned axes (optimal, combined, max-min, mirror, any "axis" or "direction").
+_AXIS_LABEL = re.compile(
+    r"(^|[\s(])(a_?\d+|a_opt|a_r|s_?\d+|s_opt|s_k|axis|direction|resultant|twin)$", re.IGNORECASE
+)
+#: Prose before a glued 3-vector that makes it an axis.
+_AXIS_WORDS = re.compile(r"axis|axes|twin|mirror|\\mathbf\{?[as]\b|\\mathbf\{[as]\}|s_\{opt\}")
+
+
+def _vector(text):
+    return np.array([float(x) for x in re.split(r"[\s,]+", text.strip())])
+
+
+def _is_canonical(v):
+    """Whether the printed vector is in the sense of :func:`ftjam.checks.canonical_axis`."""
+    return float(canonical_axis(v) @ v) > 0.0
+
+
+def test_every_printed_axis_goes_through_the_one_sense_rule(built_book):
+    """Code outputs and glued values: an axis printed alone is in the canonical sense of
+    ftjam.checks.canonical_axis (first non-negligible component positive). A joint's axis
+    printed with its point or in a description is the joint's geometry (its sense is its
+    positive rotation) and the paper's printed values are quoted in the paper's senses; they are
+    left out."""
+    problems, checked = [], 0
+    for doc in toc_documents():
+        article = _article(built_book, doc)
+        for out in article.select("div.cell_output pre, div.output pre"):
+            for line in out.get_text().splitlines():
+                if any(word in line for word in ("point", "type =", "published")):
+                    continue  # a joint's geometry, a description's joint, the paper's value
+                for m in _LABELLED.finditer(line):
+                    label, v = m.group("label").strip(), _vector(m.group("v"))
+                    if v.size != 3 or not _AXIS_LABEL.search(label) or not v.any():
+                        continue
+                    checked += 1
+                    if not _is_canonical(v):
+                        problems.append(f"{doc}: {line.strip()[:90]}")
+        for span in article.select("span.pasted-text"):
+            m = re.fullmatch(r"\s*[\[(]\s*(" + _VEC + r")\s*[\])]\s*", span.get_text())
+            if not m:
+                continue
+            before = ""
+            for node in span.previous_elements:
+                if isinstance(node, str):
+                    before = node + before
+                    if len(before) > 80:
+                        break
+            if _AXIS_WORDS.search(before[-80:]):
+                checked += 1
+                if not _is_canonical(_vector(m.group(1))):
+                    problems.append(f"{doc}: ...{before[-50:]!r} {span.get_text()}")
+    assert checked > 20  # the pattern still finds the book's axes
+    assert not problems, "\n".join(problems)
+
+
+# -- numbers of captions and alt texts against their data -----------------------------------
+
+
+def _figure(built_book, doc, name):
+    """The caption and the alt text of the figure labelled ``name`` on page ``doc``."""
+    anchor = _article(built_book, doc).find(id=name)
+    assert anchor is not None, f"{doc} has no {name}"
+    figure = anchor if anchor.name == "figure" else anchor.find_parent("figure")
+    caption = " ".join(figure.find("figcaption").get_text(" ", strip=True).split())
+    return caption, " ".join(figure.find("img")["alt"].split())
+
+
+def test_chapter_one_figures_give_the_models_dimensions(built_book):
+    from ftjam.model import EXAMPLE_POSE
+
+    model = ftjam.example_manipulator()
+    g = model.geometry
+    caption, _ = _figure(built_book, "book/jam", "fig-manipulator")
+    height = float(re.search(r"P at height (\d\.\d+) m", caption).group(1))
+    assert height == pytest.approx(EXAMPLE_POSE[5], abs=5e-4)
+    _, alt = _figure(built_book, "book/jam", "fig-branch-dimensions")
+    value = {k: float(v) for k, v in re.findall(r"\b(b|L0|L1|e) = (\d\.\d+)", alt)}
+    assert value == pytest.approx({"b": g.b, "L0": g.L0, "L1": g.L1, "e": g.e}, abs=5e-4)
+    assert float(re.search(r"forearm, (\d\.\d+) long", alt).group(1)) == pytest.approx(
+        g.forearm, abs=5e-4
+    )
+    assert float(re.search(r"height (\d\.\d+)", alt).group(1)) == pytest.approx(
+        EXAMPLE_POSE[5], abs=5e-4
+    )
+    chain = model.chains(np.asarray(EXAMPLE_POSE))
+    above_mm = 1e3 * (chain.centre[0] - chain.P[0]) @ chain.R[0][:, 2]
+    assert float(re.search(r"S, (\d+) mm above the platform corner", alt).group(1)) == round(
+        above_mm
+    )
+    _, points = model.joint_axes_points(EXAMPLE_POSE)
+    x, z = (float(v) for v in re.search(r"near x = (-?\d\.\d+), z = (\d\.\d+)", alt).groups())
+    assert (x, z) == pytest.approx((points[0, 1, 0], points[0, 1, 2]), abs=5e-3)
+    assert float(re.search(r"B1 at x = (-?\d\.\d+)", alt).group(1)) == pytest.approx(
+        points[0, 0, 0], abs=5e-2
+    )
+
+
+def _quadrant(axis):
+    from ftjam.plotting import fold_to_upper, lambert_project
+
+    x, y = lambert_project(fold_to_upper(axis)[0])
+    return ("upper" if y > 0 else "lower") + "-" + ("left" if x < 0 else "right")
+
+
+def test_example_hemisphere_map_places_each_marker_where_the_data_is(built_book):
+    """Fig. fig-example-f1f3: star (s_opt), grey cross (mirror) and green square (max-min axis)
+    with the legend of ftjam.plotting.hemisphere.OTHER_MARKERS, in the lobes the data gives."""
+    import ftjam.reproduction as rep
+    from ftjam.methods import max_min_method
+    from ftjam.model import ACTIVE, EXAMPLE_POSE, LOCATION_A
+    from ftjam.plotting import fold_to_upper, lambert_project
+    from ftjam.plotting.hemisphere import OTHER_MARKERS
+
+    model = ftjam.example_manipulator()
+    J = model.branch_jacobians(EXAMPLE_POSE)[0]
+    p_r = LOCATION_A.p_r(model, EXAMPLE_POSE)
+    cases = [ftjam.failure_case(J, j, p_r) for j in ACTIVE[0]]
+    B, d = np.array([c[0] for c in cases]), np.array([c[1] for c in cases])
+    result = ftjam.combine(B, d)
+    mirror, _ = rep.mirror_axis(result)
+    maxmin = max_min_method(B, d).axis
+    caption, alt = _figure(built_book, "notebooks/example", "fig-example-f1f3")
+    assert OTHER_MARKERS["mirror axis"][0] == "X" and OTHER_MARKERS["max-min axis"][0] == "s"
+    assert "mirror (grey cross)" in caption and "max-min axis (green square)" in caption
+    star = re.search(r"red star sits in the (\w+-\w+) lobe", alt)
+    pair = re.search(r"grey cross and, just below it, a green square sit in the (\w+-\w+)", alt)
+    assert star and pair, alt
+    assert star.group(1) == _quadrant(result.s_opt)
+    assert pair.group(1) == _quadrant(mirror) == _quadrant(maxmin)
+    height = {k: lambert_project(fold_to_upper(v)[0])[1] for k, v in (("m", maxmin), ("x", mirror))}
+    assert height["m"] < height["x"]  # "just below"
+
+
+def test_interactive_default_view_alt_text_gives_the_computed_ratio(built_book):
+    from ftjam.interactive import interactive_state
+
+    state = interactive_state()
+    caption, alt = _figure(built_book, "notebooks/interactive", "fig-interactive-default")
+    assert float(re.search(r"f = (\d\.\d+)", alt).group(1)) == pytest.approx(state.f, abs=5e-4)
+    assert "default values" in caption
