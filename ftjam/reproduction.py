@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import TOL, tied_with_best
+from .checks import TOL, canonical_sign, tied_with_best
 from .combination import combine, optimal_ratios
 from .failure import (
     constraint_wrench,
@@ -382,13 +382,14 @@ def mirror_axis(result):
     Returns
     -------
     s_mirror : numpy.ndarray, shape (3,)
+        In the canonical sense of :func:`ftjam.checks.canonical_sign`, like every returned axis.
     f_mirror : numpy.ndarray, shape (2,)
 
     Examples
     --------
     >>> s, f = mirror_axis(example_quantities()["result"])
     >>> np.round(s, 3).tolist()
-    [-0.688, -0.707, 0.165]
+    [0.688, 0.707, -0.165]
     """
     if result.K != 2:
         raise ValueError(f"result must combine two failure cases, got K = {result.K}")
@@ -397,7 +398,7 @@ def mirror_axis(result):
     norm = float(np.linalg.norm(total))
     if norm <= TOL:
         raise ValueError("the two axes are equal: the mirror axis is undefined")
-    s = total / norm
+    s = canonical_sign(total / norm)
     return s, optimal_ratios(result.B, result.d, s)
 
 

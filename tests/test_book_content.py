@@ -252,7 +252,7 @@ def test_equation_numbers_beyond_20_are_stated_as_the_books_own(built_book):
 _NUM = r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?"
 _VEC = _NUM + r"(?:\s*,?\s+|\s*,\s*)" + _NUM + r"(?:\s*,?\s+|\s*,\s*)" + _NUM
 _LABELLED = re.compile(
-    r"(?P<label>[A-Za-z][\w'\- ()/|]*?)\s*(?:=|:|computed)\s*\[\s*(?P<v>" + _VEC + r")\s*\]"
+    r"(?P<label>[A-Za-z][\w'\- ()/|]*?)\s*(?:=|:|computed)?\s*\[\s*(?P<v>" + _VEC + r")\s*\]"
 )
 #: Labels of returned axes (optimal, combined, max-min, mirror, any "axis" or "direction").
 _AXIS_LABEL = re.compile(

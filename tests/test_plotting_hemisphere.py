@@ -137,3 +137,19 @@ def test_each_named_axis_has_one_marker_whatever_else_is_drawn():
     assert other_markers({"x": [1, 0, 0]})["x"][0] not in {m for m, _ in OTHER_MARKERS.values()}
     with pytest.raises(ValueError, match="OTHER_MARKERS"):
         other_markers({f"axis {k}": [1, 0, 0] for k in range(9)})
+
+
+def test_many_candidates_are_drawn_small_and_thin_edged():
+    """Hundreds of candidates (a study) must not bury the map under overlapping circles."""
+    from ftjam.plotting.hemisphere import MANY_CANDIDATES
+
+    rng = np.random.default_rng(7)
+    for K in (MANY_CANDIDATES // 2, 5 * MANY_CANDIDATES):
+        B = np.array([0.3, 0.8, 0.5]) + 0.3 * rng.normal(size=(K, 3))
+        ax = plot_axis_hemisphere(ftjam.combine(B, rng.uniform(0.3, 0.6, size=K)), legend=False)
+        (S,) = by_gid(ax.collections, "S")
+        if K > MANY_CANDIDATES:
+            assert S.get_sizes().max() < 25.0 and S.get_linewidths().max() <= 0.25
+        else:
+            assert S.get_sizes().max() > 100.0
+        plt.close("all")

@@ -170,3 +170,12 @@ def test_align_to_published_flips_only_quantities_printed_up_to_sign():
         align_to_published([1.0], "nope")
     with pytest.raises(ValueError, match="computed must have shape"):
         align_to_published([1.0, 2.0], "s_opt")
+
+
+def test_the_mirror_axis_is_returned_in_the_canonical_sense(quantities):
+    """Like every axis a public function returns, the mirror axis goes through the sense rule."""
+    from ftjam.checks import canonical_sign
+
+    s_m, _ = rep.mirror_axis(quantities["result"])
+    np.testing.assert_array_equal(s_m, canonical_sign(s_m))
+    np.testing.assert_array_equal(s_m, canonical_sign(-s_m))

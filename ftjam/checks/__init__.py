@@ -60,11 +60,13 @@ that noise could flip deterministic:
 * **The sense rule** (:func:`canonical_sign`, :func:`canonical_axis`): an axis or a null-space
   vector is defined up to sign; the package returns the sense whose first non-negligible
   component (larger than ``TOL`` times the largest) is positive. Every axis a public function
-  returns passes through it. Two arrays keep a sense on purpose, because eqs. (17)-(18) add
-  their columns: ``CombineResult.S``, the columns ``B_k / |B_k|`` of eq. (13) in the senses of
+  returns passes through it, except the axis sets of eqs. (13)-(18), which keep a sense on
+  purpose because eqs. (17)-(18) add their columns: ``CombineResult.S`` and
+  ``ftjam.combination.axis_set``, the columns ``B_k / |B_k|`` of eq. (13) in the senses of
   ``B`` (which follow from the sense rule applied to the constraint wrench ``N``, not to the
-  axis), and ``CombineResult.S_aligned``, the realigned senses. Their columns are printed as
-  axes only through :func:`canonical_axis`.
+  axis), and ``CombineResult.S_aligned`` and the building blocks ``realign_axes`` and
+  ``resultant_axis``, in the senses they are given. Their columns are printed as axes only
+  through :func:`canonical_axis`.
 * **The tie rule** (:func:`tied_with_best`, :func:`choose_axis`): two scores are tied when they
   differ by at most ``TOL * max(1, |best|)``. Among tied axes the package picks the
   lexicographically largest in the canonical sense, comparing components within ``TOL``

@@ -284,6 +284,9 @@ def plot_hemisphere_axes(
     return ax
 
 
+#: Above this many candidates the map draws them as small thin-edged circles.
+MANY_CANDIDATES = 40
+
 #: The one legend of the hemisphere maps: each named axis has its own marker and colour in every
 #: figure (a square is always the max-min axis, a plus the global maximum of ``w``).
 OTHER_MARKERS = {
@@ -392,11 +395,12 @@ def plot_axis_hemisphere(
     plot_hemisphere_frame(ax)
     lw = result.log_w / np.log(10.0)
     zero = ~np.isfinite(lw)
+    many = result.K > MANY_CANDIDATES  # small, thin-edged circles that do not bury the map
+    big, edge = (24.0, 0.25) if many else (200.0, 0.8)
     S = result.S.T
     if np.any(~zero):
         vals = lw[~zero]
         span = max(float(vals.max() - vals.min()), 1e-12)
-        big = 200.0 if result.K <= 40 else 60.0  # many candidates: smaller circles
         sizes = 0.2 * big + 0.8 * big * (vals - vals.min()) / span
         plot_hemisphere_axes(
             S[~zero],
@@ -407,7 +411,7 @@ def plot_axis_hemisphere(
             vmin=max(vals.min(), floor),
             vmax=max(vals.max(), floor + 1e-9),
             edgecolors="k",
-            linewidths=0.8,
+            linewidths=edge,
             gid="S",
             label=r"candidates $\mathbf{s}_k$ (size, colour: $\log_{10} w_k$)",
         )
@@ -420,8 +424,8 @@ def plot_axis_hemisphere(
             ax,
             color="none",
             edgecolors="0.25",
-            linewidths=1.5,
-            size=90,
+            linewidths=0.6 if many else 1.5,
+            size=30 if many else 90,
             gid="S" if np.all(zero) else "S_zero",
             label=r"candidates with $w_k = 0$",
         )

@@ -88,7 +88,11 @@ def plot_axis_sets(result, ax=None, labels=None, legend=True, view="auto"):
     ax = _axes3d(ax, figsize=(10.0, 8.5))
     if camera is not None:
         ax.view_init(*camera)
-    plot_unit_sphere(ax)
+    plot_unit_sphere(ax, resolution=12, alpha=0.2)  # a light sphere, no grid: the axes stand out
+    ax.grid(False)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.pane.set_fill(False)
+        axis.pane.set_edgecolor("0.85")
     colors = [CASE_COLORS[k % len(CASE_COLORS)] for k in range(K)]
     plot_axes_on_sphere(
         r.S, ax, colors=colors, linewidth=1.0, linestyle=":", marker=".", gid="S", label="S"
