@@ -394,3 +394,30 @@ def test_interactive_default_view_alt_text_gives_the_computed_ratio(built_book):
     caption, alt = _figure(built_book, "notebooks/interactive", "fig-interactive-default")
     assert float(re.search(r"f = (\d\.\d+)", alt).group(1)) == pytest.approx(state.f, abs=5e-4)
     assert "default values" in caption
+
+
+def test_fragility_exercise_figure_alt_text_gives_the_sweeps_values(built_book):
+    """The figure of the exercise on moving along y: the values its alt text reads off the
+    charts are the sweep's (the y component of s_opt, the two ratios, the max-min level)."""
+    from ftjam.plotting.fragility import fragility_sweep
+
+    sweep = fragility_sweep([-0.004, -0.002, 0.002, 0.004], "p_y")
+    _, alt = _figure(built_book, "book/many_cases", "fig-fragility-py")
+    neg, pos = (
+        float(v)
+        for v in re.search(
+            r"about ([-+]\d\.\d) for the two negative offsets and about ([-+]\d\.\d)", alt
+        ).groups()
+    )
+    np.testing.assert_allclose(sweep.library_s[:2, 1], neg, atol=0.05)
+    np.testing.assert_allclose(sweep.library_s[2:, 1], pos, atol=0.05)
+    low, high = (
+        float(v) for v in re.search(r"flat lines near (\d\.\d) and (\d\.\d)", alt).groups()
+    )
+    np.testing.assert_allclose(np.sort(sweep.library_f, axis=1), [[low, high]] * 4, atol=0.05)
+    assert "just above zero" in alt and np.all(
+        (sweep.pair_library_min_f > 0) & (sweep.pair_library_min_f < 0.05)
+    )
+    assert "just above 1" in alt and np.all(
+        (sweep.pair_max_min_f > 1) & (sweep.pair_max_min_f < 1.05)
+    )

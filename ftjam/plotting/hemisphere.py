@@ -49,6 +49,8 @@ __all__ = [
     "plot_axis_hemisphere",
     "other_markers",
     "OTHER_MARKERS",
+    "SPARE_MARKERS",
+    "MANY_CANDIDATES",
 ]
 
 #: Elevations (degrees above the horizontal plane) of the drawn circles.
