@@ -173,9 +173,13 @@ def test_every_citation_label_names_one_bibliography_entry(built_book):
     targets, labels = {}, {}
     for doc in toc_documents():
         for span in _article(built_book, doc).select("span.bibtex-citation, span.citation"):
-            for a in span.find_all("a", href=True):
+            links = span.find_all("a", href=True)
+            for a in links:
                 target = a["href"].split("#")[-1]
-                label = " ".join(a.get_text(" ", strip=True).split())
+                # one citation: "Roberts and Maciejewski [1996]" (textual, the year linked) and
+                # "[Roberts and Maciejewski, 1996]" (in brackets) are the same label
+                text = span.get_text(" ", strip=True) if len(links) == 1 else a.get_text(" ")
+                label = " ".join(re.sub(r"[\[\],]", " ", text).split())
                 assert target in entries, f"{doc}: {label} links to no entry"
                 targets.setdefault(label, set()).add(target)
                 labels.setdefault(target, set()).add(label)
@@ -354,7 +358,7 @@ def test_chapter_one_figures_give_the_models_dimensions(built_book):
 def _quadrant(axis):
     from ftjam.plotting import fold_to_upper, lambert_project
 
-    x, y = lambert_project(fold_to_upper(axis)[0])
+    x, y = lambert_project(fold_to_upper(axis)[0])[0]
     return ("upper" if y > 0 else "lower") + "-" + ("left" if x < 0 else "right")
 
 
@@ -383,7 +387,9 @@ def test_example_hemisphere_map_places_each_marker_where_the_data_is(built_book)
     assert star and pair, alt
     assert star.group(1) == _quadrant(result.s_opt)
     assert pair.group(1) == _quadrant(mirror) == _quadrant(maxmin)
-    height = {k: lambert_project(fold_to_upper(v)[0])[1] for k, v in (("m", maxmin), ("x", mirror))}
+    height = {
+        k: lambert_project(fold_to_upper(v)[0])[0, 1] for k, v in (("m", maxmin), ("x", mirror))
+    }
     assert height["m"] < height["x"]  # "just below"
 
 
