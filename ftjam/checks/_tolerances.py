@@ -1,5 +1,6 @@
-"""The package's tolerances: the one decision tolerance ``TOL``, the realignment's, and the
-restoration rule's defaults (the precision of a description and the actuator band)."""
+"""The package's tolerances: ``TOL`` (zero and equal), the realignment's ``REALIGN_TOL`` (a
+fragile sense choice), and the restoration rule's defaults (the precision of a description and
+the actuator band)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ __all__ = [
     "MAX_TORQUE_RATIO",
 ]
 
-#: The one tolerance of the package: relative to the scale of the quantity compared.
+#: The decision tolerance of "is this zero, are these equal": relative to the scale of the
+#: quantity compared (the realignment's fragility is decided by :data:`REALIGN_TOL`).
 TOL = 1e-9
 
 #: The realignment's decision tolerance (relative): a sense choice of eqs. (17)-(18) whose

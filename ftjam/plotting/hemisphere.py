@@ -47,6 +47,10 @@ __all__ = [
     "plot_hemisphere_field",
     "plot_hemisphere_axes",
     "plot_axis_hemisphere",
+    "other_markers",
+    "OTHER_MARKERS",
+    "SPARE_MARKERS",
+    "MANY_CANDIDATES",
 ]
 
 #: Elevations (degrees above the horizontal plane) of the drawn circles.
@@ -282,6 +286,56 @@ def plot_hemisphere_axes(
     return ax
 
 
+#: Above this many candidates the map draws them as small thin-edged circles.
+MANY_CANDIDATES = 40
+
+#: The one legend of the hemisphere maps: each named axis has its own marker and colour in every
+#: figure (a square is always the max-min axis, a plus the global maximum of ``w``).
+OTHER_MARKERS = {
+    "max-min axis": ("s", "C2"),
+    "global max of w": ("P", "C3"),
+    "mirror axis": ("X", "0.55"),
+}
+
+#: Markers for names outside :data:`OTHER_MARKERS`, in order; never one of its markers.
+SPARE_MARKERS = (("v", "C4"), ("h", "C5"), ("p", "C6"), ("<", "C8"))
+
+
+def other_markers(others):
+    """The marker and colour of each named axis of :func:`plot_axis_hemisphere`'s ``others``.
+
+    A name of :data:`OTHER_MARKERS` always gets its own marker, whatever else is drawn; other
+    names get the :data:`SPARE_MARKERS` in order, none of which means anything else.
+
+    Parameters
+    ----------
+    others : dict of str to array_like shape (3,)
+
+    Returns
+    -------
+    dict of str to (str, str)
+        ``name -> (marker, colour)``, in the order of ``others``.
+
+    Raises
+    ------
+    ValueError
+        If there are more unknown names than :data:`SPARE_MARKERS`.
+
+    Examples
+    --------
+    >>> other_markers({"mirror axis": [0, 0, 1], "max-min axis": [1, 0, 0]})
+    {'mirror axis': ('X', '0.55'), 'max-min axis': ('s', 'C2')}
+    """
+    unknown = [name for name in others if name not in OTHER_MARKERS]
+    if len(unknown) > len(SPARE_MARKERS):
+        raise ValueError(
+            f"others names {len(unknown)} axes outside OTHER_MARKERS; at most "
+            f"{len(SPARE_MARKERS)} can be drawn with markers of their own"
+        )
+    spare = dict(zip(unknown, SPARE_MARKERS, strict=False))
+    return {name: OTHER_MARKERS.get(name, spare.get(name)) for name in others}
+
+
 def plot_axis_hemisphere(
     result, ax=None, others=None, field="log_w", labels=None, legend=True, floor=-6.0
 ):
@@ -291,7 +345,8 @@ def plot_axis_hemisphere(
     ``w(s)``). On it: the candidates ``s_k`` (eq. 13) as circles whose size and colour show
     ``log10 w_k`` (eq. 16; a zero weight is an open grey circle), ``u1(S_w)`` as a black
     triangle (omitted when undefined), ``s_opt`` (eq. 18) as a red star, and any other axes given
-    in ``others`` as labelled squares.
+    in ``others`` with the one legend of :func:`other_markers` (the max-min axis a green square,
+    the global maximum of ``w`` a red plus, a mirror axis a grey cross).
 
     Parameters
     ----------
@@ -342,11 +397,12 @@ def plot_axis_hemisphere(
     plot_hemisphere_frame(ax)
     lw = result.log_w / np.log(10.0)
     zero = ~np.isfinite(lw)
+    many = result.K > MANY_CANDIDATES  # small, thin-edged circles that do not bury the map
+    big, edge = (24.0, 0.25) if many else (200.0, 0.8)
     S = result.S.T
     if np.any(~zero):
         vals = lw[~zero]
         span = max(float(vals.max() - vals.min()), 1e-12)
-        big = 200.0 if result.K <= 40 else 60.0  # many candidates: smaller circles
         sizes = 0.2 * big + 0.8 * big * (vals - vals.min()) / span
         plot_hemisphere_axes(
             S[~zero],
@@ -357,7 +413,7 @@ def plot_axis_hemisphere(
             vmin=max(vals.min(), floor),
             vmax=max(vals.max(), floor + 1e-9),
             edgecolors="k",
-            linewidths=0.8,
+            linewidths=edge,
             gid="S",
             label=r"candidates $\mathbf{s}_k$ (size, colour: $\log_{10} w_k$)",
         )
@@ -370,8 +426,8 @@ def plot_axis_hemisphere(
             ax,
             color="none",
             edgecolors="0.25",
-            linewidths=1.5,
-            size=90,
+            linewidths=0.6 if many else 1.5,
+            size=30 if many else 90,
             gid="S" if np.all(zero) else "S_zero",
             label=r"candidates with $w_k = 0$",
         )
@@ -393,13 +449,12 @@ def plot_axis_hemisphere(
         linewidths=0.6,
         label=r"$\mathbf{s}_{opt}$ (eq. 18)",
     )
-    markers = ("s", "P", "X", "D", "v", "h")
-    for k, (name, axis) in enumerate(others.items()):
+    for k, (name, (marker, color)) in enumerate(other_markers(others).items()):
         plot_hemisphere_axes(
-            axis,
+            others[name],
             ax,
-            marker=markers[k % len(markers)],
-            color=f"C{k + 2}",
+            marker=marker,
+            color=color,
             size=110,
             edgecolors="k",
             linewidths=0.6,
