@@ -77,6 +77,31 @@ def test_pruned_fragile_candidates_get_their_exact_weights(x, weighted):
     assert full.fragile and pruned.pruning["kept_by_pruning"] < len(B) / 2
     assert full.degenerate == (x == 0.0)
     assert pruned.log_w_exact[-8:].all()  # the fragile ones, evaluated for their order
+    # and they cost their own columns of G, not every candidate's: the weights of the
+    # cluster lie far above theirs (lower bounds) and cannot change their order
+    stats = pruned.pruning
+    assert stats["kept"] <= stats["kept_by_pruning"] + 8 < len(B) / 2
+    assert stats["order_candidates"] == 0
+    assert_same_combination(full, pruned)
+
+
+@pytest.mark.parametrize("weighted", [False, True])
+def test_candidates_beside_near_tied_fragile_weights_are_evaluated(weighted):
+    # mirror twins perpendicular to a heavy cluster (fragile, tied in pairs) and rows a
+    # little off that plane (not fragile, |u1 . s| = 2e-6), whose weights lie within a run of
+    # REALIGN_TOL steps of the twins': the twins' order may depend on them, so the pruned
+    # path evaluates them too, and only them beyond the pruning and the fragile ones
+    signs = np.array([[1, 1, 1], [1, -1, 1], [1, 1, -1], [1, -1, -1]])
+    twins = np.vstack([[0.0, 1.0, 0.2] * signs, [0.0, 0.3, 1.0] * signs])
+    beside = np.vstack([[2e-6, 1.0, 0.2] * signs, [2e-6, 0.3, 1.0] * signs])
+    B = np.vstack([_around_x(250, spread=0.6), twins, beside])
+    full, pruned = _both(B, np.ones(len(B)), weighted, 4, 4)
+    fragile = np.abs(full.u1 @ full.S) <= 1e-6
+    assert full.fragile and fragile[-16:-8].all() and not fragile[-8:].any()
+    assert pruned.log_w_exact[-16:].all()
+    stats = pruned.pruning
+    assert 0 < stats["order_candidates"] <= 8
+    assert stats["kept"] <= stats["kept_by_pruning"] + 8 + stats["order_candidates"]
     assert_same_combination(full, pruned)
 
 

@@ -19,6 +19,7 @@ from conftest import (
     random_unit,
 )
 from ftjam.checks import TOL
+from ftjam.combination._weights import _BLOCK_CASES, _kernel_inputs, _log_weight_columns
 
 
 @given(failure_cases(K=12))
@@ -72,3 +73,58 @@ def test_zero_ratio_threshold_is_the_named_tolerance():
     S = np.array([[1.0, np.sqrt(1 - (2 * TOL) ** 2)], [0.0, 2 * TOL], [0.0, 0.0]])
     G = ftjam.ratio_matrix(B, [1.0, 1.0], S)
     assert G[1, 0] == 0.0 and G[1, 1] > 0.0
+
+
+def _kernel_case(seed, K):
+    rng = np.random.default_rng(seed)
+    axis = random_unit(rng)
+    B = axis + 0.4 * rng.normal(size=(K, 3))  # a broad cluster: weights far apart
+    d = rng.uniform(0.5, 1.5, size=K)
+    UT, base = _kernel_inputs(B, d)
+    return UT, base, np.ascontiguousarray(UT[:, rng.choice(K, 40, replace=False)].T)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_kernel_leaves_a_sum_below_stop_with_an_upper_bound(seed):
+    # more cases than a block holds, so that a partial sum can be left before the end
+    K = 2 * _BLOCK_CASES + 1000
+    UT, base, cols = _kernel_case(seed, K)
+    exact = _log_weight_columns(cols, UT, base)
+    stop = float(np.median(exact))
+    value, done, terms = _log_weight_columns(cols, UT, base, stop)
+    assert done.any() and not done.all()
+    # the sums run to the end are the kernel's, to the last bit; the others are left below
+    # stop with an upper bound of the kernel's value
+    np.testing.assert_array_equal(value[done], exact[done])
+    assert np.all(value[~done] < stop) and np.all(value[~done] >= exact[~done])
+    assert np.all(exact[~done] < stop)
+    assert done.sum() * K <= terms < cols.shape[0] * K
+
+
+def test_the_kernel_gives_a_candidate_the_same_value_in_any_batch():
+    UT, base, cols = _kernel_case(3, _BLOCK_CASES + 777)
+    alone = np.concatenate([_log_weight_columns(cols[k : k + 1], UT, base) for k in range(40)])
+    np.testing.assert_array_equal(_log_weight_columns(cols, UT, base), alone)
+    np.testing.assert_array_equal(_log_weight_columns(cols[::-1].copy(), UT, base), alone[::-1])
+
+
+def test_the_zero_rule_is_found_in_any_group_of_a_block():
+    # isotropic rows: many groups of 16 cosines have a product below the suspect level, and a
+    # few rows are perpendicular to a candidate (a zero ratio) at every place of a group
+    rng = np.random.default_rng(4)
+    K = _BLOCK_CASES + 300
+    B = rng.normal(size=(K, 3))
+    cand = random_unit(rng)
+    other = np.cross(cand, random_unit(rng))
+    for g in rng.choice(K, 5, replace=False):
+        B[g] = other * rng.uniform(0.5, 2.0)
+    d = np.ones(K)
+    UT, base = _kernel_inputs(B, d)
+    cols = np.vstack([cand, UT[:, :30].T])
+    got = _log_weight_columns(cols, UT, base)
+    cos = np.abs(cols @ UT)
+    want_zero = (cos <= TOL).any(axis=1)
+    assert want_zero[0] and np.array_equal(np.isneginf(got), want_zero)
+    with np.errstate(divide="ignore"):
+        plain = np.log(cos).sum(axis=1) + base
+    np.testing.assert_allclose(got[~want_zero], plain[~want_zero], rtol=1e-12)

@@ -72,16 +72,22 @@ need far less. Write ``log w_k = sum_g log|cos(u_g, s_k)| + sum_g log(|B_g| / d_
   ``log w_opt`` (eqs. 18-20), the fragility test and the guarantee's best single axis (the
   largest weight, exact) cost ``O(K)``.
 * The robust realignment places the fragile candidates in decreasing order of weight, and that
-  order needs their weights exactly (and, for its groups of weights within ``REALIGN_TOL``,
-  the weights of any candidate that may lie among them). The pruned path evaluates exactly
-  the fragile candidates that it dropped, then every dropped candidate whose bound reaches the
-  smallest nonzero weight of a fragile one; a candidate below that comes after every fragile
-  one of nonzero weight and changes none of their places. A few
-  candidates near the plane ``u1^perp`` cost a few columns of ``G``; a fragile *gap* (the two
-  largest singular values of ``S_w`` within ``REALIGN_TOL``) makes every candidate fragile,
-  and the pruned path then evaluates every weight, at the full path's cost (still without a
-  ``K x K`` array). ``pruning["kept_by_pruning"]`` counts the candidates the pruning kept,
-  ``pruning["kept"]`` all those evaluated exactly.
+  order needs their weights exactly. Two fragile weights more than ``2 REALIGN_TOL`` apart
+  come in the order of their values whatever lies between them; only a fragile weight within
+  that of another (*near-tied*, as mirror twins are) can share a group of weights within
+  ``REALIGN_TOL`` with it, and that group is set by the run of weights, each within
+  ``REALIGN_TOL`` of the next, that holds it: at most ``K`` steps, so within ``K REALIGN_TOL``
+  above the near-tied weight (a candidate below it comes after it in the scan and cannot move
+  it). The pruned path evaluates exactly the fragile candidates, then only the dropped ones
+  whose upper bound reaches such a window and whose lower bound (the angular bound of each
+  cell the plane ``s^perp`` misses) does not pass it, each left as soon as its partial sum
+  falls below the window. So **a fragile candidate costs one column of ``G``** (``K``
+  terms), a near-tied pair in addition the candidates whose weights may lie next to theirs
+  (``pruning["order_candidates"]``), usually none; a fragile *gap* (the two largest singular
+  values of ``S_w`` within ``REALIGN_TOL``) makes every candidate fragile, and the pruned path
+  then evaluates every weight, at the full path's cost (still without a ``K x K`` array).
+  ``pruning["kept_by_pruning"]`` counts the candidates the pruning kept, ``pruning["kept"]``
+  all those evaluated exactly.
 * Ties with the largest weight (:func:`~ftjam.checks.tied_with_best`: within ``TOL *
   max(1, |log w|)``) lie far inside the margin unless ``|log w|`` exceeds ``4e10``; should it,
   the candidates within the tie tolerance are evaluated too.
@@ -109,21 +115,27 @@ The pruned path (:func:`pruned_log_weights`) bounds every cell, visits the cells
 first, bounds their candidates one by one, and evaluates exactly, best bound first, each
 candidate whose bound is within the margin of the largest exact ``log w`` found so far; the
 rest are dropped. An exact evaluation goes through the full path's kernel, a few candidates
-at a time: every exact ``log w_k`` is the full path's up to the rounding of the BLAS's
-three-term dot products (a few ulps of a cosine, which every decision's tolerance dwarfs), so
+at a time, block of cases after block: a partial sum of ``log|cos|`` is itself an upper bound
+of the whole (every term is at most a rounding above 0), so a candidate whose partial sum
+falls below the margin is dropped there with that bound (``pruning["stopped"]``). A sum run
+to the end is the full path's, the same operations in the same order (the cosines are
+``s_0 u_0 + s_1 u_1 + s_2 u_2`` left to right, without the BLAS, whose threads also made the
+kernel many times slower on a loaded machine and in worker processes), so
 the largest ``log w``, its index and every column of ``S_w`` that is not 0 are the full path's,
-the SVD sees the same matrix up to columns below half an ulp and that rounding, and ``u1``,
+the SVD sees the same matrix up to columns below half an ulp, and ``u1``,
 the singular values, the tie and fragility decisions, the senses (the paper's and the robust
 ones), the paper's and the returned ``s_opt``, the alternatives, the guarantee's fallback,
 ``f_opt``, ``log w_opt`` and the reasons are the same. The zero rule is the same (it
 is part of the kernel): a candidate with a zero ratio is exactly ``-inf`` when evaluated, and
 never dropped for being ``-inf`` otherwise (a dropped candidate's ``log_w`` is its finite
 bound even when its weight is 0). When many candidates have nearly equal weights nothing can be
-dropped (an all-equal set keeps every candidate; so does a single tight cluster of directions)
-and the pruned path costs what the full path costs; no ``K x K`` array is ever held (memory
-linear in ``K``). The bounds hold in exact arithmetic; the rounding of the full path's
-cosines, at most 3.3 in ``log w`` up to ``K = 5 * 10**6`` (:data:`PRUNE_MARGIN`), is absorbed by
-the factor ``exp(3.3)`` between ``exp(-40)`` and half an ulp.
+dropped (an all-equal set keeps every candidate; so does a single tight cluster of directions,
+as the cases of a location whose restorable cases all lie on one line, and a cluster in one
+plane keeps a sizeable fraction) and the pruned path costs what the full path costs; no
+``K x K`` array is ever held (memory linear in ``K``). The bounds hold in exact arithmetic;
+the rounding of the full path's cosines, at most 3.3 in ``log w`` up to ``K = 5 * 10**6``
+(:data:`PRUNE_MARGIN`), is absorbed by the factor ``exp(3.3)`` between ``exp(-40)`` and half an
+ulp.
 The results say which path ran (``method``), which log weights are exact (``log_w_exact``;
 the others hold their upper bounds, so ``log_w`` bounds the true weights everywhere) and how
 much work it took (``pruning``).

@@ -29,8 +29,7 @@ from ._pruning import (
     COMBINE_METHODS,
     PRUNE_FROM_K,
     _check_grid,
-    _count_work,
-    _evaluate_columns,
+    _fragile_weights,
     _pruned_log_weights,
 )
 from ._weights import (
@@ -434,15 +433,8 @@ def combine(
         if method == "pruned":
             # the order of the fragile candidates needs their exact weights, and those of the
             # candidates that may lie among them (module notes, "Pruning")
-            stats["chunks"] += _evaluate_columns(
-                S, UT, base, step, log_w, exact, np.flatnonzero(fragile)
-            )
-            low = log_w[fragile & np.isfinite(log_w)]
-            if low.size:
-                among = np.flatnonzero(~exact & (log_w >= low.min()))
-                stats["chunks"] += _evaluate_columns(S, UT, base, step, log_w, exact, among)
-            _count_work(stats, exact)
-        order = _fragile_order(log_w, fragile, realign_tol)
+            _fragile_weights(S, UT, base, step, log_w, exact, fragile, realign_tol, stats)
+        order = _fragile_order(np.where(exact, log_w, -np.inf), fragile, realign_tol)
         senses, ambiguous = _robust_senses(S, log_w, weights, senses, fragile, order, realign_tol)
         S_opt_aligned = S * senses
         s_opt, _ = _resultant_or_fallback(S_opt_aligned, weights, u1, determined, log_w, S)

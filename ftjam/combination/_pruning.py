@@ -16,6 +16,7 @@ from ._weights import (
     _chunk_columns,
     _kernel_inputs,
     _log_weight_columns,
+    _partial_slack,
     axis_set,
 )
 
@@ -181,16 +182,16 @@ def _cell_bounds(cells, block_entries):
     for a0 in range(0, M, block):
         cA = C[a0 : a0 + block]
         rA = rho[a0 : a0 + block, None]
-        phi = np.arccos(np.minimum(np.abs(cA @ C.T), 1.0)) - ANGLE_SLACK  # line angles
+        phi = np.arccos(np.minimum(np.abs(_dots(cA, C)), 1.0)) - ANGLE_SLACK  # line angles
         far = phi + rA + rho < right
         crude = n * np.log(
             np.minimum(1.0, np.cos(np.clip(phi - rA - rho, 0.0, None)) + DOT_ROUNDING)
         )
-        mc = cA @ m.T  # nonzero on far pairs: m_B lies in the cone over cap B
+        mc = _dots(cA, m)  # nonzero on far pairs: m_B lies in the cone over cap B
         mc_far = np.where(far, mc, 1.0)
         log_mc = np.log(np.abs(mc_far))
         at_centre = np.where(far, L + n * log_mc, 0.0).sum(axis=1)
-        grad = np.where(far, n / mc_far, 0.0) @ m  # (a, 3)
+        grad = np.einsum("ij,jk->ik", np.where(far, n / mc_far, 0.0), m)  # (a, 3)
         grad -= np.sum(grad * cA, axis=1, keepdims=True) * cA
         tangent = at_centre + np.linalg.norm(grad, axis=1) * np.tan(rA[:, 0])
         psi = np.arccos(np.minimum(np.abs(mc_far) / m_norm, 1.0)) - ANGLE_SLACK
@@ -199,6 +200,11 @@ def _cell_bounds(cells, block_entries):
         ).sum(axis=1)
         out[a0 : a0 + block] = np.minimum(tangent, pairwise) + np.where(far, 0.0, crude).sum(axis=1)
     return out
+
+
+def _dots(A, Bm):
+    """``A @ Bm.T`` for rows of 3-vectors, without the BLAS (see :func:`_weights._cosines`)."""
+    return np.einsum("ij,kj->ik", A, Bm)
 
 
 def _candidate_bounds(s, cells, threshold, max_terms):
@@ -220,12 +226,13 @@ def _candidate_bounds(s, cells, threshold, max_terms):
     rows_per = max(1, _BOUND_ENTRIES // cells.M)
     for r0 in range(0, s.shape[0], rows_per):
         sc = s[r0 : r0 + rows_per]
-        cs = np.abs(sc @ C.T)
+        cs = np.abs(_dots(sc, C))
         near = cs <= sin_rho
-        lm = np.abs(sc @ m.T)
+        lm = np.abs(_dots(sc, m))
         lm[near] = 1.0
         np.log(lm, out=lm)
-        bound = L_all - near @ L + lm @ n  # Jensen's bound of the cells the plane misses
+        # Jensen's bound of the cells the plane misses
+        bound = L_all - np.einsum("ij,j->i", near.astype(float), L) + np.einsum("ij,j->i", lm, n)
         rows, cols = np.nonzero(near)
         if rows.size:
             angular = n[cols] * np.log(np.minimum(1.0, cs[rows, cols] + chord[cols]))
@@ -294,14 +301,16 @@ def _pruned_log_weights(S, UT, base, step, grid):
     cell_ub = _cell_bounds(cells, _BOUND_ENTRIES) + base
     log_w = cell_ub[cells.cell]  # an upper bound of every log w_k, tightened below
     exact = np.zeros(K, dtype=bool)
-    stats = {"bounded": 0, "bound_terms": 0, "chunks": 0}
+    stats = _new_stats()
     best = -np.inf
 
-    def evaluate(ks):
+    def evaluate(ks, stop=None):
         nonlocal best
         ks = np.asarray(ks, dtype=np.int64)
-        stats["chunks"] += _evaluate_columns(S, UT, base, step, log_w, exact, ks)
-        best = max(best, float(log_w[ks].max()))
+        _evaluate_columns(S, UT, base, step, log_w, exact, ks, stats, stop)
+        done = ks[exact[ks]]
+        if done.size:
+            best = max(best, float(log_w[done].max()))
 
     by_cell = np.argsort(-cell_ub, kind="stable")
     # a first lower bound: the most central candidate of the best-bounded cells
@@ -337,40 +346,61 @@ def _pruned_log_weights(S, UT, base, step, grid):
             stats["bounded"] += cand.size
             stats["bound_terms"] += terms
             log_w[cand] = np.minimum(log_w[cand], ub + base)
-        # best bound first, ``step`` candidates at a time, while the bounds reach the margin
+        # best bound first, ``step`` candidates at a time, while the bounds reach the margin;
+        # a sum found below the margin before its end is left there (an upper bound)
         cand = cand[np.argsort(-log_w[cand], kind="stable")]
         for p0 in range(0, cand.size, step):
             picks = cand[p0 : p0 + step]
             picks = picks[log_w[picks] >= best - margin]
             if not picks.size:
                 break
-            evaluate(picks)
+            evaluate(picks, best - margin)
     # the tie rule's margin (tied_with_best) is far below PRUNE_MARGIN for any log w short of
     # 4e10 in size; should it not be, the candidates within it are evaluated too
     if np.isfinite(best):
         tie = TOL * max(1.0, abs(best))
         if tie >= margin:
             late = np.flatnonzero(~exact & (log_w >= best - tie))
-            stats["chunks"] += _evaluate_columns(S, UT, base, step, log_w, exact, late)
+            _evaluate_columns(S, UT, base, step, log_w, exact, late, stats)
     stats.update(method="pruned", K=K, grid=grid, cells=M, cells_visited=visited, margin=margin)
     return log_w, exact, _count_work(stats, exact)
 
 
-def _evaluate_columns(S, UT, base, step, log_w, exact, ks):
+def _new_stats():
+    """The counters of the pruned path (see :func:`pruned_log_weights`)."""
+    return {"bounded": 0, "bound_terms": 0, "chunks": 0, "stopped": 0, "stopped_terms": 0}
+
+
+def _evaluate_columns(S, UT, base, step, log_w, exact, ks, stats, stop=None):
     """Evaluate exactly the log weights of the candidates ``ks``, ``step`` columns at a time.
 
     Through the kernel of :func:`log_weights` (:func:`_log_weight_columns`): each value is a
     row of the same computation, the same three-term dot products and the same order of the
-    products and sums, whichever columns share its batch. Writes ``log_w`` and ``exact`` in
-    place; returns the number of batches (candidates already exact are skipped).
+    products and sums, whichever columns share its batch. With ``stop``, a candidate whose
+    partial sum falls below ``stop`` is left with that upper bound (``log_w`` lowered to it,
+    not exact). Writes ``log_w`` and ``exact`` in place and counts the batches and terms in
+    ``stats`` (candidates already exact are skipped).
     """
+    K = S.shape[1]
     ks = np.asarray(ks, dtype=np.int64)
     ks = ks[~exact[ks]]
     for p0 in range(0, ks.size, step):
         picks = ks[p0 : p0 + step]
-        log_w[picks] = _log_weight_columns(np.ascontiguousarray(S[:, picks].T), UT, base)
-        exact[picks] = True
-    return -(-ks.size // step)
+        cols = np.ascontiguousarray(S[:, picks].T)
+        if stop is None:
+            log_w[picks] = _log_weight_columns(cols, UT, base)
+            exact[picks] = True
+            terms = picks.size * K
+        else:
+            value, done, terms = _log_weight_columns(cols, UT, base, stop)
+            log_w[picks] = np.where(done, value, np.minimum(log_w[picks], value))
+            exact[picks] = done
+            # the partial sums of the candidates left are work for their bounds
+            left = terms - int(done.sum()) * K
+            stats["bound_terms"] += left
+            stats["stopped_terms"] += left
+            stats["stopped"] += int(np.count_nonzero(~done))
+        stats["chunks"] += 1
 
 
 def _count_work(stats, exact):
@@ -384,6 +414,87 @@ def _count_work(stats, exact):
         terms=n_exact * K + stats["bound_terms"],
     )
     return stats
+
+
+def _fragile_weights(S, UT, base, step, log_w, exact, fragile, tol, stats, cells=None):
+    """The exact weights the robust realignment's order needs, on the pruned path.
+
+    The order of :func:`_combine._fragile_order` needs the exact weights of the fragile
+    candidates. Two of them whose log weights differ by more than ``2 tol`` (and the rounding
+    of ``top - tol``) come in the order of their weights whatever lies between them: only a
+    fragile candidate within that of another (*near-tied*) may share a group of weights within
+    ``tol`` with it, and that group is set by the run of weights, each within ``tol`` of the
+    next, that holds it: at most ``K`` weights, so within ``span = K (tol + rounding)`` above
+    its lowest member, and a candidate below a near-tied fragile weight comes after it in the
+    scan of :func:`_combine._weight_order` and cannot change its group. So besides the fragile
+    candidates, only a candidate whose weight may lie in ``[f, f + span]`` for a near-tied
+    fragile weight ``f`` is needed: one whose upper bound reaches ``f`` and whose lower bound
+    (:func:`_lower_bounds`: the angular bound of each cell the plane ``s^perp`` misses) does
+    not exceed ``f + span``. Each is evaluated and left as soon as its partial sum falls below
+    the smallest such ``f`` (:func:`_log_weight_columns` with ``stop``). Writes ``log_w``,
+    ``exact`` and ``stats``; returns the number of candidates evaluated for the order besides
+    the fragile ones.
+    """
+    K = S.shape[1]
+    _evaluate_columns(S, UT, base, step, log_w, exact, np.flatnonzero(fragile), stats)
+    tied = _near_tied(log_w[fragile], tol)
+    reach = np.zeros(0, dtype=np.int64)
+    if tied.size:
+        span = K * (tol + 4.0 * np.finfo(float).eps * max(1.0, float(np.abs(tied).max())))
+        reach = np.flatnonzero(~exact & (log_w >= tied[0]))
+        if reach.size:
+            cells = (
+                _pruning_cells(np.ascontiguousarray(S.T), default_grid(K))
+                if cells is None
+                else cells
+            )
+            low = _lower_bounds(np.ascontiguousarray(S[:, reach].T), cells) + base
+            low -= _partial_slack(low, K) + K * DOT_ROUNDING
+            # the smallest near-tied weight at or above low - span must not exceed the bound
+            at = np.searchsorted(tied, low - span, side="left")
+            inside = at < tied.size
+            inside[inside] = tied[at[inside]] <= log_w[reach[inside]]
+            reach = reach[inside]
+            reach = reach[np.argsort(-log_w[reach], kind="stable")]
+            _evaluate_columns(S, UT, base, step, log_w, exact, reach, stats, float(tied[0]))
+    stats["order_candidates"] = int(reach.size)
+    _count_work(stats, exact)
+    return int(reach.size)
+
+
+def _near_tied(lw, tol):
+    """The finite log weights of ``lw`` within ``2 tol`` (and rounding) of another, sorted."""
+    lw = np.sort(lw[np.isfinite(lw)])
+    if lw.size < 2:
+        return lw[:0]
+    rounding = 8.0 * np.finfo(float).eps * np.maximum(1.0, np.abs(lw[1:]))
+    close = lw[1:] - lw[:-1] <= 2.0 * tol + rounding
+    keep = np.zeros(lw.size, dtype=bool)
+    keep[1:] |= close
+    keep[:-1] |= close
+    return lw[keep]
+
+
+def _lower_bounds(s, cells):
+    r"""Lower bounds ``<= sum_g log|u_g . s_k|`` for the candidate rows ``s`` (m, 3).
+
+    A cell whose cap (centre ``c_B``, radius ``rho_B``) the plane ``s_k^perp`` misses holds
+    only lines at angle at most ``beta + rho_B`` from ``s_k`` (``cos beta = |c_B . s_k|``), so
+    each of its terms is at least ``log(cos(beta + rho_B) - DOT_ROUNDING)``; a cell the plane
+    cuts may hold a zero ratio and gives ``-inf``.
+    """
+    C, n = cells.C, cells.n
+    sin_rho = np.sin(cells.rho) + ANGLE_SLACK
+    cos_rho = np.cos(cells.rho + ANGLE_SLACK)
+    out = np.empty(s.shape[0])
+    rows_per = max(1, _BOUND_ENTRIES // cells.M)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for r0 in range(0, s.shape[0], rows_per):
+            cs = np.minimum(np.abs(_dots(s[r0 : r0 + rows_per], C)), 1.0)
+            low = cs * cos_rho - np.sqrt(1.0 - cs * cs) * sin_rho - DOT_ROUNDING
+            terms = np.where((cs > sin_rho) & (low > 0.0), np.log(np.maximum(low, 1e-300)), -np.inf)
+            out[r0 : r0 + rows_per] = np.where(np.isfinite(terms), terms * n, -np.inf).sum(axis=1)
+    return out
 
 
 def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
@@ -424,9 +535,12 @@ def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
     stats : dict
         ``method`` (``"pruned"``), ``K``, ``grid``, ``cells`` (non-empty cells),
         ``cells_visited``, ``margin``, ``kept`` (candidates evaluated exactly), ``pruned``
-        (the others), ``bounded`` (candidates given a bound of their own), ``exact_terms``
+        (the others), ``bounded`` (candidates given a bound of their own), ``stopped``
+        (candidates whose partial sum fell below the margin before its end), ``exact_terms``
         (ratios ``f_{g,k}`` evaluated exactly, ``kept * K``), ``bound_terms`` (ratios
-        evaluated for the bounds) and ``terms`` (their sum; the full path evaluates ``K**2``).
+        evaluated for the bounds, the ``stopped_terms`` of the partial sums included) and
+        ``terms`` (their sum; the full path evaluates ``K**2``); :func:`combine` adds
+        ``kept_by_pruning`` and, after a fragile realignment, ``order_candidates``.
 
     Examples
     --------

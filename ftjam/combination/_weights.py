@@ -190,62 +190,136 @@ _BLOCK_CASES = 16384
 _BLOCK_CANDIDATES = 16
 
 #: A group product ``|prod|`` at or below this may hide a zero ratio (``|cos| <= TOL``); only
-#: the blocks of a candidate with such a product are searched for one. Every ``|cos|`` is at
+#: the groups with such a product are searched for one. Every ``|cos|`` is at
 #: most ``1 + 4e-16``, so a group holding a ``|cos| <= TOL`` has ``|prod| <= TOL (1 + 1e-14)``;
 #: the factor 2 leaves room for any rounding. Speed only: the search decides.
 _ZERO_SUSPECT = 2.0 * TOL
 
 
-def _log_weight_rows(cols, UT, out, zero):
+def _cosines(c, U, out):
+    """``c @ U`` for candidate rows ``c`` ``(r, 3)`` and unit columns ``U`` ``(3, n)``, in ``out``.
+
+    ``c_0 u_0 + c_1 u_1 + c_2 u_2`` left to right, element by element (``numpy.einsum``, not the
+    BLAS): the same value of an entry whichever rows and columns are computed with it, and no
+    BLAS threads (a threaded matrix product of this shape ran 15 times slower per entry on a
+    loaded 2-core machine, and slower still in worker processes that each start their own).
+    """
+    return np.einsum("ij,jk->ik", c, U, out=out)
+
+
+#: Upper bound of what one case can add to a sum ``sum_g log|cos|`` (every computed ``|cos|``
+#: is at most ``1 + 4e-16``): the remaining cases of a partial sum add at most this each.
+_TERM_CEILING = 1e-15
+
+
+def _partial_slack(partial, K):
+    """What the rounding of the kernel's sums can add to a partial sum ``partial`` of ``K`` cases.
+
+    The blocks' sums and their running total round by at most ``2**-53`` each, relative to
+    the totals, over at most ``K / _BLOCK_CASES + 1`` blocks of pairwise sums: a relative
+    ``4e-16`` per block (64 more for the pairwise sums) covers them many times over.
+    """
+    return 4e-16 * (K / _BLOCK_CASES + 64.0) * (np.abs(partial) + K)
+
+
+def _log_weight_rows(cols, UT, out, zero, stop=None, done=None):
     """``sum_g log|cos(s_g, s)|`` of the candidates ``cols`` (``(m, 3)``) into ``out``/``zero``.
 
     Blocks of :data:`_BLOCK_CANDIDATES` candidates by :data:`_BLOCK_CASES` cases: the cosines
-    (a matrix product), their products by groups of :data:`_GROUP` (signed: ``|prod|`` is the
+    (:func:`_cosines`), their products by groups of :data:`_GROUP` (signed: ``|prod|`` is the
     product of the ``|cos|`` to the last bit), one ``log`` per group and a sum per block; the
     blocks of a candidate are added in order. A candidate with a group product at or below
-    :data:`_ZERO_SUSPECT` in a block has that block searched for a ``|cos| <= TOL``.
+    :data:`_ZERO_SUSPECT` in a block has that block's suspect groups searched for a ``|cos|
+    <= TOL``.
+
+    With ``stop`` (a number), a candidate is left after a block when a zero ratio was found
+    (its sum is then ``-inf`` whatever follows; ``zero`` is set) or when its partial sum, with
+    the most the remaining cases and the rounding can add (:data:`_TERM_CEILING`,
+    :func:`_partial_slack`), lies below ``stop``: ``out`` then holds that upper bound of its
+    sum and ``done`` (a boolean array, set to True on entry) is set to False. The sums that
+    run to the end are the same sequence of operations with or without ``stop``. Returns the
+    number of cosines evaluated.
     """
     K = UT.shape[1]
     m = cols.shape[0]
     buf = np.empty((_BLOCK_CANDIDATES, _BLOCK_CASES))
-    with np.errstate(divide="ignore"):
+    terms = 0
+    with np.errstate(divide="ignore", invalid="ignore"):
         for r0 in range(0, m, _BLOCK_CANDIDATES):
-            c = cols[r0 : r0 + _BLOCK_CANDIDATES]
-            r = c.shape[0]
-            total = out[r0 : r0 + r]
-            has_zero = zero[r0 : r0 + r]
+            live = np.arange(r0, min(m, r0 + _BLOCK_CANDIDATES))
             for b0 in range(0, K, _BLOCK_CASES):
                 n = min(_BLOCK_CASES, K - b0)
-                cos = buf[:r, :n]
-                np.matmul(c, UT[:, b0 : b0 + n], out=cos)
+                r = live.size
+                cos = _cosines(cols[live], UT[:, b0 : b0 + n], buf[:r, :n])
+                terms += r * n
                 nG = n - n % _GROUP
                 prod = np.multiply.reduce(cos[:, :nG].reshape(r, _GROUP, nG // _GROUP), axis=1)
                 np.abs(prod, out=prod)
-                suspect = (prod <= _ZERO_SUSPECT).any(axis=1)
+                block = np.log(prod).sum(axis=1)
                 if nG < n:
                     rest = np.abs(cos[:, nG:])
-                    suspect |= rest.min(axis=1) <= _ZERO_SUSPECT
-                if suspect.any():
-                    rows = np.flatnonzero(suspect)
-                    has_zero[rows] |= zero_ratio(np.abs(cos[rows]).min(axis=1), 1.0)
-                total += np.log(prod).sum(axis=1)
-                if nG < n:
-                    total += np.log(rest).sum(axis=1)
+                    block += np.log(rest).sum(axis=1)
+                out[live] += block
+                suspect = prod <= _ZERO_SUSPECT
+                if suspect.any() or (nG < n and (rest <= _ZERO_SUSPECT).any()):
+                    zero[live] |= _has_zero_ratio(cos, prod, suspect, nG)
+                if stop is None:
+                    continue
+                left = K - b0 - n
+                if not left:
+                    break
+                total = out[live]
+                upper = total + left * _TERM_CEILING + _partial_slack(total, K)
+                leave = zero[live] | (upper < stop)
+                if leave.any():
+                    gone = live[leave & ~zero[live]]
+                    out[gone] = upper[leave & ~zero[live]]
+                    done[gone] = False
+                    live = live[~leave]
+                    if not live.size:
+                        break
+    return terms
 
 
-def _log_weight_columns(cols, UT, base):
+def _has_zero_ratio(cos, prod, suspect, nG):
+    """Which rows of a block of cosines hold a zero ratio (``|cos| <= TOL``, the zero rule).
+
+    Only the groups whose product is suspect (:data:`_ZERO_SUSPECT`) and the cases left over
+    after the last whole group are searched: a group without a zero has a product above it.
+    """
+    r = cos.shape[0]
+    rows, groups = np.nonzero(suspect)
+    found = np.zeros(r, dtype=bool)
+    if rows.size:
+        members = cos[:, :nG].reshape(r, _GROUP, nG // _GROUP)[rows, :, groups]
+        hit = zero_ratio(np.abs(members).min(axis=1), 1.0)
+        found[rows[hit]] = True
+    if nG < cos.shape[1]:
+        found |= zero_ratio(np.abs(cos[:, nG:]).min(axis=1), 1.0)
+    return found
+
+
+def _log_weight_columns(cols, UT, base, stop=None):
     """``log w`` of the candidates ``cols`` (rows, ``(m, 3)``): the one kernel of eq. (16).
 
     ``sum_g log|cos(s_g, s)| + base``, one ``log`` per product of :data:`_GROUP` cosines, a
     candidate with ``|cos| <= TOL`` somewhere set to ``-inf``, over blocks of
     :data:`_BLOCK_CASES` cases (:func:`_log_weight_rows`). Both paths of :func:`combine` call
     it: a candidate's value is the same computation whichever path, batch or block of
-    candidates asks for it, up to the rounding of the three-term dot products by the BLAS.
+    candidates asks for it.
+
+    With ``stop`` (a log weight), a candidate whose sum is found below ``stop`` before its
+    last block is left there: returns ``(log_w, done, terms)``, where ``log_w`` is exact where
+    ``done`` and an upper bound below ``stop`` elsewhere, and ``terms`` counts the cosines
+    evaluated. Without, returns ``log_w``.
     """
     m = cols.shape[0]
     total = np.zeros(m)
     zero = np.zeros(m, dtype=bool)
-    _log_weight_rows(cols, UT, total, zero)
+    done = np.ones(m, dtype=bool)
+    terms = _log_weight_rows(cols, UT, total, zero, None if stop is None else stop - base, done)
     total += base
     total[zero] = -np.inf
-    return total
+    if stop is None:
+        return total
+    return total, done, terms
