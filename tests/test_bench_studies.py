@@ -52,6 +52,18 @@ def test_the_study_process_reports_time_and_memory():
     assert fig["study_branches"] == [0, 1, 2] and fig["study_locations"] == ["A"]
     assert fig["study_seconds"] > 0 and 10 < fig["study_peak_memory_mb"] < 1024
     assert fig["study_timing"]["total"] <= fig["study_seconds"]
+    # the pruning statistics of every (branch, location) pair, from the study's JSON
+    pairs = fig["study_pairs"]
+    assert [(p["branch"], p["location"]) for p in pairs] == [(0, "A"), (1, "A"), (2, "A")]
+    for p in pairs:
+        assert p["method"] == "full" and p["kept"] == p["kept_by_pruning"] == p["candidates"]
+        assert p["terms"] == p["candidates"] ** 2 and p["seconds"] > 0
+        assert isinstance(p["fragile"], bool)
+    assert set(fig["study_branch_seconds"]) == {"0", "1", "2"}
+    assert sum(fig["study_branch_seconds"].values()) == pytest.approx(
+        sum(p["seconds"] for p in pairs)
+    )
+    assert fig["study_branch_spread"] >= 1.0
 
 
 def test_the_model_study_is_compared_per_case_with_the_example():

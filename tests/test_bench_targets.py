@@ -1,9 +1,12 @@
-"""The benchmark's targets: the combination's targets at a million cases.
+"""The benchmark's targets: the combination's targets at a million real cases, the spread of the
+branches' times in the Gough-Stewart study at scale.
 
 The room ``ftjam.bench._targets``.
 """
 
 from ftjam.bench import targets_met
+
+BASE = {"speedup_vs_literal": 1e4, "max_disagreement": 0.0}
 
 
 def test_the_combination_targets_apply_at_a_million_cases():
@@ -14,10 +17,32 @@ def test_the_combination_targets_apply_at_a_million_cases():
         "max_disagreement": 0.0,
         "same_decisions": True,
     }
-    met = targets_met({"speedup_vs_literal": 1e4, "max_disagreement": 0.0, "scaling": [row]})
-    assert not met["combine_seconds"] and met["combine_peak_memory_mb"]
-    assert met["pruned_max_disagreement"]
+    met = targets_met({**BASE, "scaling": [row]})
+    assert met["combine_peak_memory_mb"] and met["pruned_max_disagreement"]
     row["bounds_hold"] = False
-    assert not targets_met({"speedup_vs_literal": 1e4, "max_disagreement": 0.0, "scaling": [row]})[
-        "pruned_max_disagreement"
+    assert not targets_met({**BASE, "scaling": [row]})["pruned_max_disagreement"]
+
+
+def test_the_combine_time_target_is_measured_on_real_cases_not_on_copies():
+    # the turned copies of sampled cases prune far better than real sets: their time does not
+    # decide the target; the real set of a million cases does
+    copies = {"K": 10**6, "pruned_seconds": 1.0, "max_disagreement": 0.0}
+    assert "combine_seconds" not in targets_met({**BASE, "scaling": [copies]})
+    kinds = [
+        {"kind": "copies", "K": 10**6, "seconds": 1.0},
+        {"kind": "isotropic", "K": 30_000, "seconds": 500.0},  # the worst case, not a target
+        {"kind": "real", "K": 10**5, "seconds": 80.0},  # below the target's size
+        {"kind": "real", "K": 10**6, "seconds": 59.0},
     ]
+    assert targets_met({**BASE, "kinds": kinds})["combine_seconds"]
+    kinds[-1]["seconds"] = 61.0
+    assert not targets_met({**BASE, "kinds": kinds})["combine_seconds"]
+
+
+def test_the_branches_of_the_study_at_scale_take_times_within_a_factor_of_two():
+    row = {"target": "scale_study_seconds", "study_seconds": 50.0, "study_peak_memory_mb": 1e3}
+    example = {**row, "target": "example_scale_study_seconds", "study_branch_spread": 9.0}
+    met = targets_met({**BASE, "scale_studies": [{**row, "study_branch_spread": 1.9}, example]})
+    assert met["scale_study_branch_spread"]
+    met = targets_met({**BASE, "scale_studies": [{**row, "study_branch_spread": 2.1}, example]})
+    assert not met["scale_study_branch_spread"]

@@ -15,18 +15,27 @@ from ftjam.cli.bench import main
 def test_cli_json_keys(capsys, tmp_path):
     out_file = tmp_path / "bench.json"
     argv = ["--poses", "20", "--no-study", "--no-simulate", "--scaling", "30", "50", "--json"]
+    argv += ["--kinds", "300", "--isotropic", "200"]
     assert main([*argv, "--output", str(out_file)]) == 0
     fig = json.loads(capsys.readouterr().out)
     keys = {"speedup_vs_literal", "max_disagreement", "identity_seconds"}
-    keys |= {"literal_seconds_extrapolated", "K", "c_t", "scaling", "targets_met"}
+    keys |= {"literal_seconds_extrapolated", "K", "c_t", "scaling", "kinds", "targets_met"}
     assert keys <= set(fig)
     assert [r["K"] for r in fig["scaling"]] == [30, 50]
+    assert [(r["kind"], r["K"]) for r in fig["kinds"]] == [
+        ("real", 300),
+        ("copies", 300),
+        ("isotropic", 200),
+    ]
     assert json.loads(out_file.read_text()) == fig
-    assert main(["--poses", "20", "--no-study", "--no-simulate", "--scaling", "40"]) == 0
+    argv = ["--poses", "20", "--no-study", "--no-simulate", "--scaling", "40", "--no-kinds"]
+    assert main(argv) == 0
     out = capsys.readouterr().out
     assert "speed-up over literal" in out and "pruned" in out and "targets:" in out
+    assert "three kinds of case sets" not in out
     assert "floor" not in out
-    assert main(["--poses", "20", "--no-study", "--no-simulate", "--no-scaling", "--no-ik"]) == 0
+    argv = ["--poses", "20", "--no-study", "--no-simulate", "--no-scaling", "--no-ik"]
+    assert main([*argv, "--no-kinds"]) == 0
     assert "targets" not in capsys.readouterr().out
 
 
@@ -41,6 +50,8 @@ def test_cli_json_keys(capsys, tmp_path):
         (["--output", "/nonexistent-folder/x.json"], "argument --output: cannot write"),
         (["--output", "."], "argument --output: '.' is a directory, not a file"),
         (["--scaling", "0"], "argument --scaling: must be a positive integer, got 0"),
+        (["--kinds", "0"], "argument --kinds: must be a positive integer, got 0"),
+        (["--isotropic", "x"], "argument --isotropic: must be an integer"),
     ],
 )
 def test_cli_refuses_bad_arguments_before_any_work(capsys, monkeypatch, argv, message):
@@ -64,6 +75,7 @@ def test_bench_on_another_model(capsys):
         "--no-ik",
         "--no-scaling",
         "--no-simulate",
+        "--no-kinds",
     ]
     assert main([*argv, "--json"]) == 0
     fig = json.loads(capsys.readouterr().out)

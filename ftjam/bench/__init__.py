@@ -22,7 +22,12 @@ entry), the full ``K x K`` path (measured up to :data:`FULL_MEASURED_K` cases, b
 extrapolated from :data:`FULL_SAMPLE_COLUMNS` columns of ``G``) and the exact pruned path
 (measured, with its peak memory in a fresh process), how far they agree and how much the
 pruning evaluated. The cases beyond ``2 c_t`` are turned copies of the sampled ones
-(:func:`scaled_cases`). It then runs ``python -m ftjam study --poses 10000 --locations A
+(:func:`scaled_cases`), which are not real cases; so it then combines, side by
+side (:func:`kinds_table`), three kinds of sets: real cases (the example's branch 1 at
+location A, up to ``10**6`` cases from ``5 * 10**5`` sampled poses), the turned copies, and
+random isotropic rows (the worst case: nearly every candidate within the margin; reported,
+not a target), with the candidates kept and the nanoseconds per term of each. It then runs
+``python -m ftjam study --poses 10000 --locations A
 --json`` in a fresh process and reports its wall time and peak resident memory, and the two
 studies at scale of :data:`SCALE_STUDIES` (:func:`scale_studies`): the Gough-Stewart platform
 at ``10**5`` poses and location ``base_out``, and the paper's example at ``10**5`` poses and
@@ -41,9 +46,12 @@ Targets (on a 2-core machine; :data:`TARGETS`), and what each bounds:
   output; the pairs spread over one worker process per processor) and its peak resident
   memory (``VmHWM``) plus the sum of its workers' peaks;
 * the study at ``10**4`` poses within 20 s and 1 GB (the same measures);
-* ``combine`` on ``10**6`` cases within 60 s and 1 GB: the pruned path's wall time in this
-  process, with the cases in memory, and the peak resident memory of a fresh process that
-  loads the cases and combines them (interpreter and numpy included);
+* ``combine`` on ``10**6`` real cases within 60 s: the pruned path's wall time in this
+  process, with the cases in memory (:func:`kinds_table`); and within 1 GB, the peak
+  resident memory of a fresh process that loads ``10**6`` cases and combines them
+  (interpreter and numpy included);
+* the Gough-Stewart study at scale spends at most twice as long on its slowest branch as on
+  its fastest (each branch's pairs, in the process that ran them);
 * the identity path at least 1000x faster than the literal one (the literal time is
   extrapolated from a subsample of entries), the two agreeing to ``1e-9`` relative;
 * the pruned path agreeing with the full one to ``1e-12`` (``s_opt`` absolute; ``f_opt``,
@@ -54,6 +62,10 @@ The figures depend on the machine and its load; no test asserts a time.
 
 from __future__ import annotations
 
+from ._kinds import (
+    kind_cases,
+    kinds_table,
+)
 from ._scaling import (
     combine_scaling,
     scaled_cases,
@@ -68,9 +80,12 @@ from ._targets import (
     COMBINE_TARGET_K,
     FULL_MEASURED_K,
     FULL_SAMPLE_COLUMNS,
+    ISOTROPIC_K,
+    KINDS_K,
     SCALE_POSES,
     SCALE_STUDIES,
     SCALING_K,
+    SET_KINDS,
     TARGETS,
     TILE_DEGREES,
     targets_met,
@@ -100,6 +115,11 @@ __all__ = [
     "run_bench",
     "scaled_cases",
     "combine_scaling",
+    "SET_KINDS",
+    "KINDS_K",
+    "ISOTROPIC_K",
+    "kind_cases",
+    "kinds_table",
     "ik_timing",
     "simulate_timing",
     "run_study_process",

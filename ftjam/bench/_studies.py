@@ -76,8 +76,11 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
         sum of the peaks of the study's worker processes, an upper bound of what they held
         at once), ``study_workers`` (the worker processes, 1 for none),
         ``study_cases`` (failure cases built and combined: poses studied
-        times active joints, over the branches and locations), ``study_seconds_per_case`` and
-        the study's own ``timing``.
+        times active joints, over the branches and locations), ``study_seconds_per_case``,
+        the study's own ``timing``, ``study_branch_seconds`` (each branch's pairs, cases and
+        combination, in the process that ran them), ``study_branch_spread`` (the slowest
+        branch's seconds over the fastest's) and ``study_pairs`` (the pruning statistics of
+        every pair, from the study's JSON).
     """
     cmd = _study_command() + ["--poses", str(c_t), "--seed", str(seed), "--json"]
     cmd += ["--no-progress", "--locations", *locations]
@@ -105,6 +108,7 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
         raise RuntimeError(f"the study failed (exit {proc.returncode}): {stderr.strip()}")
     out = json.loads(stdout)
     cases = int(sum(r["K"] for r in out["results"]))
+    branch_seconds = _branch_seconds(out["results"])
     return {
         "study_model": out["model"],
         "study_c_t": c_t,
@@ -120,7 +124,28 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
         "study_peak_memory_mb": kb / 1024.0 + float(out["timing"].get("worker_peak_mb", 0.0)),
         "study_workers": int(out["timing"].get("workers", 1)),
         "study_timing": out["timing"],
+        "study_branch_seconds": branch_seconds,
+        "study_branch_spread": _spread(branch_seconds.values()),
+        "study_pairs": [
+            {"branch": r["branch"], "location": r["location"], **r["pruning"]}
+            for r in out["results"]
+            if "pruning" in r
+        ],
     }
+
+
+def _branch_seconds(results):
+    """Seconds per branch (its pairs' cases and combinations) of a study's JSON results."""
+    seconds = {}
+    for r in results:
+        seconds[str(r["branch"])] = seconds.get(str(r["branch"]), 0.0) + float(r["seconds"])
+    return seconds
+
+
+def _spread(values):
+    """The largest over the smallest of positive ``values`` (``None`` for fewer than two)."""
+    values = [v for v in values if v > 0]
+    return max(values) / min(values) if len(values) > 1 else None
 
 
 def scale_studies(c_t=SCALE_POSES, seed=0):

@@ -11,6 +11,9 @@ __all__ = [
     "FULL_SAMPLE_COLUMNS",
     "TILE_DEGREES",
     "COMBINE_TARGET_K",
+    "SET_KINDS",
+    "KINDS_K",
+    "ISOTROPIC_K",
     "targets_met",
 ]
 
@@ -23,6 +26,7 @@ TARGETS = {
     "model_study_seconds": 30.0,
     "study_peak_memory_mb": 1024.0,
     "combine_seconds": 60.0,
+    "scale_study_branch_spread": 2.0,
     "combine_peak_memory_mb": 1024.0,
     "pruned_max_disagreement": 1e-12,
     "speedup_vs_literal": 1000.0,
@@ -61,8 +65,18 @@ FULL_SAMPLE_COLUMNS = 64
 #: Standard deviation, in degrees, of the random turns of the copies in :func:`scaled_cases`.
 TILE_DEGREES = 1.0
 
-#: The number of cases at which the combination's targets apply.
+#: The number of cases at which the combination's targets apply (real cases: the example's
+#: branch 1 at location A and ``5 * 10**5`` poses).
 COMBINE_TARGET_K = 1_000_000
+
+#: The kinds of case sets :func:`~ftjam.bench.kinds_table` combines side by side.
+SET_KINDS = ("real", "copies", "isotropic")
+
+#: The numbers of cases of the real sets and their copies in :func:`~ftjam.bench.kinds_table`.
+KINDS_K = (10_000, 100_000, 1_000_000)
+
+#: The numbers of cases of the isotropic sets (the worst case: about ``K**2`` terms).
+ISOTROPIC_K = (10_000, 30_000)
 
 
 def targets_met(fig):
@@ -79,9 +93,13 @@ def targets_met(fig):
     dict of str to bool
         One entry per key of :data:`TARGETS` that the figures measure; ``study_seconds`` is
         checked against ``model_study_seconds`` for a manipulator other than the example.
-        ``combine_seconds`` and ``combine_peak_memory_mb`` are the pruned path's at
-        :data:`COMBINE_TARGET_K` cases; ``pruned_max_disagreement`` holds when every scaling
-        row agrees within it, with the same decisions and bounds that hold.
+        ``combine_seconds`` is the pruned path's time on :data:`COMBINE_TARGET_K` real cases
+        (the ``kinds`` rows of :func:`~ftjam.bench.kinds_table`), ``combine_peak_memory_mb``
+        its memory in a fresh process at that size (the ``scaling`` rows);
+        ``scale_study_branch_spread`` holds when the Gough-Stewart study at scale spent at most
+        twice as long on its slowest branch as on its fastest; ``pruned_max_disagreement``
+        holds when every scaling row agrees within it, with the same decisions and bounds that
+        hold.
     """
     example = fig.get("study_model", "paper-3rrrs") == "paper-3rrrs"
     seconds = TARGETS["study_seconds" if example else "model_study_seconds"]
@@ -107,10 +125,17 @@ def targets_met(fig):
         met["scale_study_peak_memory_mb"] = (
             met.get("scale_study_peak_memory_mb", True) and memory_ok
         )
+    for row in fig.get("scale_studies") or []:
+        spread = row.get("study_branch_spread")
+        if spread is not None and row["target"] == "scale_study_seconds":
+            met["scale_study_branch_spread"] = spread <= TARGETS["scale_study_branch_spread"]
+    real = [r for r in fig.get("kinds") or [] if r["kind"] == "real"]
+    real = [r for r in real if r["K"] >= COMBINE_TARGET_K]
+    if real:
+        met["combine_seconds"] = all(r["seconds"] <= TARGETS["combine_seconds"] for r in real)
     rows = fig.get("scaling") or []
     big = [r for r in rows if r["K"] >= COMBINE_TARGET_K]
     if big:
-        met["combine_seconds"] = all(r["pruned_seconds"] <= TARGETS["combine_seconds"] for r in big)
         if all("pruned_peak_memory_mb" in r for r in big):
             met["combine_peak_memory_mb"] = all(
                 r["pruned_peak_memory_mb"] <= TARGETS["combine_peak_memory_mb"] for r in big

@@ -10,11 +10,14 @@ import numpy as np
 
 from .. import bench as _bench
 from ..bench import (
+    ISOTROPIC_K,
+    KINDS_K,
     SCALE_POSES,
     SCALING_K,
     TARGETS,
     default_location,
     ik_timing,
+    kinds_table,
     model_study_figures,
     run_bench,
     run_comparison,
@@ -83,6 +86,28 @@ def add_arguments(p):
         nargs="+",
     )
     p.add_argument("--no-scaling", action="store_true", help="skip the full vs pruned combination")
+    add_count(
+        p,
+        "--kinds",
+        "numbers of cases of the real and copied sets combined side by side (default "
+        f"{' '.join(str(k) for k in KINDS_K)}; the real ones from the example's branch 1 at "
+        "location A, half as many sampled poses)",
+        default=list(KINDS_K),
+        metavar="K",
+        nargs="+",
+    )
+    add_count(
+        p,
+        "--isotropic",
+        "numbers of cases of the random isotropic sets (the worst case; default "
+        f"{' '.join(str(k) for k in ISOTROPIC_K)})",
+        default=list(ISOTROPIC_K),
+        metavar="K",
+        nargs="+",
+    )
+    p.add_argument(
+        "--no-kinds", action="store_true", help="skip the three kinds of case sets side by side"
+    )
     p.add_argument(
         "--no-ik", action="store_true", help="skip the inverse-kinematics timing (gough-stewart)"
     )
@@ -131,6 +156,8 @@ def run_command(args, parser=None):
     example = args.model == DEFAULT_MODEL
     scaling = None if args.no_scaling else args.scaling
     fig = run_bench(args.poses, args.seed, location=locations[name], model=model, scaling=scaling)
+    if not args.no_kinds:
+        fig["kinds"] = kinds_table(args.kinds, args.isotropic, args.seed)
     if not args.no_ik:
         fig.update(ik_timing(n_poses=args.poses, seed=args.seed))
     if not args.no_simulate:
@@ -143,7 +170,7 @@ def run_command(args, parser=None):
             fig.update(model_study_figures(args.model, args.poses, args.seed, name))
     if not args.no_study and not args.no_scale_studies:
         fig["scale_studies"] = scale_studies(args.study_poses, args.seed)
-    if not args.no_study or scaling is not None:
+    if not args.no_study or scaling is not None or not args.no_kinds:
         fig["targets"] = TARGETS
         fig["targets_met"] = targets_met(fig)
     fig["machine"] = {
@@ -174,6 +201,8 @@ def run_command(args, parser=None):
     )
     if "scaling" in fig:
         _print_scaling(fig["scaling"])
+    if "kinds" in fig:
+        _print_kinds(fig["kinds"])
     if "ik_seconds" in fig:
         print(
             f"inverse kinematics, {fig['ik_model']}: {fig['ik_poses']} poses "
@@ -213,6 +242,19 @@ def run_command(args, parser=None):
             f"memory {row['study_peak_memory_mb']:.0f} MB (target "
             f"{TARGETS['scale_study_peak_memory_mb']:.0f} MB), {row['study_cases']} cases"
         )
+        if row.get("study_branch_seconds"):
+            times = ", ".join(f"{b}: {t:.1f} s" for b, t in row["study_branch_seconds"].items())
+            spread = row.get("study_branch_spread")
+            print(
+                f"  per branch (cases and combination): {times}"
+                + ("" if spread is None else f"; slowest over fastest {spread:.2f}")
+            )
+            kept = ", ".join(
+                f"{p['branch']}/{p['location']}: {p['kept']} of {p['candidates']}"
+                + (" (fragile)" if p["fragile"] else "")
+                for p in row.get("study_pairs", [])
+            )
+            print(f"  kept candidates per pair: {kept}")
     if "targets_met" in fig:
         missed = [k for k, ok in fig["targets_met"].items() if not ok]
         print("targets: " + ("all met" if not missed else "missed: " + ", ".join(missed)))
@@ -253,6 +295,25 @@ def _print_scaling(rows):
         f"  (the first {sampled} cases come from the sampled poses, the others are turned "
         "copies; peak MB: a fresh process that loads the cases and combines them, VmHWM)"
     )
+
+
+def _print_kinds(rows):
+    """The table of :func:`ftjam.bench.kinds_table`."""
+    print(
+        "the pruned combination on three kinds of case sets (real: the example's branch 1 at "
+        "location A; copies: sampled cases and turned copies of them; isotropic: random rows, "
+        "the worst case, not a target):"
+    )
+    print(
+        f"  {'kind':>9} {'K':>9} {'seconds':>8} {'kept':>8} {'by pruning':>10} "
+        f"{'terms/K^2':>10} {'ns/term':>8}"
+    )
+    for r in rows:
+        print(
+            f"  {r['kind']:>9} {r['K']:>9} {r['seconds']:>8.3f} {r['kept']:>8} "
+            f"{r['kept_by_pruning']:>10} {r['terms_fraction']:>10.2e} {r['ns_per_term']:>8.2f}"
+            + ("  fragile" if r["fragile"] else "")
+        )
 
 
 #: The ``bench`` command: its sub-parser (:func:`register`) or a parser of its own (:func:`main`).

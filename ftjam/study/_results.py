@@ -310,6 +310,7 @@ class StudyResult:
                         "f_opt": r.min_f_opt,
                     },
                     "seconds": r.seconds,
+                    "pruning": _pruning_summary(r),
                 }
             )
         return {
@@ -329,6 +330,39 @@ class StudyResult:
             "ties": {str(b): [list(g) for g in self.ties(b)] for b in self.branches},
             "timing": dict(self.timing),
         }
+
+
+def _pruning_summary(r):
+    """What the combination of one (branch, location) pair evaluated, for the study's JSON.
+
+    Parameters
+    ----------
+    r : LocationResult
+
+    Returns
+    -------
+    dict
+        ``method`` (``"full"``, ``"pruned"`` or ``None`` without a restorable case),
+        ``candidates`` (the restorable cases, each a candidate axis), ``kept_by_pruning``
+        (candidates the pruning evaluated exactly), ``kept`` (all evaluated exactly, with those
+        the robust realignment's order needed), ``fragile`` (whether the realignment was
+        fragile), ``terms`` (ratios ``f_{g,k}`` evaluated, bounds included; ``candidates**2``
+        on the full path), ``terms_per_candidate`` and ``seconds`` (the pair's wall time,
+        cases and combination).
+    """
+    c = r.combined
+    stats = {} if c is None else c.pruning
+    K = 0 if c is None else int(c.K)
+    return {
+        "method": None if c is None else c.method,
+        "candidates": K,
+        "kept_by_pruning": int(stats.get("kept_by_pruning", stats.get("kept", 0))),
+        "kept": int(stats.get("kept", 0)),
+        "fragile": c is not None and bool(c.fragile),
+        "terms": int(stats.get("terms", 0)),
+        "terms_per_candidate": stats.get("terms", 0) / max(K, 1),
+        "seconds": r.seconds,
+    }
 
 
 def location_table(study, branch):
