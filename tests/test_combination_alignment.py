@@ -20,7 +20,12 @@ def test_realigned_axes_face_u1(case):
     B, d = case
     r = ftjam.combine(B, d)
     assume(not r.degenerate)
-    assert np.all(r.u1 @ r.S_aligned > 0)
+    # the paper's senses face u1 (no tie); the robust realignment's, which replace them where
+    # the paper's were fragile, need not (B = [e_y, e_x, (-1, 1e-7, 0)]: an ambiguous choice
+    # keeps its given sense)
+    assert np.all(r.u1 @ r.paper_S_aligned > 0)
+    if not r.fragile:
+        assert np.all(r.u1 @ r.S_aligned > 0)
     assert np.isclose(np.linalg.norm(r.s_opt), 1.0)
     # eq. (18): s_opt is along the plain sum of the realigned unit vectors, in the sense rule's
     # sense (first non-negligible component positive)

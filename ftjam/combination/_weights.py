@@ -184,9 +184,11 @@ _BLOCK_CASES = 16384
 
 #: Candidates per block of :func:`_log_weight_columns`: ``16 x 16384`` cosines (2 MB) stay in
 #: the processor cache through the kernel's passes, with few passes of the interpreter per
-#: entry (measured at ``K = 10**5`` on a 2-core machine: 0.7 ns per entry, alone or beside a
-#: second process doing the same; 1 ns alone and 1.25 ns beside another with ``16 x 4096``;
-#: 4 MB blocks fall to 2-5 ns beside another). Speed only (rows do not interact).
+#: entry (measured at ``K = 10**5`` on a 2-core machine, when the cosines were a BLAS product:
+#: 0.7 ns per entry, alone or beside a second process doing the same; 1 ns alone and 1.25 ns
+#: beside another with ``16 x 4096``; 4 MB blocks fall to 2-5 ns beside another; the sum
+#: without the BLAS of :func:`_cosines` costs about 0.4 ns more per entry than a one-thread
+#: BLAS, and starts no threads). Speed only (rows do not interact).
 _BLOCK_CANDIDATES = 16
 
 #: A group product ``|prod|`` at or below this may hide a zero ratio (``|cos| <= TOL``); only
