@@ -12,7 +12,7 @@ threads), on first use, and kept for the life of the process.
 How the pool behaves
 --------------------
 One owner.
-    This module alone holds the pool (a :class:`concurrent.futures.ProcessPoolExecutor`);
+    This module alone holds the pool (a ``concurrent.futures.ProcessPoolExecutor``);
     the package asks it for a *batch* (:class:`WorkerBatch`, :func:`map_in_workers`), never
     for the executor.
 Nested requests.

@@ -426,6 +426,18 @@ def _print_book_pdf(out, chromium):
     return build_pdf.print_pdf(page, out / "pdf" / "ftjam-book.pdf", chromium=chromium)
 
 
+def build_failure(result, tail=4000):
+    """What a failed book build says: every warning and error line, then the log's tail.
+
+    The warning that failed a ``-W`` build is printed when the page is read, long before the
+    end of the log; the tail alone would not show it.
+    """
+    log = result.stdout + result.stderr
+    flagged = [line for line in log.splitlines() if "WARNING" in line or "ERROR" in line]
+    flagged = [line for line in flagged if "Kernel is running over TCP" not in line]
+    return "\n".join(["warnings and errors:", *flagged, "", "the log's tail:", log[-tail:]])
+
+
 @pytest.fixture(scope="session")
 def book_build(tmp_path_factory, request):
     """Build the book once per test session with the README's command; return the output root.
@@ -454,8 +466,7 @@ def book_build(tmp_path_factory, request):
         cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900, check=False
     )
     if result.returncode != 0:
-        log = (result.stdout + result.stderr)[-6000:]
-        pytest.fail(f"the book build failed (exit {result.returncode}):\n{log}")
+        pytest.fail(f"the book build failed (exit {result.returncode}):\n{build_failure(result)}")
     chromium = find_chromium()
     wanted = any("book_pdf" in getattr(item, "fixturenames", ()) for item in request.session.items)
     if wanted and chromium is not None:

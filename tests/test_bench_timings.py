@@ -29,7 +29,8 @@ def test_the_jam_simulation_benchmark_line(capsys):
         }
     )
     assert set(met) >= {"simulate_seconds", "animation_seconds"}
-    argv = ["--poses", "20", "--no-study", "--no-ik", "--no-scaling", "--instants", "12"]
+    argv = ["--poses", "20", "--no-study", "--no-ik", "--no-scaling", "--no-kinds"]
+    argv += ["--no-scale-studies", "--instants", "12"]
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert re.search(
@@ -38,7 +39,7 @@ def test_the_jam_simulation_benchmark_line(capsys):
         out,
     )
     with pytest.raises(SystemExit) as exc:
-        main(["--poses", "20", "--no-study", "--no-ik", "--instants", "1"])
+        main(["--poses", "20", "--instants", "1"])  # refused before any benchmark runs
     assert exc.value.code == 2
     assert "argument --instants: a path needs at least 2 instants, got 1" in capsys.readouterr().err
 

@@ -51,8 +51,15 @@ def test_simulate_runs_on_every_catalogue_model(capsys, name, path):
         model, poses, times, branch=0, joint=int(joint), at=5.0, location=location
     )
     assert res["jam_ratio"] == round(sim.jam_ratio, 6)
+    # the class of the case at the jam by the study's rule, as the library gives it
+    r = sim.restoration()
+    assert res["restoration_at_jam"]["class"] == r["class"]
+    assert res["restoration_at_jam"]["speed_ratio"] == pytest.approx(r["speed_ratio"])
+    assert res["restoration_at_jam"]["torque_ratio"] == pytest.approx(r["torque_ratio"])
+    assert res["restoration_at_jam"]["rule"] == r["rule"].describe()
     code, out, _ = _run(capsys, *argv, "--location", location)
     assert code == 0 and f"ratio at the jam (eq. 12): f = {sim.jam_ratio:+.4f}" in out
+    assert f"the case at the jam by the study's rule: {r['class']} (backup rate " in out
     assert "followed after the jam: 30 of 30 instants" in out
 
 

@@ -66,11 +66,19 @@ def _blocks(doc):
     for m in re.finditer(r"^```\{code-cell\}[^\n]*\n(.*?)^```\n", text, re.M | re.S):
         out.append(("markdown", text[pos : m.start()], []))
         body = m.group(1)
-        tags = re.match(r":tags: \[(.*?)\]\n", body)
-        out.append(("code", body, [t.strip() for t in tags.group(1).split(",")] if tags else []))
+        out.append(("code", body, _cell_tags(body)))
         pos = m.end()
     out.append(("markdown", text[pos:], []))
     return out
+
+
+def _cell_tags(body):
+    """The tags of a MyST code cell: its ``:tags: [...]`` line or its YAML front matter's."""
+    if body.startswith("---\n"):
+        front = yaml.safe_load(body[4 : body.index("\n---\n") + 1]) or {}
+        return [str(t) for t in front.get("tags", [])]
+    tags = re.match(r":tags: \[(.*?)\]\n", body)
+    return [t.strip() for t in tags.group(1).split(",")] if tags else []
 
 
 def _markdown(doc):

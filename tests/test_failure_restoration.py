@@ -10,11 +10,12 @@ from importlib import resources
 import numpy as np
 import pytest
 import tomllib
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from study_helpers import hexaglide_description
 
 import ftjam
+from conftest import fewer_examples
 from ftjam.catalogue import manipulator_from_dict
 from ftjam.failure import (
     MARGINAL,
@@ -56,7 +57,7 @@ _SOURCES = {
 
 
 @pytest.mark.parametrize("name", sorted(_SOURCES))
-@settings(max_examples=4, deadline=None)
+@fewer_examples(15)  # a study of a perturbed description per example
 @given(seed=st.integers(0, 2**32 - 1))
 def test_numbers_moved_within_the_precision_move_no_ratio_past_the_zero_rule(name, seed):
     """The derivation of the zero rule, checked: move every number of a description by up to
@@ -170,7 +171,6 @@ def _scaled(branch, c):
 # -- the actuator band ---------------------------------------------------------------------
 
 
-@settings(max_examples=50, deadline=None)
 @given(
     f=st.lists(st.floats(0.0, 50.0), min_size=2, max_size=8).filter(lambda v: len(v) % 2 == 0),
     speed=st.floats(0.5, 20.0),

@@ -26,6 +26,7 @@ from recovery_helpers import (
 )
 
 import ftjam
+from ftjam.failure import CASE_CLASSES, RestorationRule, torque_ratios, unit_free_ratios
 from ftjam.recovery import RecoveryStatus, circle_path, line_path, simulate_jam
 from ftjam.study import failure_cases
 
@@ -65,6 +66,18 @@ def test_det_ratio_at_the_jam_is_the_studys_ratio_of_that_location_and_type(jam)
     np.testing.assert_allclose(
         sim.backup_points[k], location.position(model, poses[k], branch), atol=1e-12
     )
+    # the class of the case at the jam is the study's rule on the study's cases of that pose at
+    # that axis, with the default band and with a narrow one that makes some cases marginal
+    for band in ((10.0, 10.0), (1.5, 2.5)):
+        rule = RestorationRule.for_model(model, *band)
+        f_all = rule.ratios(cases.B, cases.d, rule.floors(cases.force, location.type), axis)
+        codes = rule.classify(f_all, cases.unit, cases.pose_index, cases.n_active)
+        free = unit_free_ratios(f_all, cases.unit, rule.length)
+        got = sim.restoration(rule)
+        assert got["class"] == CASE_CLASSES[int(codes[i])]
+        assert got["speed_ratio"] == pytest.approx(1.0 / free[i], rel=1e-9)
+        torque = torque_ratios(free, cases.pose_index, cases.n_active)[i]
+        assert got["torque_ratio"] == pytest.approx(torque, rel=1e-9)
 
 
 @given(jams())

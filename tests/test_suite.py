@@ -82,3 +82,20 @@ def test_every_test_of_the_book_build_is_marked_book_and_no_other():
     items.append(type("Doctest", (), {"add_marker": _Item.add_marker, "markers": []})())
     pytest_collection_modifyitems(None, items)
     assert [item.markers for item in items] == [[BOOK_MARKER], [BOOK_MARKER], [], [], []]
+
+
+def test_a_failed_book_build_shows_the_warning_that_failed_it():
+    """A ``-W`` build's warning is printed when its page is read, far from the log's end: the
+    failure message names it whatever follows it."""
+    from types import SimpleNamespace
+
+    from conftest import build_failure
+
+    warning = "book/x.md:12: WARNING: undefined label: 'sec-nowhere'"
+    log = "reading sources...\n" + warning + "\n" + "copying images... [ 50%] a.png\n" * 2000
+    message = build_failure(SimpleNamespace(stdout=log, stderr=""))
+    assert warning in message
+    assert message.endswith("copying images... [ 50%] a.png\n")
+    noise = SimpleNamespace(stdout="", stderr="[IPKernelApp] WARNING | Kernel is running over TCP")
+    flagged = build_failure(noise).split("the log's tail:")[0]
+    assert "Kernel is running over TCP" not in flagged  # the kernels' notice is no warning

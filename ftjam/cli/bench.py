@@ -153,6 +153,8 @@ def run_command(args, parser=None):
             f"argument --location: {name!r} is not a backup location of {model.name}; choose "
             f"from {', '.join(locations)}"
         )
+    if not args.no_simulate:  # refused before any benchmark runs, not minutes later
+        check_instants(parser, args.instants)
     example = args.model == DEFAULT_MODEL
     scaling = None if args.no_scaling else args.scaling
     fig = run_bench(args.poses, args.seed, location=locations[name], model=model, scaling=scaling)
@@ -161,7 +163,6 @@ def run_command(args, parser=None):
     if not args.no_ik:
         fig.update(ik_timing(n_poses=args.poses, seed=args.seed))
     if not args.no_simulate:
-        check_instants(parser, args.instants)
         fig.update(simulate_timing(n_instants=args.instants, frames=min(40, args.instants)))
     if not args.no_study:
         if example:

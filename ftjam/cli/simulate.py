@@ -240,6 +240,13 @@ def run_command(args, parser):
             fh.write(f"{head}{title}\n<body>\n<h1>{escape(jam_title(sim))}</h1>\n{html}")
             fh.write("</body></html>\n")
     summary = sim.to_dict(arrays=args.json)
+    restoration = sim.restoration()
+    summary["restoration_at_jam"] = {
+        "class": restoration["class"],
+        "speed_ratio": _finite(restoration["speed_ratio"]),
+        "torque_ratio": _finite(restoration["torque_ratio"]),
+        "rule": restoration["rule"].describe(),
+    }
     summary["path"] = args.path
     summary["path_description"] = describe_path(args.path, poses, times)
     summary["animation"] = args.animation
@@ -289,6 +296,11 @@ def _num(x):
     return text[1:] if text.startswith("-") and float(text) == 0.0 else text
 
 
+def _finite(x):
+    """``x`` as a float for the JSON, or None when it is infinite (no rate can take over)."""
+    return float(x) if math.isfinite(x) else None
+
+
 def _pt(v):
     return "(" + ", ".join(_num(round(float(x), 9)) for x in v) + ")"
 
@@ -310,6 +322,15 @@ def _print_summary(sim, summary, args):
         "in the world frame at the home pose"
     )
     print(f"ratio at the jam (eq. 12): f = {_signed(sim.jam_ratio, 4)}{unit}")
+    r = summary["restoration_at_jam"]
+    rates = (
+        "no backup rate can take over"
+        if r["speed_ratio"] is None
+        else f"backup rate {_num(r['speed_ratio'])} x and torque {_num(r['torque_ratio'])} x "
+        "the jammed joint's, unit-free"
+    )
+    print(f"the case at the jam by the study's rule: {r['class']} ({rates})")
+    print(f"  {r['rule']}")
     k = sim.jam_index
     if sim.followed[k] and k >= 1:
         print(

@@ -9,6 +9,14 @@ import numpy as np
 
 from ..backups import BackupLocation
 from ..checks import check_array, check_index
+from ..failure import (
+    CASE_CLASSES,
+    RestorationRule,
+    constraint_wrench,
+    ratio_unit,
+    torque_ratios,
+    unit_free_ratios,
+)
 from ..kinematics import ParallelManipulator
 from ._chain import ReconfiguredBranch
 from ._status import REASONS, RecoveryStatus
@@ -200,6 +208,70 @@ class JamSimulation:
             (int(k), float(self.times[k]), RecoveryStatus(int(self.status[k])), self.reason(k))
             for k in np.flatnonzero(~self.followed)
         ]
+
+    def restoration(self, rule=None):
+        r"""The class of the jam's case by the study's restoration rule, at the jam.
+
+        The case "joint ``j`` of this branch jams" at the jam's pose, with the backup at its
+        location and axis, classified as the study classifies it
+        (:class:`ftjam.failure.RestorationRule`): its ratio of eq. (12) against the zero rule
+        within the description's precision, its speed ratio ``1 / f`` and its torque ratio
+        ``sum_l |f_l|`` (eq. 23 of "After the jam": the ratios at the same axis of every active
+        joint ``l`` of the branch, unit-free by the model's length scale) against the band.
+
+        .. math::
+
+            f_l = \frac{|N_l^T\mathbf{c}_r|}{|N_l^T\mathbf{c}_l|},\qquad
+            \text{restored} \iff f_j > 0,\ \frac{1}{\tilde f_j} \le s_{max},\
+            \sum_l \tilde f_l \le t_{max}
+
+        Parameters
+        ----------
+        rule : RestorationRule, optional
+            The model's rule (``RestorationRule.for_model``) if omitted.
+
+        Returns
+        -------
+        dict
+            ``class`` (``"restored"``, ``"marginal"`` or ``"unrestorable"``), ``speed_ratio``
+            and ``torque_ratio`` (unit-free; ``inf`` for an unrestorable case) and ``rule``.
+        """
+        model, b = self.model, self.branch
+        rule = RestorationRule.for_model(model) if rule is None else rule
+        if not isinstance(rule, RestorationRule):
+            raise ValueError(f"rule must be a RestorationRule, got {type(rule).__name__}")
+        J = model.branch_jacobians(self.jam_pose)[b]
+        A = self.location.position(model, self.jam_pose, b)
+        a = self.location.R_r(model, self.jam_pose, None, b) @ self.axis
+        p = self.jam_pose[3:] - A
+        slider = self.backup_type == "P"
+        c_r = np.concatenate([np.zeros(3), a]) if slider else np.concatenate([a, np.cross(a, p)])
+        active = model.active[b]
+        types = model.joint_types[b]
+        f, proj, norms, forces = [], [], [], []
+        for joint in active:
+            N = constraint_wrench(J, joint)
+            n, F = N[:3], N[3:]
+            row = F if slider else n + np.cross(p, F)  # B s = N^T c_r for a unit axis s
+            proj.append(abs(float(N @ c_r)))
+            norms.append(float(np.linalg.norm(row)))
+            forces.append(float(np.linalg.norm(F)))
+            f.append(proj[-1] / abs(float(N @ J[:, joint])))
+        floors = rule.floors(np.array(forces), self.backup_type)
+        zero = rule.zero_ratios(np.array(proj), np.array(norms), floors)
+        f = np.where(zero, 0.0, np.array(f))
+        units = [ratio_unit(types[joint], self.backup_type) for joint in active]
+        codes = rule.classify(f, units, np.zeros(len(active), dtype=int), len(active))
+        free = unit_free_ratios(f, units, rule.length)
+        k = active.index(self.joint)
+        torque = torque_ratios(free, np.zeros(len(active), dtype=int), len(active))[k]
+        speed = 1.0 / free[k] if free[k] > 0 else math.inf
+        return {
+            "class": CASE_CLASSES[int(codes[k])],
+            "speed_ratio": float(speed),
+            "torque_ratio": float(torque) if free[k] > 0 else math.inf,
+            "rule": rule,
+        }
 
     def active_torques(self, wrench, healthy=False):
         r"""Actuator torques (forces) that balance a platform wrench, ``tau = J_a^T w``.
