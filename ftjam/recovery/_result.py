@@ -12,6 +12,7 @@ from ..checks import check_array, check_index
 from ..failure import (
     CASE_CLASSES,
     RestorationRule,
+    batched_backup_rows,
     constraint_wrench,
     ratio_unit,
     torque_ratios,
@@ -244,27 +245,23 @@ class JamSimulation:
         A = self.location.position(model, self.jam_pose, b)
         a = self.location.R_r(model, self.jam_pose, None, b) @ self.axis
         p = self.jam_pose[3:] - A
-        slider = self.backup_type == "P"
-        c_r = np.concatenate([np.zeros(3), a]) if slider else np.concatenate([a, np.cross(a, p)])
         active = model.active[b]
         types = model.joint_types[b]
-        f, proj, norms, forces = [], [], [], []
-        for joint in active:
-            N = constraint_wrench(J, joint)
-            n, F = N[:3], N[3:]
-            row = F if slider else n + np.cross(p, F)  # B s = N^T c_r for a unit axis s
-            proj.append(abs(float(N @ c_r)))
-            norms.append(float(np.linalg.norm(row)))
-            forces.append(float(np.linalg.norm(F)))
-            f.append(proj[-1] / abs(float(N @ J[:, joint])))
-        floors = rule.floors(np.array(forces), self.backup_type)
-        zero = rule.zero_ratios(np.array(proj), np.array(norms), floors)
-        f = np.where(zero, 0.0, np.array(f))
+        N = np.stack([constraint_wrench(J, joint) for joint in active])
+        # the rows of eq. (10) in the world frame at the jam (R_r = I there): B a = N^T c_r
+        B = batched_backup_rows(N, np.broadcast_to(p, (len(active), 3)), None, self.backup_type)
+        proj = np.abs(B @ a)
+        norms = np.linalg.norm(B, axis=1)
+        forces = np.linalg.norm(N[:, 3:], axis=1)
+        f = proj / np.abs(np.einsum("ki,ik->k", N, J[:, list(active)]))
+        floors = rule.floors(forces, self.backup_type)
+        f = np.where(rule.zero_ratios(proj, norms, floors), 0.0, f)
         units = [ratio_unit(types[joint], self.backup_type) for joint in active]
-        codes = rule.classify(f, units, np.zeros(len(active), dtype=int), len(active))
+        one_pose = np.zeros(len(active), dtype=int)
+        codes = rule.classify(f, units, one_pose, len(active))
         free = unit_free_ratios(f, units, rule.length)
         k = active.index(self.joint)
-        torque = torque_ratios(free, np.zeros(len(active), dtype=int), len(active))[k]
+        torque = torque_ratios(free, one_pose, len(active))[k]
         speed = 1.0 / free[k] if free[k] > 0 else math.inf
         return {
             "class": CASE_CLASSES[int(codes[k])],
