@@ -120,8 +120,10 @@ PUBLISHED = (
         "p_r, location A (P - A) [m]",
         (0.300, 0.0, 0.416),
         False,
-        "Section 4: 'the position vector (p_1)_1 ... is calculated as (p_1)_1 = "
-        "[0.300 0 0.416]^T m'",
+        "Section 4: 'the position vector (p_1)_1, which represents the position of the "
+        "reference frame origin of the backup joint in branch 1 with respect to point P on the "
+        "mobile platform, expressed in the global frame at the base, is calculated as "
+        "(p_1)_1 = [0.300 0 0.416]^T m'",
     ),
     Published(
         "N1",

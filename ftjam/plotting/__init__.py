@@ -14,7 +14,7 @@ from .animation import (
     plot_jam_series,
     plot_jam_strip,
 )
-from .baseline import plot_baseline_times
+from .baseline import baseline_alt_text, plot_baseline_times
 from .design import plot_location_search
 from .drawing import plot_branch_side_view, plot_jam_cartoon, plot_labelled_manipulator
 from .flowchart import METHOD_STEPS, plot_flowchart
@@ -95,6 +95,7 @@ __all__ = [
     "plot_hemisphere_frame",
     "plot_realignment",
     "plot_baseline_times",
+    "baseline_alt_text",
     "hemisphere_direction",
     "hemisphere_point",
     "plot_hemisphere_ratio",
