@@ -89,8 +89,7 @@ def baseline_alt_text(rows, timeout=None):
         limit = "" if timeout is None else f" of {timeout:g} s"
         line = "" if timeout is None else " on the dashed limit line"
         text += (
-            f"; {where} it gives no answer within the time limit{limit}, drawn as red crosses"
-            f"{line}"
+            f"; {where} it gives no answer within the time limit{limit}, drawn as red crosses{line}"
         )
     algebraic = [r["algebraic_seconds"] for r in rows]
     text += (
