@@ -136,7 +136,7 @@ def restoring_locations(model, poses, branch):
 
 
 def _default_axis(model, poses, branch, location):
-    """``s_opt`` of eqs. (13)-(18) over the path's poses (the study's combination)."""
+    """``s_opt`` of :func:`~ftjam.combination.combine` over the path's poses (the study's)."""
     from ..study import study_location
 
     res = study_location(model, poses, branch, location)
@@ -192,8 +192,9 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         The backup's location (or its name among the model's ``backup_locations``).
     axis : array_like, shape (3,), optional
         The backup's axis in the world frame at the model's home pose (the design pose of eq.
-        9; normalized here). Default: ``s_opt`` of eqs. (13)-(18) of the branch and location
-        over the path's poses.
+        9; normalized here). Default: the ``s_opt`` of :func:`ftjam.combination.combine` for
+        the branch and location over the path's poses (eqs. 13-18, with the robust
+        realignment where the paper's sense choice is fragile), as the study computes it.
     progress : bool, optional
         Show a progress bar (on standard error) over the instants after the jam.
 
