@@ -427,3 +427,456 @@ def test_fragility_exercise_figure_alt_text_gives_the_sweeps_values(built_book):
     assert "just above 1" in alt and np.all(
         (sweep.pair_max_min_f > 1) & (sweep.pair_max_min_f < 1.05)
     )
+
+
+# -- markers named by alt texts against the markers the plots draw ---------------------------
+
+#: Words of an alt text that name a kind of mark, and the marks that fit them.
+_MARK_WORDS = {
+    "cross": "cross",
+    "crosses": "cross",
+    "square": "square",
+    "squares": "square",
+    "star": "star",
+    "stars": "star",
+    "diamond": "diamond",
+    "diamonds": "diamond",
+    "triangle": "triangle",
+    "triangles": "triangle",
+    "plus": "plus",
+    "arrow": "arrow",
+    "arrows": "arrow",
+    "arrowhead": "arrow",
+    "dot": "dot",
+    "dots": "dot",
+}
+#: matplotlib marker codes and the word for each.
+_MARKER_KIND = {
+    "o": "dot",
+    ".": "dot",
+    "x": "cross",
+    "X": "cross",
+    "s": "square",
+    "*": "star",
+    "D": "diamond",
+    "d": "diamond",
+    "^": "triangle",
+    "v": "triangle",
+    "<": "triangle",
+    ">": "triangle",
+    "+": "plus",
+    "P": "plus",
+}
+
+
+def _drawn_marks(ax):
+    """The kinds of mark an Axes draws: scatter and line markers by their shape, and arrows
+    (quivers, annotations with an arrow, arrow patches)."""
+    from matplotlib.collections import PathCollection
+    from matplotlib.markers import MarkerStyle
+    from matplotlib.patches import FancyArrow, FancyArrowPatch
+    from matplotlib.quiver import Quiver
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+    shapes = {}
+    for code, kind in _MARKER_KIND.items():
+        style = MarkerStyle(code)
+        shapes[kind] = shapes.get(kind, []) + [
+            style.get_path().transformed(style.get_transform()).vertices
+        ]
+    marks = set()
+    for line in ax.lines:
+        marker = line.get_marker()
+        if marker not in (None, "", "None", " ") and line.get_visible():
+            marks.add(_MARKER_KIND.get(marker, str(marker)))
+    for coll in ax.collections:
+        if isinstance(coll, PathCollection) and coll.get_paths():
+            v = coll.get_paths()[0].vertices
+            kinds = [
+                k
+                for k, vs in shapes.items()
+                if any(s.shape == v.shape and np.allclose(s, v) for s in vs)
+            ]
+            marks.update(kinds or ["unknown marker"])
+        elif isinstance(coll, (Quiver, Line3DCollection)):
+            marks.add("arrow")  # ax.quiver: 2-D, or 3-D (a collection of arrow lines)
+    for child in ax.get_children():
+        if isinstance(child, (FancyArrow, FancyArrowPatch)):
+            marks.add("arrow")
+    for text in ax.texts:
+        if getattr(text, "arrow_patch", None) is not None:
+            marks.add("arrow")
+    return marks
+
+
+def _example_branch():
+    from ftjam.model import EXAMPLE_POSE
+
+    model = ftjam.example_manipulator()
+    P = model.platform_origin(EXAMPLE_POSE)
+    _, points = model.joint_axes_points(EXAMPLE_POSE)
+    return model, P, points, model.branch_jacobians(EXAMPLE_POSE)[0]
+
+
+def _fig_screws_twist():
+    from ftjam.plotting import plot_twist_axis
+
+    _, P, _, J = _example_branch()
+    return plot_twist_axis(J[:, 0], P=P, length=0.2, label="joint 1")
+
+
+def _fig_screws_branch():
+    from ftjam.plotting import plot_branch_axes
+
+    _, P, points, J = _example_branch()
+    return plot_branch_axes(J, P=P, points=points[0])
+
+
+def _fig_branch_axes():
+    from ftjam.plotting import plot_branch_axes
+
+    rng = np.random.default_rng(7)  # the chapter's made-up branch
+    axes = rng.normal(size=(6, 3))
+    points = rng.uniform(-0.3, 0.3, size=(6, 3))
+    P = np.array([0.0, 0.0, 0.4])
+    return plot_branch_axes(ftjam.branch_jacobian(axes, points, P), P=P, points=points, jammed=2)
+
+
+def _fig_jam_cartoon():
+    from ftjam.plotting import plot_jam_cartoon
+
+    return plot_jam_cartoon()
+
+
+def _fig_branch_dimensions():
+    from ftjam.model import EXAMPLE_POSE
+    from ftjam.plotting import plot_branch_side_view
+
+    return plot_branch_side_view(ftjam.example_manipulator(), np.asarray(EXAMPLE_POSE))
+
+
+def _fig_side_view():
+    import ftjam.reproduction as rep
+    from ftjam.model import EXAMPLE_POSE
+    from ftjam.plotting import plot_branch_side_view
+
+    published = {p.key: np.array(p.value) for p in rep.PUBLISHED}
+    return plot_branch_side_view(
+        ftjam.example_manipulator(),
+        EXAMPLE_POSE,
+        wrenches=[published["N1"], published["N3"]],
+        wrench_labels=["N1", "N3"],
+        extra_points={"inward elbow": np.zeros(3)},
+    )
+
+
+def _fig_sym_baseline():
+    from ftjam.plotting import plot_baseline_times
+    from ftjam.verify import read_baseline
+
+    doc = read_baseline(ROOT / "notebooks" / "data" / "lagrange_baseline.json")
+    return plot_baseline_times(doc["rows"], timeout=doc["timeout_seconds"])
+
+
+#: Figures whose alt text names marks, with the library call that draws them as the chapter
+#: calls it: the marks a figure shows are those of its plotting function.
+FIGURE_BUILDERS = {
+    ("notebooks/screws", "fig-screws-twist"): _fig_screws_twist,
+    ("notebooks/screws", "fig-screws-branch"): _fig_screws_branch,
+    ("book/branch_velocities", "fig-branch-axes"): _fig_branch_axes,
+    ("book/jam", "fig-jam-cartoon"): _fig_jam_cartoon,
+    ("book/jam", "fig-branch-dimensions"): _fig_branch_dimensions,
+    ("book/example_reconstruction", "fig-side-view"): _fig_side_view,
+    ("notebooks/symbolic", "fig-sym-baseline"): _fig_sym_baseline,
+}
+
+
+def _alt_marks(alt):
+    return {_MARK_WORDS[w] for w in re.findall(r"[a-z]+", alt.lower()) if w in _MARK_WORDS}
+
+
+def test_alt_texts_name_only_marks_their_plots_draw(built_book):
+    """A "cross at P" where the plot draws a dot, or "arrows" where it draws plain segments:
+    every mark an alt text names is one the figure's plotting function draws."""
+    problems, naming = [], 0
+    for (doc, name), build in FIGURE_BUILDERS.items():
+        _, alt = _figure(built_book, doc, name)
+        drawn = _drawn_marks(build())
+        named = _alt_marks(alt)
+        naming += bool(named)
+        if named - drawn:
+            problems.append(f"{doc} {name}: names {sorted(named - drawn)}, draws {sorted(drawn)}")
+    assert not problems, "\n".join(problems)
+    assert naming >= 5  # the table still holds figures whose alt texts name marks
+
+
+def test_the_mark_finder_sees_each_kind_of_mark():
+    """The check above can fail: each kind of mark is found where drawn, and only there."""
+    import matplotlib.pyplot as plt
+
+    for code, kind in _MARKER_KIND.items():
+        _, ax = plt.subplots()
+        ax.scatter([0.0], [0.0], marker=code)
+        assert _drawn_marks(ax) == {kind}, code
+        _, ax = plt.subplots()
+        ax.plot([0.0, 1.0], [0.0, 1.0], marker=code)
+        assert _drawn_marks(ax) == {kind}, code
+    _, ax = plt.subplots()
+    ax.plot([0.0, 1.0], [0.0, 1.0])
+    assert _drawn_marks(ax) == set()
+    ax.annotate("", xy=(1, 1), xytext=(0, 0), arrowprops={"arrowstyle": "->"})
+    assert _drawn_marks(ax) == {"arrow"}
+    assert _alt_marks("a black cross marks P; red arrows") == {"cross", "arrow"}
+    assert _alt_marks("segment 3 crossing segment 2") == set()
+
+
+def test_side_view_alt_text_places_the_inward_elbow_where_the_chapter_computes_it(built_book):
+    """Fig. fig-side-view: the inward elbow, printed by the chapter, lies on the far side of P
+    from S, as its alt text says."""
+    article = _article(built_book, "book/example_reconstruction")
+    outputs = " ".join(out.get_text(" ") for out in article.select("div.cell_output pre"))
+    inward = re.search(r"joint 2 inward\s+\[\s*(" + _VEC + r")\s*\]", outputs)
+    S = re.search(r"at S =\s*\[\s*(" + _VEC + r")\s*\]", outputs)
+    assert inward and S, "the chapter no longer prints the inward elbow and S"
+    x_in, x_S = _vector(inward.group(1))[0], _vector(S.group(1))[0]
+    from ftjam.model import EXAMPLE_POSE
+
+    x_P = EXAMPLE_POSE[3]
+    _, alt = _figure(built_book, "book/example_reconstruction", "fig-side-view")
+    far_side = "on the far side of the platform centre P" in alt
+    between = "between S and the platform centre P" in alt
+    assert far_side != between, alt
+    assert far_side == bool((x_in - x_P) * (x_S - x_P) < 0), (x_in, x_P, x_S)
+
+
+def test_baseline_figure_alt_text_is_the_one_written_from_the_stored_run(built_book):
+    from ftjam.plotting import baseline_alt_text
+    from ftjam.verify import read_baseline
+
+    doc = read_baseline(ROOT / "notebooks" / "data" / "lagrange_baseline.json")
+    _, alt = _figure(built_book, "notebooks/symbolic", "fig-sym-baseline")
+    assert alt == " ".join(baseline_alt_text(doc["rows"], timeout=doc["timeout_seconds"]).split())
+
+
+# -- what every chapter has ------------------------------------------------------------------
+
+
+def _admonition_titles(article):
+    return {
+        " ".join(t.get_text(" ", strip=True).split())
+        for t in article.select("div.admonition > p.admonition-title")
+    }
+
+
+def test_the_introduction_says_which_chapters_have_exercises(built_book):
+    """ "Every chapter ... ends with exercises" against the chapters: the introduction names the
+    range of chapters with objectives, questions and a summary, and the ones without exercises."""
+    intro = _article(built_book, "book/intro")
+    paragraph = next(
+        (
+            p
+            for p in intro.find_all("p")
+            if "learning" in p.get_text() and "objectives" in p.get_text()
+        ),
+        None,
+    )
+    assert paragraph is not None
+    linked = []
+    for a in paragraph.find_all("a", href=True):
+        href = a["href"].split("#")[0]
+        doc = str((Path("book") / href).with_suffix("")).replace("\\", "/")
+        doc = re.sub(r"^book/\.\./", "", doc)
+        linked.append(doc)
+    assert len(linked) >= 2, "the introduction does not say which chapters it means"
+    docs = toc_documents()
+    first, last = docs.index(linked[0]), docs.index(linked[1])
+    exceptions = set(linked[2:])
+    without, problems = set(), []
+    for doc in docs[first : last + 1]:
+        article = _article(built_book, doc)
+        titles = _admonition_titles(article)
+        for needed in ("Learning objectives", "Check your understanding", "Summary"):
+            if needed not in titles:
+                problems.append(f"{doc}: no {needed!r}")
+        if not article.select("div.exercise"):
+            without.add(doc)
+    assert not problems, "\n".join(problems)
+    assert without == exceptions, (
+        f"without exercises: {sorted(without)}; named: {sorted(exceptions)}"
+    )
+
+
+# -- geometry stated once --------------------------------------------------------------------
+
+
+def _alts(article):
+    return [" ".join(img.get("alt", "").split()) for img in article.find_all("img")]
+
+
+def test_no_page_puts_the_spherical_centre_at_the_platform_corner(built_book):
+    """The reconstruction puts the spherical centre above the platform corner; no sentence or
+    alt text may put it (or the spherical group's axes) at the corner itself."""
+    from ftjam.model import EXAMPLE_POSE
+
+    model = ftjam.example_manipulator()
+    chain = model.chains(np.asarray(EXAMPLE_POSE))
+    assert 1e3 * (chain.centre[0] - chain.P[0]) @ chain.R[0][:, 2] > 0.5  # millimetres above
+    wrong = re.compile(
+        r"(spherical|\bS\b|joints 4-6|three axes meet)[^.;]{0,80}?\bat the platform corner", re.I
+    )
+    problems = []
+    for doc in toc_documents():
+        article = _article(built_book, doc)
+        for text in [_prose(article), *_alts(article)]:
+            for m in wrong.finditer(" ".join(text.split())):
+                problems.append(f"{doc}: {m.group(0)[-90:]!r}")
+    assert not problems, "\n".join(problems)
+
+
+# -- quotations of the paper -------------------------------------------------------------------
+
+
+def test_the_papers_wording_of_p_r_is_quoted_as_printed(built_book):
+    """The book quotes the paper's definition of p_r in the words of Section 4, as
+    ftjam.reproduction.PUBLISHED keeps the sentence: the same words on every page."""
+    from ftjam.reproduction import PUBLISHED
+
+    source = " ".join(next(p.source for p in PUBLISHED if p.key == "p_r").split())
+    quotes, problems = 0, []
+    for doc in toc_documents():
+        text = " ".join(_prose(_article(built_book, doc)).split())
+        for m in re.finditer(r"[\"“]([^\"”]{10,200})[\"”]", text):
+            quote = m.group(1)
+            if "backup joint" in quote and "with respect to" in quote:
+                quotes += 1
+                if quote not in source:
+                    problems.append(f"{doc}: {quote!r}")
+    assert quotes >= 2  # the two chapters that discuss the reading
+    assert not problems, "\n".join(problems)
+
+
+# -- solutions answer their questions ----------------------------------------------------------
+
+#: Phrases that leave a solution's answer to the reader.
+_NO_ANSWER = re.compile(r"to answer the question|numbers say which|decide for yourself", re.I)
+
+
+def test_no_solution_leaves_its_answer_to_the_reader(built_book):
+    problems = []
+    for doc in toc_documents():
+        for sol in _article(built_book, doc).select("div.solution"):
+            text = " ".join(_prose(sol).split())
+            for m in _NO_ANSWER.finditer(text):
+                problems.append(f"{doc}: ...{text[max(0, m.start() - 60) : m.end()]!r}")
+    assert not problems, "\n".join(problems)
+
+
+def test_no_glued_bound_reads_as_zero(built_book):
+    """ "No ratio moves by more than 0.0000": a bound glued in a format that shows it as zero
+    says nothing; glue it in a format that shows its size."""
+    problems = []
+    for doc in toc_documents():
+        for span in _article(built_book, doc).select("span.pasted-text"):
+            if not re.fullmatch(r"\s*[-+]?0\.0+\s*", span.get_text()):
+                continue
+            before = ""
+            for node in span.previous_elements:
+                if isinstance(node, str):
+                    before = node + before
+                    if len(before) > 40:
+                        break
+            if re.search(r"(more than|less than|at most|below|up to)\s*$", before):
+                problems.append(f"{doc}: ...{before[-40:]!r} {span.get_text()}")
+    assert not problems, "\n".join(problems)
+
+
+# -- the method's statements against the code ----------------------------------------------------
+
+
+def test_the_fragile_band_is_described_as_combine_resolves_it():
+    """combine resolves a fragile sense choice by the robust realignment; keeping the given sense
+    is the tie rule. No sentence may say the fragile band keeps the given senses."""
+    wrong = re.compile(r"fragile band[^.]{0,40}\bkeeps? the given senses?", re.I)
+    problems = [
+        f"{path.relative_to(ROOT)}: {m.group(0)!r}"
+        for path, text in _markdown_sources()
+        for m in wrong.finditer(" ".join(text.split()))
+    ]
+    assert not problems, "\n".join(problems)
+
+
+def test_the_algorithm_page_says_how_many_equations_and_functions_a_step_has(built_book):
+    article = _article(built_book, "book/algorithm")
+    text = " ".join(_prose(article).split())
+    steps = article.select("div.admonition ol > li")
+    assert len(steps) == 10
+    counts = []
+    for li in steps:
+        eqs = {a["href"] for a in li.select("a[href]") if "#equation-" in a["href"]}
+        funcs = {a["href"] for a in li.select("a[href]") if "#ftjam." in a["href"]}
+        counts.append((len(eqs), len(funcs)))
+    if "one equation and one function" in text:
+        assert all(c == (1, 1) for c in counts), counts
+    assert any(c != (1, 1) for c in counts)  # so the page must not say it
+
+
+def test_the_location_ranking_is_described_with_the_band_first():
+    """StudyResult.ranking orders by the cases restored within the actuator band first; no page
+    may say the locations are kept or ranked by log w_opt alone."""
+    wrong = re.compile(
+        r"(keep|choose|pick) the (one|location) with the largest \$\\log w|the ranking stands",
+        re.I,
+    )
+    problems = [
+        f"{path.relative_to(ROOT)}: {m.group(0)!r}"
+        for path, text in _markdown_sources()
+        for m in wrong.finditer(" ".join(text.split()))
+    ]
+    assert not problems, "\n".join(problems)
+
+
+def test_the_singularities_of_J_a_are_told_apart():
+    """|det J_a| grows without bound where J_a^-1 loses rank (the platform moves with the
+    actuators locked) and vanishes where J_a does: no page may give the locked actuators to a
+    singular J_a, nor call the manipulability zero at every singularity."""
+    locked = re.compile(r"singular \$J_a\$[^.]{0,80}actuators\s+locked", re.I)
+    problems = [
+        f"{path.relative_to(ROOT)}: {m.group(0)!r}"
+        for path, text in _markdown_sources()
+        for m in locked.finditer(" ".join(text.split()))
+    ]
+    glossary = " ".join((ROOT / "book" / "glossary.md").read_text().split())
+    if re.search(r"manipulability[^.]*\.[^.]*Zero at a singularity\.", glossary):
+        problems.append("glossary: manipulability 'Zero at a singularity'")
+    assert not problems, "\n".join(problems)
+
+
+def _text_with_code(element):
+    """The text of ``element`` without code cells, outputs and math, inline code kept."""
+    copy = BeautifulSoup(str(element), "html.parser")
+    for node in copy.select("pre, div.cell_output, div.cell_input, span.math, div.math"):
+        node.decompose()
+    return copy.get_text(" ", strip=True).replace("\u2019", "'")
+
+
+def test_simulate_jams_default_axis_is_described_as_combines(built_book):
+    """The default axis of simulate_jam is combine's s_opt (robust where the paper's sense choice
+    is fragile); on the chapter's path it differs from the paper's, so every sentence that names
+    the default must say so."""
+    from ftjam.recovery import circle_path
+    from ftjam.study import study_location
+
+    model = ftjam.example_manipulator()
+    poses, times = circle_path(model, n=201, fraction=0.3)
+    sim = ftjam.simulate_jam(model, poses, times, branch=0, joint=0, at=3.2, location="A")
+    combined = study_location(model, poses, 0, model.backup_locations[0]).combined
+    np.testing.assert_allclose(sim.axis, combined.s_opt, atol=1e-12)
+    assert combined.fragile
+    problems = []
+    for doc in toc_documents():
+        text = " ".join(_text_with_code(_article(built_book, doc)).split())
+        for sentence in re.split(r"(?<=[.;])\s+", text):
+            if "the default of" in sentence and "simulate_jam" in sentence:
+                if "combine" not in sentence and "robust" not in sentence:
+                    problems.append(f"{doc}: {sentence[:140]!r}")
+    assert not problems, "\n".join(problems)
