@@ -615,12 +615,13 @@ def test_the_mark_finder_sees_each_kind_of_mark():
     import matplotlib.pyplot as plt
 
     for code, kind in _MARKER_KIND.items():
-        _, ax = plt.subplots()
+        fig, ax = plt.subplots()
         ax.scatter([0.0], [0.0], marker=code)
         assert _drawn_marks(ax) == {kind}, code
-        _, ax = plt.subplots()
+        ax.cla()
         ax.plot([0.0, 1.0], [0.0, 1.0], marker=code)
         assert _drawn_marks(ax) == {kind}, code
+        plt.close(fig)
     _, ax = plt.subplots()
     ax.plot([0.0, 1.0], [0.0, 1.0])
     assert _drawn_marks(ax) == set()
