@@ -130,7 +130,9 @@ def plot_baseline_times(rows, timeout=None, ax=None):
     ok = [(r["poses"], r["lagrange_seconds"]) for r in rows if r["status"] == "ok"]
     late = [(r["poses"], r["lagrange_seconds"]) for r in rows if r["status"] != "ok"]
     alg = [(r["poses"], max(r["algebraic_seconds"], 1e-6)) for r in rows]
-    (ln,) = ax.plot(*zip(*ok, strict=True), "o-", color="C3", label="Lagrange (Ref. [4])")
+    (ln,) = ax.plot(
+        *zip(*ok, strict=True), "o-", color="C3", label="Lagrange (Hassan and Notash, 2004b)"
+    )
     ln.set_gid("lagrange")
     if late:
         (ln,) = ax.plot(*zip(*late, strict=True), "x", color="C3", ms=9, label="no answer")

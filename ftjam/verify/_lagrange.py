@@ -123,7 +123,7 @@ def check_lagrange_one_pose(timeout=120.0):
     res = sym.lagrange_backup_axis(B, d, timeout=timeout)
     if res.status != "ok":
         return CheckResult(
-            "Ref. [4] Lagrange axis, one pose, is the maximum",
+            "Lagrange axis of 2004b, one pose, is the maximum",
             "12, 16",
             math.inf,
             1e4 * TOL,
@@ -135,7 +135,7 @@ def check_lagrange_one_pose(timeout=120.0):
         grid_best = float(np.max(np.sum(np.log(np.abs(grid @ B.T) / d), axis=1)))
     err = max(0.0, grid_best - res.log_w)
     return CheckResult(
-        "Ref. [4] Lagrange axis, one pose, is the maximum",
+        "Lagrange axis of 2004b, one pose, is the maximum",
         "12, 16",
         err,
         1e4 * TOL,
