@@ -91,23 +91,11 @@ def _paper_senses(S, log_w, weights, senses, fragile, order, tol, forced=None):
 def assert_same_combination(full, pruned):
     """The pruned path's result is the full path's, as the module notes claim."""
     assert full.method == "full" and pruned.method == "pruned"
-    K = full.K
-    exact = pruned.log_w_exact
-    # the same largest log w and index; every exact log w the full path's, to the rounding of
-    # the dot products (BLAS rounds a column differently in batches of other sizes)
-    assert pruned.log_w.max() == pytest.approx(full.log_w.max(), rel=1e-12, abs=1e-14)
-    assert pruned.best_single == full.best_single
-    np.testing.assert_allclose(pruned.log_w[exact], full.log_w[exact], rtol=1e-12, atol=1e-14)
-    # the others are upper bounds, far enough below the largest to be dropped
-    rounding = 1e-9 * np.maximum(1.0, np.abs(full.log_w[~exact]))
-    assert np.all(pruned.log_w[~exact] >= full.log_w[~exact] - rounding)
-    assert np.all(pruned.log_w[~exact] < full.log_w.max() - PRUNE_MARGIN - np.log(K))
-    # S_w: the pruning's columns as on the full path, the others (dropped by the pruning; some
-    # evaluated later for a fragile realignment) 0 where the full path has below e^-40 / K
-    kept = pruned.S_w.any(axis=0)
-    np.testing.assert_allclose(pruned.S_w[:, kept], full.S_w[:, kept], rtol=1e-12, atol=1e-14)
-    assert np.all(np.abs(full.S_w[:, ~kept]) < np.exp(-PRUNE_MARGIN) / K)
-    assert kept.sum() <= pruned.pruning["kept_by_pruning"]
+    K, exact = full.K, pruned.log_w_exact
+    if pruned.pruning.get("line"):
+        _assert_same_line_log_weights(full, pruned)
+    else:
+        _assert_same_log_weights(full, pruned)
     # the same SVD decisions, senses and flags
     np.testing.assert_allclose(pruned.u1, full.u1, rtol=0, atol=1e-12)
     np.testing.assert_array_equal(pruned.tied, full.tied)
@@ -116,7 +104,6 @@ def assert_same_combination(full, pruned):
     # the paper's realignment, its fragility, the robust realignment and the guarantee
     np.testing.assert_array_equal(pruned.paper_S_aligned, full.paper_S_aligned)
     np.testing.assert_allclose(pruned.paper_s_opt, full.paper_s_opt, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(pruned.singular_values, full.singular_values, rtol=1e-12, atol=1e-15)
     assert (pruned.fragile, pruned.ambiguous) == (full.fragile, full.ambiguous)
     assert (pruned.fallback, pruned.restores_all) == (full.fallback, full.restores_all)
     assert pruned.tie == full.tie and len(pruned.alternatives) == len(full.alternatives)
@@ -139,6 +126,47 @@ def assert_same_combination(full, pruned):
 
 
 chunkings = st.sampled_from([None, 1, 4, 7])  # columns of G at once (None: the default)
+
+
+def _assert_same_log_weights(full, pruned):
+    """The pruning's log weights and ``S_w`` are the full path's (the module notes' claim)."""
+    K = full.K
+    exact = pruned.log_w_exact
+    # the same largest log w and index; every exact log w the full path's, to the rounding of
+    # the dot products (BLAS rounds a column differently in batches of other sizes)
+    assert pruned.log_w.max() == pytest.approx(full.log_w.max(), rel=1e-12, abs=1e-14)
+    assert pruned.best_single == full.best_single
+    np.testing.assert_allclose(pruned.log_w[exact], full.log_w[exact], rtol=1e-12, atol=1e-14)
+    # the others are upper bounds, far enough below the largest to be dropped
+    rounding = 1e-9 * np.maximum(1.0, np.abs(full.log_w[~exact]))
+    assert np.all(pruned.log_w[~exact] >= full.log_w[~exact] - rounding)
+    assert np.all(pruned.log_w[~exact] < full.log_w.max() - PRUNE_MARGIN - np.log(K))
+    # S_w: the pruning's columns as on the full path, the others (dropped by the pruning; some
+    # evaluated later for a fragile realignment) 0 where the full path has below e^-40 / K
+    kept = pruned.S_w.any(axis=0)
+    np.testing.assert_allclose(pruned.S_w[:, kept], full.S_w[:, kept], rtol=1e-12, atol=1e-14)
+    assert np.all(np.abs(full.S_w[:, ~kept]) < np.exp(-PRUNE_MARGIN) / K)
+    assert kept.sum() <= pruned.pruning["kept_by_pruning"]
+    np.testing.assert_allclose(pruned.singular_values, full.singular_values, rtol=1e-12, atol=1e-15)
+
+
+def _assert_same_line_log_weights(full, pruned):
+    """On one line (every weight tied): the tie, the bounds and ``S_w`` of the module notes."""
+    width = pruned.pruning["line_width"]
+    exact = pruned.log_w_exact
+    assert exact[0] and exact.sum() == pruned.pruning["kept_by_pruning"] == 1
+    # every log w of the full path within the width of the exact one, below the bounds held
+    assert np.all(np.abs(full.log_w - pruned.log_w[0]) <= width)
+    assert np.all(pruned.log_w >= full.log_w)
+    top = full.log_w.max()
+    assert np.all(full.log_w >= top - 0.5 * ftjam.TOL * max(1.0, abs(top)))
+    assert pruned.best_single == full.best_single == 0
+    # S_w: every column weighs 1, as every column of the full path does within the width
+    np.testing.assert_array_equal(pruned.S_w, pruned.S)
+    np.testing.assert_allclose(full.S_w, full.S, rtol=width + 1e-15, atol=0)
+    # (the two smaller singular values of a line are rounding, a few ulps of the largest)
+    sv, sv_full = pruned.singular_values, full.singular_values
+    np.testing.assert_allclose(sv, sv_full, rtol=width + 1e-12, atol=1e-14 * sv_full[0])
 
 
 def _both(B, d, weighted, grid, chunk):

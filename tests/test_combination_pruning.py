@@ -242,3 +242,53 @@ def test_default_grid():
     assert [default_grid(K) for K in (1, 255, 256, 20_000, 10**6)] == [2, 2, 2, 17, 32]
     with pytest.raises(ValueError, match="K must be a positive integer"):
         default_grid(0)
+
+
+@st.composite
+def line_cases(draw, max_K=120):
+    """Cases whose rows lie on one line (either sense, any length, any ``d``), up to ``1e-13``
+    (relative) off it: every weight is tied with the largest."""
+    axis = draw(unit_vectors())
+    K = draw(st.integers(1, max_K))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    scale = rng.uniform(0.1, 10.0, K) * rng.choice([-1.0, 1.0], K)
+    off = draw(st.sampled_from([0.0, 1e-16, 1e-13]))
+    B = scale[:, None] * (axis + off * rng.normal(size=(K, 3)))
+    return B, rng.uniform(0.05, 2.0, K)
+
+
+@given(line_cases(), st.booleans(), grids, chunkings)
+def test_a_set_on_one_line_is_solved_directly(case, weighted, grid, chunk):
+    # every weight ties: no bound can prune, and the pruned path evaluates one candidate, with
+    # the same axis, ratios, objective, senses and flags as the full path
+    B, d = case
+    full, pruned = _both(B, d, weighted, grid, chunk)
+    assert pruned.pruning["line"] and pruned.pruning["kept"] == 1
+    assert pruned.pruning["terms"] == len(d)
+    assert_same_combination(full, pruned)
+
+
+def test_the_example_forearm_cases_lie_on_one_line():
+    # at the middle of the example's forearm the restorable cases of a branch are the jams of
+    # one joint, every row B on one line: the pruned path evaluates one column of G, not K
+    model = ftjam.example_manipulator()
+    location = {loc.name: loc for loc in model.backup_locations}["forearm_mid"]
+    cases = study_cases(model, sample_poses(1500, seed=2, model=model), 1, location)
+    rule = ftjam.failure.RestorationRule.for_model(model)
+    restorable = ~rule.zero_rows(cases.B, rule.floors(cases.force, location.type))
+    B, d = cases.B[restorable], cases.d[restorable]
+    assert 0 < len(d) < cases.K
+    full, pruned = _both(B, d, False, None, None)
+    assert pruned.pruning["line"] and pruned.pruning["kept"] == 1
+    assert_same_combination(full, pruned)
+
+
+@pytest.mark.parametrize("spread", [1e-3, 0.2])
+def test_rows_off_one_line_take_the_bounds(spread):
+    # rows spread about a line by more than the rounding: the weights do not all tie, and the
+    # pruned path takes its bounds (the same result as the full path)
+    rng = np.random.default_rng(5)
+    B = np.array([0.3, -0.8, 0.5]) + spread * rng.normal(size=(400, 3))
+    full, pruned = _both(B, rng.uniform(0.5, 1.5, 400), False, None, 4)
+    assert "line" not in pruned.pruning
+    assert_same_combination(full, pruned)

@@ -94,6 +94,19 @@ need far less. Write ``log w_k = sum_g log|cos(u_g, s_k)| + sum_g log(|B_g| / d_
 * Ties with the largest weight (:func:`~ftjam.checks.tied_with_best`: within ``TOL *
   max(1, |log w|)``) lie far inside the margin unless ``|log w|`` exceeds ``4e10``; should it,
   the candidates within the tie tolerance are evaluated too.
+* **Cases on one line** (as the restorable cases of a location on the example's forearm, where
+  every row ``B`` is the jam of one joint along one direction) tie every weight: no bound can
+  prune them. With every unit row within ``theta`` of the line of ``s_0`` (``sin theta`` the
+  largest ``|u_g x s_0|`` and the rounding), every term of every sum lies in ``[log(cos 2 theta
+  - DOT_ROUNDING), 1e-15]`` and every log weight, as the kernel computes it, in an interval
+  ``[lo, hi]``; when it is narrower than half the tie rule's tolerance (``TOL max(1, |log
+  w|)``), every weight is tied with the largest whatever the rounding. The pruned path then
+  evaluates candidate 0 (the tie rule's pick) exactly, gives every other candidate the bound
+  ``hi``, and weighs every column of ``S_w`` (and of the weighted sum) alike: ``K`` terms.
+  The SVD sees columns that differ from the full path's by their weights, all within
+  ``hi - lo`` (``pruning["line_width"]``) of one another, and the senses, ``s_opt``,
+  ``f_opt``, ``log w_opt``, the flags and the tie rule's pick are the full path's
+  (``pruning["line"]``).
 * Upper bounds of ``log w_k`` are cheap. The candidates are grouped into cells of a cube map of
   lines (each face of the cube, a ``grid x grid`` division of its members' range in gnomonic
   coordinates); a cell has ``n`` members, a centre ``c`` (their normalized mean) and an angular

@@ -402,6 +402,7 @@ def combine(
         method = "full" if K <= PRUNE_FROM_K else "pruned"
     S = axis_set(B)
     f = single_case_ratios(B, d)
+    line = False
     if method == "full":
         log_w = log_weights(B, d, S, chunk_entries)
         exact = np.ones(K, dtype=bool)
@@ -411,8 +412,10 @@ def combine(
         UT, base = _kernel_inputs(B, d)
         step = _chunk_columns(K, chunk_entries)
         log_w, exact, stats = _pruned_log_weights(S, UT, base, step, grid)
+        line = bool(stats.get("line", False))
         stats["kept_by_pruning"] = stats["kept"]
-        S_w = weighted_axis_set(S, np.where(exact, log_w, -np.inf))
+        # on one line every weight is tied (module notes, "Pruning"): every column weighs 1
+        S_w = S.copy() if line else weighted_axis_set(S, np.where(exact, log_w, -np.inf))
     # the SVD of S_w is that of its nonzero columns (on the pruned path, a few of K)
     live = S_w.any(axis=0)
     S_w_live = S_w[:, live] if live.any() and not live.all() else S_w
@@ -430,7 +433,10 @@ def combine(
     if weighted:
         top = float(log_w.max())
         weights = np.zeros_like(log_w) if top == -np.inf else np.exp(log_w - top)
-        weights[~exact] = 0.0  # below exp(-PRUNE_MARGIN) / K each: see the module notes
+        if line:
+            weights = np.ones_like(log_w)  # every weight tied (module notes, "Pruning")
+        else:
+            weights[~exact] = 0.0  # below exp(-PRUNE_MARGIN) / K each: see the module notes
         if not weights.any():
             weights = None
             reasons.append("weighted sum with all weights zero: fell back to the plain sum")

@@ -12,6 +12,7 @@ from ..checks import (
     check_cases,
 )
 from ._weights import (
+    _TERM_CEILING,
     CHUNK_ENTRIES,
     _chunk_columns,
     _kernel_inputs,
@@ -294,8 +295,13 @@ _NEAR_COST = 64
 def _pruned_log_weights(S, UT, base, step, grid):
     """The pruned path on checked inputs (see :func:`pruned_log_weights`)."""
     K = S.shape[1]
-    U = np.ascontiguousarray(S.T)
     margin = PRUNE_MARGIN + math.log(K)
+    line = _line_log_weights(S, UT, base, step)
+    if line is not None:
+        log_w, exact, stats = line
+        stats.update(method="pruned", K=K, grid=grid, cells=0, cells_visited=0, margin=margin)
+        return log_w, exact, _count_work(stats, exact)
+    U = np.ascontiguousarray(S.T)
     cells = _pruning_cells(U, grid)
     M = cells.M
     cell_ub = _cell_bounds(cells, _BOUND_ENTRIES) + base
@@ -364,6 +370,47 @@ def _pruned_log_weights(S, UT, base, step, grid):
             _evaluate_columns(S, UT, base, step, log_w, exact, late, stats)
     stats.update(method="pruned", K=K, grid=grid, cells=M, cells_visited=visited, margin=margin)
     return log_w, exact, _count_work(stats, exact)
+
+
+def _line_log_weights(S, UT, base, step):
+    r"""The pruned path on cases whose rows lie on one line: every weight tied, in ``O(K)``.
+
+    With every unit row within the angle ``theta`` of the line of ``s_0`` (``sin theta`` the
+    largest ``|u_g x s_0|``, widened by :data:`DOT_ROUNDING`), every pair of rows meets at
+    most ``2 theta`` apart, so every term of every candidate's sum lies in ``[log(cos 2 theta
+    - DOT_ROUNDING), _TERM_CEILING]`` and every log weight, as the kernel computes it, in an
+    interval ``[lo, hi]`` (the kernel's rounding included, :func:`_weights._partial_slack`).
+    When that interval is narrower than half the tie tolerance of the tie rule
+    (:func:`~ftjam.checks.tied_with_best`: ``TOL max(1, |log w|)``), every weight is tied
+    with the largest, which no bound can prune: the set is solved directly. Candidate 0 (the
+    tie rule's pick) is evaluated exactly and every other candidate holds ``hi``, an upper
+    bound of its log weight; :func:`_combine.combine` then weighs every column of ``S_w`` alike.
+    Returns ``None`` when the rows are not on one line within that precision, else
+    ``(log_w, exact, stats)`` with ``stats["line"]`` true and ``stats["line_width"]``, the
+    width ``hi - lo``.
+    """
+    K = S.shape[1]
+    c = S[:, 0]
+    sines = np.linalg.norm(np.cross(S.T, c), axis=1)
+    sin_max = float(sines.max()) + DOT_ROUNDING
+    if sin_max >= math.sqrt(0.5):
+        return None
+    low_cos = math.cos(2.0 * (math.asin(sin_max) + ANGLE_SLACK)) - DOT_ROUNDING
+    term_low = math.log(low_cos) - _TERM_CEILING
+    slack = float(_partial_slack(K * abs(term_low), K))
+    lo = base + K * term_low - slack
+    hi = base + K * _TERM_CEILING + slack
+    rounding = 4.0 * np.finfo(float).eps * max(abs(lo), abs(hi))  # the addition of base
+    lo, hi = lo - rounding, hi + rounding
+    nearest = 0.0 if lo <= 0.0 <= hi else min(abs(lo), abs(hi))
+    if not hi - lo <= 0.5 * TOL * max(1.0, nearest):
+        return None
+    log_w = np.full(K, hi)
+    exact = np.zeros(K, dtype=bool)
+    stats = _new_stats()
+    _evaluate_columns(S, UT, base, step, log_w, exact, np.array([0]), stats)
+    stats.update(line=True, line_width=float(hi - lo))
+    return log_w, exact, stats
 
 
 def _new_stats():
@@ -539,7 +586,8 @@ def pruned_log_weights(B, d, chunk_entries=CHUNK_ENTRIES, grid=None):
         (candidates whose partial sum fell below the margin before its end), ``exact_terms``
         (ratios ``f_{g,k}`` evaluated exactly, ``kept * K``), ``bound_terms`` (ratios
         evaluated for the bounds, the ``stopped_terms`` of the partial sums included) and
-        ``terms`` (their sum; the full path evaluates ``K**2``); :func:`combine` adds
+        ``terms`` (their sum; the full path evaluates ``K**2``), and for cases on one line
+        (module notes) ``line`` (true) and ``line_width``; :func:`combine` adds
         ``kept_by_pruning`` and, after a fragile realignment, ``order_candidates``.
 
     Examples
