@@ -44,6 +44,7 @@ def test_the_kinds_table_reports_what_each_set_kept():
         assert r["terms"] >= r["kept"] * r["K"]
         assert r["terms_fraction"] == pytest.approx(r["terms"] / r["K"] ** 2)
         assert r["ns_per_term"] == pytest.approx(1e9 * r["seconds"] / r["terms"])
+        assert r["cpu_seconds"] > 0
     real, _, isotropic = rows
     # the isotropic rows are the worst case: nearly every candidate is within the margin
     assert isotropic["kept"] > 0.9 * isotropic["K"] and real["kept"] < 0.5 * real["K"]

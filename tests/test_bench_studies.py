@@ -52,6 +52,12 @@ def test_the_study_process_reports_time_and_memory():
     assert fig["study_branches"] == [0, 1, 2] and fig["study_locations"] == ["A"]
     assert fig["study_seconds"] > 0 and 10 < fig["study_peak_memory_mb"] < 1024
     assert fig["study_timing"]["total"] <= fig["study_seconds"]
+    # processor time (the study's process and its workers'), over the processors, and the load
+    assert fig["study_cpu_seconds"] > 0 and fig["study_cores"] >= 1
+    assert fig["study_quiet_seconds"] == pytest.approx(
+        fig["study_cpu_seconds"] / fig["study_cores"]
+    )
+    assert len(fig["study_load_average"]) == 2 and min(fig["study_load_average"]) >= 0
     # the pruning statistics of every (branch, location) pair, from the study's JSON
     pairs = fig["study_pairs"]
     assert [(p["branch"], p["location"]) for p in pairs] == [(0, "A"), (1, "A"), (2, "A")]

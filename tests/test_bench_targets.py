@@ -46,3 +46,28 @@ def test_the_branches_of_the_study_at_scale_take_times_within_a_factor_of_two():
     assert met["scale_study_branch_spread"]
     met = targets_met({**BASE, "scale_studies": [{**row, "study_branch_spread": 2.1}, example]})
     assert not met["scale_study_branch_spread"]
+
+
+def test_the_quiet_estimate_judges_the_times_on_processor_time():
+    # on a shared machine the wall times grow with the others' load: the quiet-machine
+    # estimate judges the time targets on the processor time (a study's over its processors),
+    # and the memory, spread and agreement targets alike
+    study = {
+        "target": "scale_study_seconds",
+        "study_seconds": 150.0,
+        "study_quiet_seconds": 40.0,
+        "study_peak_memory_mb": 3000.0,
+        "study_branch_spread": 1.2,
+    }
+    kinds = [{"kind": "real", "K": 10**6, "seconds": 90.0, "cpu_seconds": 30.0}]
+    fig = {**BASE, "scale_studies": [study], "kinds": kinds, "ik_seconds": 9.0}
+    fig["ik_cpu_seconds"] = 4.0
+    wall, quiet = targets_met(fig), targets_met(fig, quiet=True)
+    assert not wall["scale_study_seconds"] and quiet["scale_study_seconds"]
+    assert not wall["combine_seconds"] and quiet["combine_seconds"]
+    assert not wall["ik_seconds"] and quiet["ik_seconds"]
+    assert not wall["scale_study_peak_memory_mb"] and not quiet["scale_study_peak_memory_mb"]
+    assert wall["scale_study_branch_spread"] and quiet["scale_study_branch_spread"]
+    # a figure without its processor time is judged on its wall time
+    del study["study_quiet_seconds"]
+    assert not targets_met(fig, quiet=True)["scale_study_seconds"]

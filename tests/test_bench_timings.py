@@ -18,6 +18,7 @@ def test_the_jam_simulation_benchmark_line(capsys):
     assert fig["simulate_location"] == "base_out" and fig["simulate_followed"] == 30
     assert fig["animation_frames"] == 5 and 0 < fig["animation_bytes"] < 5_000_000
     assert fig["simulate_seconds"] > 0 and fig["animation_seconds"] > 0
+    assert fig["animation_cpu_seconds"] > 0
     met = targets_met(
         {
             **fig,

@@ -28,10 +28,14 @@ def test_cli_json_keys(capsys, tmp_path):
         ("isotropic", 200),
     ]
     assert json.loads(out_file.read_text()) == fig
+    # the time targets judged on the processor times too, with the machine's load beside them
+    assert set(fig["targets_met_quiet"]) == set(fig["targets_met"])
+    assert fig["machine"]["processors"] >= 1 and fig["machine"]["load_average"] >= 0
     argv = ["--poses", "20", "--no-study", "--no-simulate", "--scaling", "40", "--no-kinds"]
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "speed-up over literal" in out and "pruned" in out and "targets:" in out
+    assert "targets (quiet-machine estimate):" in out and "load average" in out
     assert "three kinds of case sets" not in out
     assert "floor" not in out
     argv = ["--poses", "20", "--no-study", "--no-simulate", "--no-scaling", "--no-ik"]

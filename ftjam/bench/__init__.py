@@ -57,7 +57,11 @@ Targets (on a 2-core machine; :data:`TARGETS`), and what each bounds:
 * the pruned path agreeing with the full one to ``1e-12`` (``s_opt`` absolute; ``f_opt``,
   ``log w_opt`` and the largest ``log w`` relative) with the same decisions.
 
-The figures depend on the machine and its load; no test asserts a time.
+The figures depend on the machine and its load; no test asserts a time. Every time comes with
+its processor time (a study's: its process and its workers', over the processors), and the
+machine's load average is stored beside them: on a shared machine the wall times grow with the
+others' work, and ``targets_met(fig, quiet=True)`` judges the time targets on the processor
+times instead, an estimate of the same run on a machine that runs nothing else.
 """
 
 from __future__ import annotations
@@ -72,6 +76,7 @@ from ._scaling import (
 )
 from ._studies import (
     default_location,
+    load_average,
     model_study_figures,
     run_study_process,
     scale_studies,
@@ -82,6 +87,7 @@ from ._targets import (
     FULL_SAMPLE_COLUMNS,
     ISOTROPIC_K,
     KINDS_K,
+    QUIET_ESTIMATES,
     SCALE_POSES,
     SCALE_STUDIES,
     SCALING_K,
@@ -127,7 +133,9 @@ __all__ = [
     "SCALE_STUDIES",
     "scale_studies",
     "default_location",
+    "load_average",
     "model_study_figures",
     "run_comparison",
+    "QUIET_ESTIMATES",
     "targets_met",
 ]

@@ -106,9 +106,10 @@ def kinds_table(K_values=KINDS_K, isotropic_K=ISOTROPIC_K, seed=0, model=None, b
     Returns
     -------
     list of dict
-        One row per set: ``kind``, ``K``, ``seconds``, ``kept`` (candidates evaluated exactly),
-        ``kept_by_pruning``, ``fragile``, ``terms`` (ratios evaluated, bounds included),
-        ``terms_fraction`` (over ``K**2``) and ``ns_per_term``.
+        One row per set: ``kind``, ``K``, ``seconds`` (wall time), ``cpu_seconds`` (the
+        processor time of this process: the combination runs in it alone), ``kept``
+        (candidates evaluated exactly), ``kept_by_pruning``, ``fragile``, ``terms`` (ratios
+        evaluated, bounds included), ``terms_fraction`` (over ``K**2``) and ``ns_per_term``.
     """
     jobs = [(kind, K) for K in K_values for kind in ("real", "copies")]
     jobs += [("isotropic", K) for K in isotropic_K]
@@ -117,15 +118,16 @@ def kinds_table(K_values=KINDS_K, isotropic_K=ISOTROPIC_K, seed=0, model=None, b
         K = check_count(K, "K_values")
         given = (cases or {}).get((kind, K))
         B, d = given if given is not None else kind_cases(kind, K, seed, model, branch, location)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         r = combine(B, d, method="pruned", chunk_entries=CHUNK_COLUMNS * K)
-        seconds = time.perf_counter() - t0
+        seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
         stats = r.pruning
         rows.append(
             {
                 "kind": kind,
                 "K": K,
                 "seconds": seconds,
+                "cpu_seconds": cpu,
                 "kept": stats["kept"],
                 "kept_by_pruning": stats["kept_by_pruning"],
                 "fragile": bool(r.fragile),

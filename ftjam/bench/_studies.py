@@ -14,6 +14,7 @@ import numpy as np
 from ..checks import TOL
 from ..model import example_manipulator
 from ..study import failure_cases, sample_poses
+from ..workers import usable_cpus
 from ._targets import SCALE_POSES, SCALE_STUDIES
 
 __all__ = [
@@ -21,6 +22,7 @@ __all__ = [
     "scale_studies",
     "default_location",
     "model_study_figures",
+    "load_average",
 ]
 
 #: Marks the line of standard error on which the study's process reports its own peak
@@ -77,7 +79,14 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
         at once), ``study_workers`` (the worker processes, 1 for none),
         ``study_cases`` (failure cases built and combined: poses studied
         times active joints, over the branches and locations), ``study_seconds_per_case``,
-        the study's own ``timing``, ``study_branch_seconds`` (each branch's pairs, cases and
+        ``study_cpu_seconds`` (the processor time, user and system, of the study's process
+        and of the worker processes it started and reaped: ``os.wait4``; NaN without it),
+        ``study_cores`` (the processors this process may use), ``study_quiet_seconds`` (the
+        processor time over the processors: what the wall time would be on a machine that
+        ran nothing else, the work spread evenly; on a shared machine the wall time grows
+        with the others' load and the processor time does not, or much less),
+        ``study_load_average`` (the machine's one-minute load average before and after the
+        run), the study's own ``timing``, ``study_branch_seconds`` (each branch's pairs, cases and
         combination, in the process that ran them), ``study_branch_spread`` (the slowest
         branch's seconds over the fastest's) and ``study_pairs`` (the pruning statistics of
         every pair, from the study's JSON).
@@ -86,6 +95,7 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
     cmd += ["--no-progress", "--locations", *locations]
     if model is not None:
         cmd += ["--model", str(model)]
+    load_before = load_average()
     with tempfile.TemporaryFile(mode="w+") as out_file, tempfile.TemporaryFile(mode="w+") as err:
         t0 = time.perf_counter()
         proc = subprocess.Popen(cmd, stdout=out_file, stderr=err, text=True)
@@ -108,6 +118,7 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
         raise RuntimeError(f"the study failed (exit {proc.returncode}): {stderr.strip()}")
     out = json.loads(stdout)
     cases = int(sum(r["K"] for r in out["results"]))
+    cores = usable_cpus()
     branch_seconds = _branch_seconds(out["results"])
     return {
         "study_model": out["model"],
@@ -119,6 +130,9 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
         "study_cases": cases,
         "study_seconds": wall,
         "study_cpu_seconds": cpu,
+        "study_cores": cores,
+        "study_quiet_seconds": cpu / cores,
+        "study_load_average": [load_before, load_average()],
         "study_seconds_per_case": wall / cases,
         "study_cpu_seconds_per_case": cpu / cases,
         "study_peak_memory_mb": kb / 1024.0 + float(out["timing"].get("worker_peak_mb", 0.0)),
@@ -132,6 +146,20 @@ def run_study_process(c_t=10_000, seed=0, locations=("A",), model=None):
             if "pruning" in r
         ],
     }
+
+
+def load_average():
+    """The machine's load average over the last minute (NaN where the platform has none).
+
+    Examples
+    --------
+    >>> load_average() >= 0.0 or np.isnan(load_average())
+    True
+    """
+    try:
+        return float(os.getloadavg()[0])
+    except (AttributeError, OSError):  # pragma: no cover - platforms without a load average
+        return float("nan")
 
 
 def _branch_seconds(results):

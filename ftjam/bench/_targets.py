@@ -14,6 +14,7 @@ __all__ = [
     "SET_KINDS",
     "KINDS_K",
     "ISOTROPIC_K",
+    "QUIET_ESTIMATES",
     "targets_met",
 ]
 
@@ -79,7 +80,24 @@ KINDS_K = (10_000, 100_000, 1_000_000)
 ISOTROPIC_K = (10_000, 30_000)
 
 
-def targets_met(fig):
+#: The time targets and, for :func:`targets_met` with ``quiet=True``, the figure that
+#: estimates each on a machine that runs nothing else: the processor time (over the
+#: processors, for a study that spreads its work over worker processes).
+QUIET_ESTIMATES = {
+    "study_seconds": "study_quiet_seconds",
+    "ik_seconds": "ik_cpu_seconds",
+    "simulate_seconds": "simulate_cpu_seconds",
+    "animation_seconds": "animation_cpu_seconds",
+    "combine_seconds": "cpu_seconds",
+}
+
+
+def _time(fig, key, quiet):
+    """``fig[key]``, or with ``quiet`` its estimate on an idle machine (:data:`QUIET_ESTIMATES`)."""
+    return fig.get(QUIET_ESTIMATES[key], fig[key]) if quiet else fig[key]
+
+
+def targets_met(fig, quiet=False):
     """Which of :data:`TARGETS` the figures meet.
 
     Parameters
@@ -87,6 +105,11 @@ def targets_met(fig):
     fig : dict
         The figures of :func:`run_bench` updated with :func:`run_study_process` (and, for the
         combination's targets, with ``scaling`` rows up to :data:`COMBINE_TARGET_K` cases).
+    quiet : bool, optional
+        Judge the time targets on the estimates of :data:`QUIET_ESTIMATES` (processor time;
+        a study's over its processors) instead of the wall times: what the figures say of a
+        machine that runs nothing else, when the one measured was shared. The memory, spread
+        and agreement targets are the same either way.
 
     Returns
     -------
@@ -105,21 +128,21 @@ def targets_met(fig):
     seconds = TARGETS["study_seconds" if example else "model_study_seconds"]
     met = {}
     if "study_seconds" in fig:
-        met["study_seconds"] = fig["study_seconds"] <= seconds
+        met["study_seconds"] = _time(fig, "study_seconds", quiet) <= seconds
         met["study_peak_memory_mb"] = fig["study_peak_memory_mb"] <= TARGETS["study_peak_memory_mb"]
     met["speedup_vs_literal"] = fig["speedup_vs_literal"] >= TARGETS["speedup_vs_literal"]
     met["max_disagreement"] = fig["max_disagreement"] <= TARGETS["max_disagreement"]
     if "ik_seconds" in fig:
-        met["ik_seconds"] = fig["ik_seconds"] <= TARGETS["ik_seconds"]
+        met["ik_seconds"] = _time(fig, "ik_seconds", quiet) <= TARGETS["ik_seconds"]
     for key in ("simulate_seconds", "animation_seconds"):
         if key in fig:
-            met[key] = fig[key] <= TARGETS[key]
+            met[key] = _time(fig, key, quiet) <= TARGETS[key]
     if "cost_per_case_vs_example" in fig:
         met["cost_per_case_vs_example"] = (
             fig["cost_per_case_vs_example"] <= TARGETS["cost_per_case_vs_example"]
         )
     for row in fig.get("scale_studies") or []:
-        ok = row["study_seconds"] <= TARGETS[row["target"]]
+        ok = _time(row, "study_seconds", quiet) <= TARGETS[row["target"]]
         met[row["target"]] = met.get(row["target"], True) and ok
         memory_ok = row["study_peak_memory_mb"] <= TARGETS["scale_study_peak_memory_mb"]
         met["scale_study_peak_memory_mb"] = (
@@ -132,7 +155,11 @@ def targets_met(fig):
     real = [r for r in fig.get("kinds") or [] if r["kind"] == "real"]
     real = [r for r in real if r["K"] >= COMBINE_TARGET_K]
     if real:
-        met["combine_seconds"] = all(r["seconds"] <= TARGETS["combine_seconds"] for r in real)
+        met["combine_seconds"] = all(
+            _time({"combine_seconds": r["seconds"], **r}, "combine_seconds", quiet)
+            <= TARGETS["combine_seconds"]
+            for r in real
+        )
     rows = fig.get("scaling") or []
     big = [r for r in rows if r["K"] >= COMBINE_TARGET_K]
     if big:

@@ -105,7 +105,8 @@ def simulate_timing(name="gough-stewart", n_instants=1000, frames=40, animation=
     dict
         ``simulate_model``, ``simulate_location``, ``simulate_instants``, ``simulate_seconds``
         (wall time), ``simulate_cpu_seconds``, ``simulate_followed`` (instants followed); with
-        ``animation``: ``animation_seconds``, ``animation_frames`` and ``animation_bytes``.
+        ``animation``: ``animation_seconds``, ``animation_cpu_seconds``, ``animation_frames``
+        and ``animation_bytes``.
 
     Examples
     --------
@@ -136,9 +137,10 @@ def simulate_timing(name="gough-stewart", n_instants=1000, frames=40, animation=
     if animation:
         from ..plotting.animation import jam_animation_html
 
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         html = jam_animation_html(sim, frames=frames)
         fig["animation_seconds"] = time.perf_counter() - t0
+        fig["animation_cpu_seconds"] = time.process_time() - c0
         fig["animation_frames"] = html.count("data:image/png;base64,")
         fig["animation_bytes"] = len(html.encode())
     return fig

@@ -18,6 +18,7 @@ from ..bench import (
     default_location,
     ik_timing,
     kinds_table,
+    load_average,
     model_study_figures,
     run_bench,
     run_comparison,
@@ -26,6 +27,7 @@ from ..bench import (
     simulate_timing,
     targets_met,
 )
+from ..workers import usable_cpus
 from ._args import (
     DEFAULT_MODEL,
     add_count,
@@ -174,10 +176,13 @@ def run_command(args, parser=None):
     if not args.no_study or scaling is not None or not args.no_kinds:
         fig["targets"] = TARGETS
         fig["targets_met"] = targets_met(fig)
+        fig["targets_met_quiet"] = targets_met(fig, quiet=True)
     fig["machine"] = {
         "python": platform.python_version(),
         "numpy": np.__version__,
         "processor": platform.machine(),
+        "processors": usable_cpus(),
+        "load_average": load_average(),
     }
     if args.compare:
         fig["comparison"] = run_comparison(seed=args.seed)
@@ -225,7 +230,7 @@ def run_command(args, parser=None):
             f"{', '.join(fig['study_locations'])}, branches {fig['study_branches']}: "
             f"{fig['study_seconds']:.2f} s wall, peak memory {fig['study_peak_memory_mb']:.0f} MB, "
             f"{fig['study_cases']} cases, {1e6 * fig['study_seconds_per_case']:.1f} us per case "
-            f"(processor time {fig['study_cpu_seconds']:.2f} s)"
+            f"(processor time {fig['study_cpu_seconds']:.2f} s{_quiet(fig)})"
         )
         if "cost_per_case_vs_example" in fig and not example:
             print(
@@ -243,6 +248,7 @@ def run_command(args, parser=None):
             f"memory {row['study_peak_memory_mb']:.0f} MB (target "
             f"{TARGETS['scale_study_peak_memory_mb']:.0f} MB), {row['study_cases']} cases"
         )
+        print(f"  processor time {row['study_cpu_seconds']:.1f} s{_quiet(row)}")
         if row.get("study_branch_seconds"):
             times = ", ".join(f"{b}: {t:.1f} s" for b, t in row["study_branch_seconds"].items())
             spread = row.get("study_branch_spread")
@@ -257,9 +263,29 @@ def run_command(args, parser=None):
             )
             print(f"  kept candidates per pair: {kept}")
     if "targets_met" in fig:
-        missed = [k for k, ok in fig["targets_met"].items() if not ok]
-        print("targets: " + ("all met" if not missed else "missed: " + ", ".join(missed)))
+        load = fig["machine"]["load_average"]
+        for key, label in (("targets_met", ""), ("targets_met_quiet", " (quiet-machine estimate)")):
+            missed = [k for k, ok in fig[key].items() if not ok]
+            print(
+                f"targets{label}: " + ("all met" if not missed else "missed: " + ", ".join(missed))
+            )
+        print(
+            f"  (the time targets on the wall times, then on the processor times, a study's "
+            f"over its {fig['machine']['processors']} processors; load average {load:.2f} at "
+            "the end)"
+        )
     return 0
+
+
+def _quiet(row):
+    """``, over N processors X s; load average a-b`` of a study's figures (empty without)."""
+    if "study_quiet_seconds" not in row:
+        return ""
+    before, after = row["study_load_average"]
+    return (
+        f", of its process and workers; over {row['study_cores']} processors "
+        f"{row['study_quiet_seconds']:.1f} s; load average {before:.1f} before, {after:.1f} after"
+    )
 
 
 def _print_scaling(rows):
@@ -306,12 +332,13 @@ def _print_kinds(rows):
         "the worst case, not a target):"
     )
     print(
-        f"  {'kind':>9} {'K':>9} {'seconds':>8} {'kept':>8} {'by pruning':>10} "
+        f"  {'kind':>9} {'K':>9} {'seconds':>8} {'cpu s':>8} {'kept':>8} {'by pruning':>10} "
         f"{'terms/K^2':>10} {'ns/term':>8}"
     )
     for r in rows:
+        cpu = f"{r['cpu_seconds']:>8.3f}" if "cpu_seconds" in r else f"{'-':>8}"
         print(
-            f"  {r['kind']:>9} {r['K']:>9} {r['seconds']:>8.3f} {r['kept']:>8} "
+            f"  {r['kind']:>9} {r['K']:>9} {r['seconds']:>8.3f} {cpu} {r['kept']:>8} "
             f"{r['kept_by_pruning']:>10} {r['terms_fraction']:>10.2e} {r['ns_per_term']:>8.2f}"
             + ("  fragile" if r["fragile"] else "")
         )
