@@ -112,7 +112,11 @@ def assert_same_combination(full, pruned):
     np.testing.assert_allclose(pruned.s_opt, full.s_opt, rtol=0, atol=1e-12)
     np.testing.assert_allclose(pruned.f_opt, full.f_opt, rtol=1e-12, atol=0)
     if np.isfinite(full.log_w_opt):
-        assert pruned.log_w_opt == pytest.approx(full.log_w_opt, rel=1e-12, abs=0)
+        # on one line the weighted sum weighs every axis 1, the full path within rounding of
+        # it: s_opt agrees to its last bits, and log w_opt = sum log f_opt (which can round to
+        # nearly 0) to the f_opt's 1e-12 over the K cases
+        close = 1e-12 * K if pruned.pruning.get("line") else 0.0
+        assert pruned.log_w_opt == pytest.approx(full.log_w_opt, rel=1e-12, abs=close)
     else:
         assert pruned.log_w_opt == full.log_w_opt
     np.testing.assert_allclose(pruned.paper_f_opt, full.paper_f_opt, rtol=1e-12, atol=0)
