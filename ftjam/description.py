@@ -356,7 +356,7 @@ class ManipulatorDescription:
 
     @property
     def point_error(self):
-        """``delta`` of :class:`Precision`: how far a point may lie from the point meant."""
+        """How far a point may lie from the point meant, ``delta`` of :class:`Precision`."""
         return self.precision.point_error(self.coordinate_extent)
 
     @property

@@ -2,10 +2,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import re  # noqa: E402
+
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
+import ftjam  # noqa: E402
 from ftjam.model import LOCATION_A  # noqa: E402
 from ftjam.plotting import binned_ratio_map, plot_binned_ratio_map  # noqa: E402
 from ftjam.study import POSE_COLUMNS, run_study, sample_poses  # noqa: E402
@@ -128,3 +131,47 @@ def test_titles_and_labels_number_branches_and_joints_from_0():
     assert title == (
         "paper-3rrrs, branch 2 (the paper's branch 3): backup locations ranked by eq. (20)"
     )
+
+
+def test_location_ranking_prints_the_tables_ranks_and_colours_only_finite_scores():
+    """The Gough-Stewart's leg 0: one location restores its cases, three tie at -inf.
+
+    The drawing's ranks are the table's (``2=`` for the tie, not 2, 3, 4), the tied locations
+    are hollow grey markers outside the colour scale, and no colour bar spans one value.
+    """
+    from ftjam.plotting import plot_location_ranking
+    from ftjam.study import location_table
+
+    gough = ftjam.builtin_manipulator("gough-stewart")
+    study = run_study(sample_poses(4, seed=0, model=gough), gough, branches=[0])
+    ranks = study.rank_labels(0)
+    assert list(ranks) == list(study.ranking(0))
+    table = location_table(study, 0)
+    for name, rank in ranks.items():
+        assert re.search(rf"^{re.escape(rank)}\s+{name}\s", table, re.M), (name, rank)
+    assert sorted(ranks.values()) == ["1", "2=", "2=", "2="]
+    ax = plot_location_ranking(study, 0, model=gough, pose=gough.home_pose)
+    printed = sorted(t.get_text() for t in ax.texts if t.get_text() in set(ranks.values()))
+    assert printed == sorted(ranks.values())
+    assert len(ax.figure.axes) == 1  # one finite score: no colour bar
+    (lost,) = [c for c in ax.collections if c.get_gid() == "locations_lost"]
+    assert len(lost.get_offsets()) == 3
+    (shown,) = [c for c in ax.collections if c.get_gid() == "locations"]
+    assert np.isfinite(shown.get_array()).all() and len(shown.get_array()) == 1
+
+
+def test_location_ranking_colours_by_the_rankings_score():
+    """On the example every location restores some case: all are coloured, by the table's
+    unit-free score per case, and the colour bar spans the scores."""
+    from ftjam.plotting import plot_location_ranking
+
+    study = run_study(POSES[:4], branches=[0])
+    ax = plot_location_ranking(study, 0)
+    (shown,) = [c for c in ax.collections if c.get_gid() == "locations"]
+    expected = [
+        study.results[0, n].unit_free_log_w_restored / study.results[0, n].cases.K
+        for n in study.ranking(0)
+    ]
+    np.testing.assert_allclose(shown.get_array(), expected)
+    (bar,) = [a for a in ax.figure.axes if a is not ax]
+    assert bar.get_ylabel() == "unit-free score / K (the ranking's)"

@@ -249,7 +249,7 @@ class RestorationRule:
 
     @property
     def angle(self):
-        """``theta`` of the zero rule: :attr:`angle_error`, at least ``TOL``."""
+        """The zero rule's angle ``theta``, :attr:`angle_error` but at least ``TOL``."""
         return max(TOL, self.angle_error)
 
     def floors(self, F_norm, backup="R"):

@@ -298,7 +298,7 @@ class PlanarLocationResult:
 
     @property
     def gap(self):
-        """``upper_bound - log_product >= 0``: how far the optimum can be from the true one."""
+        """How far the optimum can be from the true one, ``upper_bound - log_product >= 0``."""
         return self.upper_bound - self.log_product
 
 

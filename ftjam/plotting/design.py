@@ -12,10 +12,13 @@ __all__ = ["plot_location_search"]
 def plot_location_search(search, *, resolution=81, ax=None):
     """The objective of a location search over its region, the optimum marked with a star.
 
-    A segment is drawn as the score against the distance from its first end; a polygon as a
-    map over its plane (coordinates along the region's two in-plane directions, from its
-    centre); a box as a map over the slice through the optimum spanned by its two longest
-    sides. Points where some case is lost (score ``-inf``) are left blank.
+    The score is drawn **per case**, divided by the ``K`` failure cases: ``Phi / K``, the mean
+    ``log f`` at the best axis (the product objective), or ``log w_opt / K`` at ``s_opt`` (the
+    paper's objective), as the chapters quote it. A segment is drawn as that score against the
+    distance from its first end; a polygon as a map over its plane (coordinates ``u, v`` along
+    the region's two in-plane directions, from its centre, not the world frame); a box as a map
+    over the slice through the optimum spanned by its two longest sides, in the link's frame.
+    Points where some case is lost (score ``-inf``) are left blank.
 
     Parameters
     ----------
@@ -47,15 +50,20 @@ def plot_location_search(search, *, resolution=81, ax=None):
     resolution = check_resolution(resolution, minimum=2)
     ax = axes2d(ax, figsize=(8.0, 5.5))
     region = search.region
-    label = "sum log f (best axis)" if search.objective == "product" else "log w_opt at s_opt"
+    K = search.cases.K
+    label = (
+        "Phi / K: mean log f per case (best axis)"
+        if search.objective == "product"
+        else "log w_opt / K at s_opt"
+    )
     if region.kind == "segment":
         a, b = region.vertices
         length = float(np.linalg.norm(b - a))
         ts = np.linspace(0.0, 1.0, max(resolution, 2))
-        values = search.score_at(region.point(ts[:, None]))
+        values = search.score_at(region.point(ts[:, None])) / K
         ax.plot(ts * length, np.where(np.isfinite(values), values, np.nan), color="C0")
         t_best = float((search.point - a) @ (b - a) / length**2)
-        ax.plot([t_best * length], [search.score], "*", color="C3", ms=16, gid="optimum")
+        ax.plot([t_best * length], [search.score / K], "*", color="C3", ms=16, gid="optimum")
         ax.set_xlabel("distance along the segment from its first end [m]")
         ax.set_ylabel(label)
         return ax
@@ -65,7 +73,7 @@ def plot_location_search(search, *, resolution=81, ax=None):
         lo, hi = Q.min(axis=0), Q.max(axis=0)
         outline = np.vstack([Q, Q[:1]])
         best = (search.point - origin) @ region.E
-        names = ("u [m]", "v [m]")
+        names = ("u, in the region's plane from its centre [m]", "v [m]")
     else:
         sides = np.linalg.norm(region.E, axis=0)
         i, j = np.sort(np.argsort(-sides, kind="stable")[:2])
@@ -81,7 +89,7 @@ def plot_location_search(search, *, resolution=81, ax=None):
     vs = np.linspace(lo[1], hi[1], resolution)
     U, V = np.meshgrid(us, vs)
     pts = origin + U[..., None] * E1 + V[..., None] * E2
-    values = search.score_at(pts)
+    values = search.score_at(pts) / K
     if region.kind == "polygon":
         inside = region.contains(np.stack([U, V], axis=-1))
         values = np.where(inside, values, -np.inf)

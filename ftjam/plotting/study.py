@@ -434,10 +434,15 @@ def plot_scaling(rows, ax=None):
 def plot_location_ranking(result, branch=0, model=None, pose=EXAMPLE_POSE, ax=None):
     """The candidate backup locations of one branch on the manipulator, ranked by eq. (20).
 
-    Each location is drawn at its point at ``pose``, coloured by ``log w_opt / K`` (the mean
-    log ratio per failure case at its ``s_opt``) and labelled with its rank (1 = best); the best
-    location's ``s_opt`` is drawn through it (rotated to ``pose`` if its link moves). A key in
-    the corner lists the ranks, names and ``log w_opt / K``.
+    Each location is drawn at its point at ``pose`` and labelled with its rank as the table
+    prints it (:meth:`~ftjam.study.StudyResult.rank_labels`: 1 = best, ``2=`` for a tie); the
+    best location's ``s_opt`` is drawn through it (rotated to ``pose`` if its link moves). The
+    colour is the score the ranking compares, the unit-free score per case
+    (:attr:`~ftjam.study.LocationResult.unit_free_log_w_restored` / K: ``log w_opt / K``, eq.
+    (20), when every case is restored and the ratios are pure numbers). A location that
+    restores no case (score ``-inf``) is a hollow grey marker outside the colour scale; the
+    colour bar is drawn only when at least two locations have different finite scores. A key in
+    the corner lists the ranks, names and scores.
 
     Parameters
     ----------
@@ -471,23 +476,28 @@ def plot_location_ranking(result, branch=0, model=None, pose=EXAMPLE_POSE, ax=No
         raise ValueError(f"result must be a StudyResult, got {type(result).__name__}")
     model = example_manipulator() if model is None else model
     branch = check_index(branch, model.n_branches, "branch")
-    ranking = result.ranking(branch)
+    ranks = result.rank_labels(branch)
     ax = plot_manipulator(model, pose, ax=ax, branch=branch, labels=False)
-    runs = [result.results[branch, name] for name in ranking]
+    runs = [result.results[branch, name] for name in ranks]
     points = np.array([r.location.position(model, pose, branch) for r in runs])
-    score = np.array([r.log_w_opt / r.cases.K for r in runs])
+    score = np.array([r.unit_free_log_w_restored / r.cases.K for r in runs])
     finite = np.isfinite(score)
-    floor = score[finite].min() if finite.any() else 0.0
-    score = np.where(finite, score, floor)
-    sc = ax.scatter(*points.T, c=score, cmap="plasma", s=70, depthshade=False, edgecolors="k")
+    sc = ax.scatter(*points[finite].T, c=score[finite], cmap="plasma", s=70, depthshade=False,
+                    edgecolors="k")  # fmt: skip
     sc.set_gid("locations")
-    ax.figure.colorbar(sc, ax=ax, shrink=0.6, pad=0.1, label="log w_opt / K")
+    if (~finite).any():
+        lost = ax.scatter(*points[~finite].T, s=70, depthshade=False, facecolors="none",
+                          edgecolors="0.45", linewidths=1.5)  # fmt: skip
+        lost.set_gid("locations_lost")
+    label = "unit-free score / K (the ranking's)"
+    if np.unique(np.round(score[finite], 12)).size >= 2:
+        ax.figure.colorbar(sc, ax=ax, shrink=0.6, pad=0.1, label=label)
     key = []
-    for rank, (r, X) in enumerate(zip(runs, points, strict=True), start=1):
-        ax.text(*(X + [0.0, 0.0, 0.02]), str(rank), fontsize=10, fontweight="bold")
-        value = r.log_w_opt / r.cases.K
-        key.append(f"{rank}: {r.location.name} ({value:+.3f})" if np.isfinite(value) else
-                   f"{rank}: {r.location.name} (-inf)")  # fmt: skip
+    for (name, rank), X, value in zip(ranks.items(), points, score, strict=True):
+        ax.text(*(X + [0.0, 0.0, 0.02]), rank, fontsize=10, fontweight="bold")
+        shown = f"{value:+.3f}" if np.isfinite(value) else "-inf, restores no case"
+        key.append(f"{rank}: {name} ({shown})")
+    key.insert(0, label + ":")
     ax.text2D(-0.05, 0.95, "\n".join(key), transform=ax.transAxes, fontsize=10, va="top")
     best = runs[0]
     s = best.s_opt

@@ -116,7 +116,7 @@ class LocationResult:
 
     @property
     def n_restored_paper(self):
-        """Number of cases restored in the paper's sense (``f > 0``): restored or marginal."""
+        """Number of cases restored in the paper's sense (``f > 0``), restored or marginal."""
         return self.n_restored + self.n_marginal
 
     @property
@@ -152,7 +152,7 @@ class LocationResult:
 
     @property
     def unit_free_log_w_restored(self):
-        """:attr:`log_w_restored` of the unit-free ratios: the score of the ranking."""
+        """The score of the ranking, :attr:`log_w_restored` of the unit-free ratios."""
         f = self.unit_free_f_opt
         f = f[f > 0]
         return float(np.sum(np.log(f))) if f.size else -np.inf
@@ -369,6 +369,31 @@ class StudyResult:
         list of str
         """
         return sorted({u for _, r in self._items(branch) for u in set(r.cases.unit)})
+
+    def rank_labels(self, branch):
+        """The printed rank of every location of one branch: ``"2="`` for tied locations.
+
+        The ranks of :func:`location_table` and of
+        :func:`ftjam.plotting.plot_location_ranking`: locations that :meth:`ranking` cannot
+        tell apart share the rank of the first of them, marked ``=``.
+
+        Parameters
+        ----------
+        branch : int
+            0-based branch that was studied.
+
+        Returns
+        -------
+        dict of str to str
+            Location name to its rank, in the order of :meth:`ranking`.
+        """
+        order, groups = self._ranked(branch)
+        rank = {}
+        for g in groups:
+            first = 1 + len(rank)
+            for name in g:
+                rank[name] = f"{first}=" if len(g) > 1 else f"{first}"
+        return {name: rank[name] for name in order}
 
     def ranking_rule(self, branch):
         """The ranking rule of :meth:`ranking` in one sentence, with the length when it matters.
@@ -599,12 +624,8 @@ def location_table(study, branch, header=True):
     """
     if not isinstance(study, StudyResult):
         raise ValueError(f"study must be a StudyResult, got {type(study).__name__}")
-    order, groups = study._ranked(branch)
-    rank = {}
-    for g in groups:
-        first = 1 + len(rank)
-        for name in g:
-            rank[name] = f"{first}=" if len(g) > 1 else f"{first}"
+    rank = study.rank_labels(branch)
+    order = list(rank)
     lines = [SCORE_HEADER, study.rule.describe()] if header else []
     lines.append(study.ranking_rule(branch))
     lines.append(
