@@ -198,7 +198,8 @@ def format_state(state):
         raise ValueError(f"state must be an InteractiveState, got {type(state).__name__}")
     lines = [
         f"pose  = {_fmt(state.pose)}  (degrees, metres)",
-        f"jam   : joint {state.joint + 1} of branch 1, backup at location {state.location}",
+        f"jam   : joint {state.joint} of branch 0 (the paper's joint {state.joint + 1} of "
+        f"branch 1), backup at location {state.location}",
         f"N     = {_fmt(state.N)}   (eq. 7)",
         f"B     = {_fmt(state.B)}   (eq. 10)",
         f"d     = {state.d:.3f}",
@@ -215,5 +216,7 @@ def format_state(state):
     else:
         note = "  (degenerate: senses by the sign rule)" if r.degenerate else ""
         lines.append(f"s_opt = {_fmt(r.s_opt)}   (eq. 18){note}")
-        lines.append(f"f_opt = {_fmt(r.f_opt)}   (eq. 19, joints 1 and 3)")
+        joints = ", ".join(str(j) for j in ACTIVE[0])
+        paper = ", ".join(str(j + 1) for j in ACTIVE[0])
+        lines.append(f"f_opt = {_fmt(r.f_opt)}   (eq. 19, joints {joints}: the paper's {paper})")
     return "\n".join(lines)

@@ -64,7 +64,9 @@ def build_widgets(model=None, **defaults):
             readout_format=".3f" if name.startswith("p_") else ".0f",
         )
     controls["joint"] = widgets.Dropdown(
-        options=[(f"joint {j + 1}", j) for j in ACTIVE[0]], value=start["joint"], description="jam"
+        options=[(f"joint {j} (the paper's joint {j + 1})", j) for j in ACTIVE[0]],
+        value=start["joint"],
+        description="jam",
     )
     controls["location"] = widgets.Dropdown(
         options=[loc.name for loc in default_backup_locations(model.geometry)],

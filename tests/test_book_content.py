@@ -427,3 +427,44 @@ def test_fragility_exercise_figure_alt_text_gives_the_sweeps_values(built_book):
     assert "just above 1" in alt and np.all(
         (sweep.pair_max_min_f > 1) & (sweep.pair_max_min_f < 1.05)
     )
+
+
+# -- the API pages ---------------------------------------------------------------------------
+
+
+def _public_properties():
+    """``(qualified name, docstring)`` of every property of the package's classes."""
+    import importlib
+    import inspect
+    import pkgutil
+    from functools import cached_property
+
+    seen, found = set(), []
+    for info in pkgutil.walk_packages(ftjam.__path__, "ftjam."):
+        module = importlib.import_module(info.name)
+        for obj in vars(module).values():
+            if not inspect.isclass(obj) or not obj.__module__.startswith("ftjam") or obj in seen:
+                continue
+            seen.add(obj)
+            for name, member in vars(obj).items():
+                if isinstance(member, property | cached_property) and member.__doc__:
+                    found.append((f"{obj.__qualname__}.{name}", inspect.cleandoc(member.__doc__)))
+    return found
+
+
+def test_no_property_docstring_reads_as_a_type_on_the_api_pages():
+    """Napoleon reads a property's first line ``type: text`` as a type and a text: a first
+    line with a colon in the middle of a sentence ("Number of cases ... (f > 0): restored or
+    marginal") comes out on the API page with its text as the type and the rest as the text."""
+    from sphinx.ext.napoleon import Config
+    from sphinx.ext.napoleon.docstring import NumpyDocstring
+
+    config = Config(napoleon_use_rtype=False, napoleon_preprocess_types=False)
+    properties = _public_properties()
+    assert len(properties) > 50  # the package's classes were found
+    swapped = [
+        name
+        for name, doc in properties
+        if ":type:" in str(NumpyDocstring(doc, config, what="property", name=name))
+    ]
+    assert not swapped, swapped

@@ -79,9 +79,55 @@ def test_the_marks_of_the_interactive_state_have_their_styles():
     assert marks["S"].get_facecolor().size == 0  # facecolor "none": open circles
     assert tuple(marks["S"].get_edgecolor()[0]) == to_rgba("white")
     assert marks["S"].get_linewidths()[0] == 1.5
-    assert [marks[g].get_zorder() for g in ("a_r", "S", "s_opt")] == [4, 3, 4]
+    assert [marks[g].get_zorder() for g in ("a_r", "S", "s_opt")] == [4, 3, 5]
     assert [marks[g].get_label() for g in ("a_r", "S", "s_opt")] == [
-        "a_r (eq. 11)",
-        "S: joints 1, 3 (eq. 13)",
-        "s_opt (eq. 18)",
+        "a_r (eq. 11), ring",
+        "S: joints 0, 2, the paper's 1, 3 (eq. 13)",
+        "s_opt (eq. 18), star",
     ]
+
+
+def _same_marker(a, b):
+    """Whether two scatter collections draw the same marker shape."""
+    u, v = a.get_paths()[0].vertices, b.get_paths()[0].vertices
+    return u.shape == v.shape and np.allclose(u, v)
+
+
+def test_the_interactive_marks_mean_what_the_static_figures_legend_says():
+    """The book's hemisphere figures draw s_opt as a red star and the single-case optima as
+    circles: the interactive view draws s_opt with the same star and colour, and a_r (one of
+    the single-case optima) as a circle, never with a marker that means another axis there."""
+    from matplotlib.colors import to_rgba
+
+    from ftjam.plotting import plot_axis_hemisphere
+    from ftjam.plotting.hemisphere import OTHER_MARKERS, SPARE_MARKERS
+
+    s = interactive_state(theta_x=10.0, p_y=0.03, model=MODEL)
+    live = {c.get_gid(): c for c in plot_interactive_state(s).collections}
+    static = {c.get_gid(): c for c in plot_axis_hemisphere(s.result).collections}
+    assert _same_marker(live["s_opt"], static["s_opt"])
+    assert tuple(live["s_opt"].get_facecolor()[0]) == tuple(static["s_opt"].get_facecolor()[0])
+    assert tuple(live["s_opt"].get_facecolor()[0]) == to_rgba("red")
+    assert _same_marker(live["a_r"], static["S"])
+    assert _same_marker(live["S"], static["S"])
+    others = [m for m, _ in OTHER_MARKERS.values()] + [m for m, _ in SPARE_MARKERS]
+    others.append("^")  # u1
+    fig = matplotlib.pyplot.figure()
+    for marker in others:
+        drawn = fig.gca().scatter([0], [0], marker=marker)
+        for gid in ("a_r", "S", "s_opt"):
+            assert not _same_marker(live[gid], drawn), (gid, marker)
+    matplotlib.pyplot.close("all")
+
+
+def test_the_titles_and_the_printed_state_count_joints_from_0():
+    """The command line's numbering (joint 0 is the paper's joint 1), the paper's in brackets."""
+    from ftjam.interactive import format_state
+
+    s = interactive_state(joint=2, model=MODEL)
+    title = plot_interactive_state(s).get_title()
+    assert title.startswith("joint 2 (the paper's joint 3) jams")
+    text = format_state(s)
+    assert "jam   : joint 2 of branch 0 (the paper's joint 3 of branch 1)" in text
+    assert "joints 0, 2: the paper's 1, 3" in text
+    matplotlib.pyplot.close("all")

@@ -131,12 +131,19 @@ def plot_hemisphere_ratio(B, d, ax=None, resolution=121, cmap="viridis", colorba
 
 
 #: The axes marked by :func:`plot_interactive_state`: gid -> style of ``ax.scatter``.
+#: The static hemisphere figures' legend (:func:`~ftjam.plotting.plot_axis_hemisphere`): the
+#: single-case optima are circles and ``s_opt`` is the red star; ``a_r``, the jammed joint's
+#: own optimum and one of the circles of ``S``, is a red ring around its circle.
 _MARKS = {
-    "a_r": {"marker": "*", "s": 220, "color": "tab:red", "ec": "white", "zorder": 4},
+    "a_r": {"marker": "o", "s": 260, "fc": "none", "ec": "tab:red", "lw": 2.5, "zorder": 4},
     "S": {"marker": "o", "s": 60, "fc": "none", "ec": "white", "lw": 1.5, "zorder": 3},
-    "s_opt": {"marker": "D", "s": 60, "color": "tab:orange", "ec": "black", "zorder": 4},
+    "s_opt": {"marker": "*", "s": 320, "color": "red", "ec": "black", "lw": 0.6, "zorder": 5},
 }
-_MARK_LABELS = {"a_r": "a_r (eq. 11)", "S": "S: joints 1, 3 (eq. 13)", "s_opt": "s_opt (eq. 18)"}
+_MARK_LABELS = {
+    "a_r": "a_r (eq. 11), ring",
+    "S": "S: joints 0, 2, the paper's 1, 3 (eq. 13)",
+    "s_opt": "s_opt (eq. 18), star",
+}
 
 
 def _mark(ax, a, gid):
@@ -149,9 +156,9 @@ def plot_interactive_state(state, ax=None, resolution=121):
     r"""Draw an :class:`~ftjam.interactive.InteractiveState`: the ratio map and the axis set.
 
     The map of :func:`plot_hemisphere_ratio` for the jammed joint's case, its optimal axis
-    :math:`\mathbf a_r` (eq. (11), a star, ``gid="a_r"``), the axis set :math:`S` of both
-    active joints of branch 1 at that pose (eq. (13), circles, ``gid="S"``) and their resultant
-    :math:`\mathbf s_{opt}` (eq. (18), a diamond, ``gid="s_opt"``).
+    :math:`\mathbf a_r` (eq. (11), a red ring, ``gid="a_r"``), the axis set :math:`S` of both
+    active joints of branch 0 at that pose (eq. (13), circles, ``gid="S"``) and their resultant
+    :math:`\mathbf s_{opt}` (eq. (18), the red star of the static figures, ``gid="s_opt"``).
 
     Parameters
     ----------
@@ -182,6 +189,8 @@ def plot_interactive_state(state, ax=None, resolution=121):
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="lower left", fontsize=7, bbox_to_anchor=(-0.05, -0.12), framealpha=0.9)
     ax.set_title(
-        f"joint {state.joint + 1} jams, backup at {state.location}: f = {state.f:.3f}", fontsize=10
+        f"joint {state.joint} (the paper's joint {state.joint + 1}) jams, backup at "
+        f"{state.location}: f = {state.f:.3f}",
+        fontsize=10,
     )
     return ax
