@@ -468,3 +468,98 @@ def test_no_property_docstring_reads_as_a_type_on_the_api_pages():
         if ":type:" in str(NumpyDocstring(doc, config, what="property", name=name))
     ]
     assert not swapped, swapped
+
+
+# -- numbering -------------------------------------------------------------------------------
+
+
+def _code_sources():
+    """``(where, line)`` of every line of code that can print or draw a label: the code cells of
+    the chapters and notebooks, and the modules that draw, print or show the package's output."""
+    for path in sorted((ROOT / "book").glob("*.md")):
+        for k, line in enumerate(path.read_text().splitlines(), start=1):
+            yield f"{path.name}:{k}", line
+    for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        for c, cell in enumerate(json.loads(path.read_text())["cells"]):
+            if cell["cell_type"] == "code":
+                for line in "".join(cell["source"]).splitlines():
+                    yield f"{path.name} cell {c}", line
+    package = ROOT / "ftjam"
+    modules = [
+        *sorted((package / "plotting").rglob("*.py")),
+        *sorted((package / "cli").glob("*.py")),
+    ]
+    modules += [package / "interactive.py", package / "widgets.py"]
+    for path in modules:
+        for k, line in enumerate(path.read_text().splitlines(), start=1):
+            yield f"{path.relative_to(ROOT)}:{k}", line
+
+
+#: A printed or drawn index shifted to count from 1: ``f"branch {b + 1}"``, ``f"joint {j+1}"``.
+_ONE_BASED_LABEL = re.compile(r"\b(branch|joint|leg)(es|s)? \{[^{}]*\+ ?1\}", re.IGNORECASE)
+
+
+def test_printed_and_drawn_branches_and_joints_count_from_0():
+    """The one numbering (README, the notation page): everything the package and the book's code
+    print or draw counts from 0, as the command line does; a number counted from 1 is the
+    paper's and must say so ("branch 0 (the paper's branch 1)")."""
+    found = [
+        f"{where}: {line.strip()}"
+        for where, line in _code_sources()
+        if _ONE_BASED_LABEL.search(line) and "paper's" not in line
+    ]
+    assert not found, "\n".join(found)
+
+
+def test_exercises_do_not_refer_to_themselves_by_a_number():
+    """sphinx-exercise numbers the exercises across the book: "exercise 1" in a chapter is
+    another exercise on the page; an exercise is referred to by its label ({ref}`ex-...`)."""
+    numbered = re.compile(r"\bexercises? \d+\b", re.IGNORECASE)
+    found = [
+        f"{path.name}: {m.group(0)}"
+        for path, text in _markdown_sources()
+        for m in numbered.finditer(text)
+    ]
+    found += [
+        f"{where}: {line.strip()}" for where, line in _code_sources() if numbered.search(line)
+    ]
+    assert not found, "\n".join(found)
+
+
+# -- the notation page -------------------------------------------------------------------------
+
+
+def _notation_rows():
+    """``{symbol: units}`` of the notation page's table (the first and the last column)."""
+    rows = {}
+    for line in (ROOT / "book" / "notation.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("| $") and len(cells) >= 5:
+            rows[cells[0]] = cells[-1]
+    return rows
+
+
+def test_the_notation_page_gives_no_pure_number_to_a_quantity_of_mixed_units():
+    """N = [m; F] has a moment and a force; B = N^T C R and d = |N^T c_j| mix them with the
+    columns' 1 and m: none of them is a pure number ("1"), whatever its norm."""
+    rows = _notation_rows()
+    for symbol in ("$N$", "$B$", "$d$"):
+        assert symbol in rows, sorted(rows)
+        assert rows[symbol] not in ("1", "-", ""), (symbol, rows[symbol])
+        assert "mixed" in rows[symbol], (symbol, rows[symbol])
+
+
+def test_no_page_calls_one_tolerance_the_only_one():
+    """TOL decides zero and equal, REALIGN_TOL a fragile sense and others their own decisions
+    (the table of ftjam.checks): no page or docstring calls one of them the single tolerance."""
+    only = re.compile(r"(?<!not )\bthe (single|only|one) tolerance\b", re.IGNORECASE)
+    found = [
+        f"{path.name}: {m.group(0)}"
+        for path, text in _markdown_sources()
+        for m in only.finditer(text)
+    ]
+    for path in sorted((ROOT / "ftjam").rglob("*.py")):
+        found += [
+            f"{path.relative_to(ROOT)}: {m.group(0)}" for m in only.finditer(path.read_text())
+        ]
+    assert not found, found

@@ -180,7 +180,7 @@ def plot_branch_side_view(
         color=col,
         linewidth=3.0,
         markersize=6,
-        label=f"branch {branch + 1}",
+        label=f"branch {branch} (the paper's branch {branch + 1})",
     )
     ln.set_gid("links")
     plane_segment(ax, O, Bc, ij, "base", color="0.4", linewidth=2.0)

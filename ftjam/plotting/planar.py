@@ -165,9 +165,9 @@ def plot_planar_robot(robot, pose, *, backup=None, labels=True, ax=None):
     patch.set_gid("platform")
     for i, branch in enumerate(pts):
         (ln,) = ax.plot(branch[:, 0], branch[:, 1], "-o", color=f"C{i}", lw=3, ms=7, mec="black")
-        ln.set_gid(f"branch {i + 1}")
+        ln.set_gid(f"branch {i}")
         (ln,) = ax.plot(*branch[0], marker="s", ms=10, color=f"C{i}", mec="black")
-        ln.set_gid(f"active joint {i + 1}")
+        ln.set_gid(f"active joint {i}")
         if labels:
             for name, X in zip("AEC", branch, strict=True):
                 ax.annotate(
