@@ -148,7 +148,7 @@ def plot_planar_robot(robot, pose, *, backup=None, labels=True, ax=None):
     >>> matplotlib.use("Agg")
     >>> ax = plot_planar_robot(Planar3RRR(), [0.7, 0.6, 60.0])
     >>> [ln.get_gid() for ln in ax.lines][:3]
-    ['base', 'branch 1', 'active joint 1']
+    ['base', 'branch 0', 'active joint 0']
     """
     if not isinstance(robot, Planar3RRR):
         raise ValueError(f"robot must be a Planar3RRR, got {type(robot).__name__}")
