@@ -187,7 +187,13 @@ def plot_interactive_state(state, ax=None, resolution=121):
         _mark(ax, r.S.T, "S")
         _mark(ax, r.s_opt, "s_opt")
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(loc="lower left", fontsize=7, bbox_to_anchor=(-0.05, -0.12), framealpha=0.9)
+        ax.legend(  # grey, so that the open white circles of S show in the key
+            loc="lower left",
+            fontsize=7,
+            bbox_to_anchor=(-0.05, -0.12),
+            framealpha=0.9,
+            facecolor="0.75",
+        )
     ax.set_title(
         f"joint {state.joint} (the paper's joint {state.joint + 1}) jams, backup at "
         f"{state.location}: f = {state.f:.3f}",
