@@ -103,7 +103,7 @@ def test_one_numbering_in_the_command_line_and_the_figures(capsys):
     import matplotlib.pyplot as plt
 
     from ftjam.cli import main
-    from ftjam.plotting.study import branch_label, plot_location_ranking
+    from ftjam.plotting.study import RANKING_TITLE, branch_label, plot_location_ranking
     from ftjam.study import run_study, sample_poses
 
     assert main(["study", "--poses", "3", "--branches", "1", "--locations", "A", "base_mid",
@@ -114,7 +114,7 @@ def test_one_numbering_in_the_command_line_and_the_figures(capsys):
     assert f"\n{label}\n" in out  # the heading of the branch given as --branches 1
     result = run_study(sample_poses(3, seed=0), branches=[1])
     ax = plot_location_ranking(result, 1)
-    assert ax.get_title() == f"paper-3rrrs, {label}: backup locations ranked by eq. (20)"
+    assert ax.get_title() == f"paper-3rrrs, {label}:\n{RANKING_TITLE}"
     plt.close("all")
     assert main(["describe", "paper-3rrrs", "--branches", "1"]) == 0
     assert f"\n{label} (RRRS" in capsys.readouterr().out

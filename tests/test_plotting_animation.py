@@ -19,6 +19,7 @@ from ftjam.plotting.animation import (
     animation_html,
     frame_indices,
     jam_animation_html,
+    jam_title,
     plot_jam_frame,
     plot_jam_pose,
     plot_jam_series,
@@ -165,6 +166,15 @@ def test_every_figure_is_titled_with_the_model_branch_joint_location_and_axis():
         strip = plot_jam_strip(sim, 3)[0].figure
         assert strip._suptitle.get_text() == fig._suptitle.get_text().replace("\n", " ")
     assert "slider at rod_slide" in plot_jam_strip(SLIDER, 2)[0].figure._suptitle.get_text()
+
+
+def test_a_jam_of_the_papers_example_is_titled_with_the_papers_numbers_too():
+    """The notation page's rule: the example's branch and joint 0-based, then the paper's."""
+    title = jam_title(SIM)
+    assert title.startswith(
+        "paper-3rrrs: joint 0 of branch 0 (the paper's joint 1 of its branch 1) jams at t = "
+    )
+    assert "the paper's" not in jam_title(LEG)  # the Gough-Stewart is not the paper's
 
 
 def test_the_rates_have_a_legend_with_units_and_the_backup_its_own_axis_if_its_unit_differs():

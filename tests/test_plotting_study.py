@@ -129,8 +129,29 @@ def test_titles_and_labels_number_branches_and_joints_from_0():
     study = run_study(POSES[:3], branches=[2], locations=[LOCATION_A])
     title = plot_location_ranking(study, 2).get_title()
     assert title == (
-        "paper-3rrrs, branch 2 (the paper's branch 3): backup locations ranked by eq. (20)"
+        "paper-3rrrs, branch 2 (the paper's branch 3):\n"
+        "backup locations ranked by the cases restored within the band, then the score"
     )
+
+
+def test_maps_of_the_papers_example_add_the_papers_numbers():
+    """Given the model's name, the maps' titles and colour bars say the paper's branch and joint
+    beside the 0-based ones (the notation page's rule for the example); for another model, or
+    without a name, only the 0-based numbers."""
+    from ftjam.plotting import plot_workspace_ratio_map
+    from ftjam.plotting.study import joint_label
+
+    assert joint_label(2, "paper-3rrrs") == "joint 2 (the paper's joint 3)"
+    assert joint_label(np.int64(1), "gough-stewart") == "joint 1"
+    name = "paper-3rrrs"
+    ax = plot_binned_ratio_map(RESULT, POSES, bins=3, joint=2, model_name=name)
+    assert ax.get_title().startswith("branch 0 (the paper's branch 1), location A: 3 x 3")
+    (bar,) = [a for a in ax.figure.axes if a is not ax]
+    assert bar.get_ylabel() == "mean ratio at s_opt, joint 2 (the paper's joint 3) jammed"
+    ax = plot_workspace_ratio_map(RESULT, POSES, joint=0, model_name=name)
+    assert ax.get_title() == "branch 0 (the paper's branch 1), location A"
+    ax = plot_workspace_ratio_map(RESULT, POSES, joint=0, model_name="gough-stewart")
+    assert ax.get_title() == "branch 0, location A"
 
 
 def test_location_ranking_prints_the_tables_ranks_and_colours_only_finite_scores():

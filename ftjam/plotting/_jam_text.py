@@ -38,7 +38,8 @@ def jam_title(sim):
     Returns
     -------
     str
-        Branches and joints 0-based, as the command line counts them.
+        Branches and joints 0-based, as the command line counts them; for the paper's example
+        the paper's numbers follow in parentheses.
 
     Examples
     --------
@@ -60,8 +61,13 @@ def jam_title(sim):
     kind = "slider" if sim.backup_type == "P" else "revolute backup"
     axis = ", ".join(_num(x) for x in sim.axis)
     link = sim.model.link_index(sim.location.link)
+    from .study import PAPER_MODEL
+
+    paper = ""
+    if sim.model.name == PAPER_MODEL:
+        paper = f" (the paper's joint {sim.joint + 1} of its branch {sim.branch + 1})"
     return (
-        f"{sim.model.name}: joint {sim.joint} of branch {sim.branch} jams at t = "
+        f"{sim.model.name}: joint {sim.joint} of branch {sim.branch}{paper} jams at t = "
         f"{_num(sim.jam_time)} s; {kind} at {sim.location.name} (link {link}), axis [{axis}]"
         f" ({sim.axis_source})"
     )

@@ -42,6 +42,7 @@ __all__ = [
     "plot_location_ranking",
     "PAPER_MODEL",
     "branch_label",
+    "joint_label",
 ]
 
 #: The name of the paper's example in the catalogue: its branches are also given the paper's
@@ -74,6 +75,34 @@ def branch_label(branch, model_name=""):
     return f"branch {branch}{paper}"
 
 
+def joint_label(joint, model_name=""):
+    """A joint as titles and the command line name it: 0-based, with the paper's number.
+
+    Parameters
+    ----------
+    joint : int
+        The 0-based joint index of the branch (the command line's ``--jam BRANCH JOINT``).
+    model_name : str, optional
+        The manipulator's name; for the paper's example (:data:`PAPER_MODEL`) the paper's
+        1-based number follows in parentheses.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> joint_label(2, "paper-3rrrs"), joint_label(2, "gough-stewart")
+    ("joint 2 (the paper's joint 3)", 'joint 2')
+    """
+    joint = int(joint)
+    paper = f" (the paper's joint {joint + 1})" if model_name == PAPER_MODEL else ""
+    return f"joint {joint}{paper}"
+
+
+#: What :func:`plot_location_ranking`'s title says the ranking is (the study's rule).
+RANKING_TITLE = "backup locations ranked by the cases restored within the band, then the score"
+
 #: Colour and marker of each method in the comparison plots.
 METHOD_STYLES = {
     "paper": ("tab:blue", "o"),
@@ -94,7 +123,9 @@ _METRICS = {
 }
 
 
-def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=None, cmap="viridis"):
+def plot_workspace_ratio_map(
+    result, poses, ax=None, x="p_x", y="p_y", joint=None, cmap="viridis", model_name=""
+):
     """The ratio at ``s_opt`` (eq. 19) over the study's task poses, as a coloured scatter.
 
     Parameters
@@ -110,6 +141,10 @@ def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=Non
         Colour by the ratio of this active joint's jam (0-based joint index, as the colour
         bar's label gives it); by default the worst active joint at each pose.
     cmap : str, optional
+    model_name : str, optional
+        The manipulator's name (:attr:`~ftjam.study.StudyResult.model_name`): the title and the
+        colour bar add the paper's numbers of the branch and the joint for the paper's example
+        (:func:`branch_label`, :func:`joint_label`).
 
     Returns
     -------
@@ -128,7 +163,7 @@ def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=Non
     >>> [c.get_gid() for c in ax.collections]
     ['ratio_map']
     """
-    colour, label = _pose_values(result, poses, joint, coordinates=(x, y))
+    colour, label = _pose_values(result, poses, joint, coordinates=(x, y), model_name=model_name)
     if joint is None:
         label += " (over the active joints)"
     poses = np.asarray(poses, dtype=float)
@@ -144,7 +179,7 @@ def plot_workspace_ratio_map(result, poses, ax=None, x="p_x", y="p_y", joint=Non
     ax.figure.colorbar(sc, ax=ax, label=label)
     ax.set_xlabel(f"{x} [{_UNITS[x]}]")
     ax.set_ylabel(f"{y} [{_UNITS[y]}]")
-    ax.set_title(f"{branch_label(result.branch)}, location {result.location.name}")
+    ax.set_title(f"{branch_label(result.branch, model_name)}, location {result.location.name}")
     return ax
 
 
@@ -216,7 +251,7 @@ def _check_coordinates(x, y):
             raise ValueError(f"{name} must be one of {POSE_COLUMNS}, got {value!r}")
 
 
-def _pose_values(result, poses, joint, coordinates=None):
+def _pose_values(result, poses, joint, coordinates=None, model_name=""):
     """The per-pose ratio drawn by the workspace maps, and its label.
 
     ``coordinates``, a pair ``(x, y)``, is checked after ``result`` and ``poses`` and before
@@ -235,7 +270,8 @@ def _pose_values(result, poses, joint, coordinates=None):
         return ratios.min(axis=1), "worst-case ratio at s_opt"
     if joint not in active:
         raise ValueError(f"joint must be an active joint of the branch {active}, got {joint}")
-    return ratios[:, active.index(joint)], f"ratio at s_opt, joint {joint} jammed"
+    label = f"ratio at s_opt, {joint_label(joint, model_name)} jammed"
+    return ratios[:, active.index(joint)], label
 
 
 def plot_binned_ratio_map(
@@ -251,6 +287,7 @@ def plot_binned_ratio_map(
     vmax=None,
     cmap="viridis",
     colorbar=True,
+    model_name="",
 ):
     """Draw :func:`binned_ratio_map` as coloured cells, with a colour bar on a given scale.
 
@@ -264,6 +301,8 @@ def plot_binned_ratio_map(
         defaults to the largest cell).
     cmap : str, optional
     colorbar : bool, optional
+    model_name : str, optional
+        As for :func:`plot_workspace_ratio_map`.
 
     Returns
     -------
@@ -289,7 +328,7 @@ def plot_binned_ratio_map(
     ['binned_map']
     """
     values, counts, xe, ye = binned_ratio_map(result, poses, x, y, joint, bins, statistic)
-    _, label = _pose_values(result, poses, joint)
+    _, label = _pose_values(result, poses, joint, model_name=model_name)
     top = float(np.nanmax(values)) if vmax is None else float(vmax)
     if not top > vmin:
         raise ValueError(f"vmax must exceed vmin, got vmin={vmin!r}, vmax={top!r}")
@@ -304,7 +343,7 @@ def plot_binned_ratio_map(
     ax.set_xlabel(f"{x} [{_UNITS[x]}]", fontsize=11)
     ax.set_ylabel(f"{y} [{_UNITS[y]}]", fontsize=11)
     ax.set_title(
-        f"{branch_label(result.branch)}, location {result.location.name}: "
+        f"{branch_label(result.branch, model_name)}, location {result.location.name}: "
         f"{bins} x {bins} cells, other coordinates pooled",
         fontsize=11,
     )
@@ -432,14 +471,18 @@ def plot_scaling(rows, ax=None):
 
 
 def plot_location_ranking(result, branch=0, model=None, pose=EXAMPLE_POSE, ax=None):
-    """The candidate backup locations of one branch on the manipulator, ranked by eq. (20).
+    """The candidate backup locations of one branch on the manipulator, in the study's ranking.
+
+    The ranking is :meth:`~ftjam.study.StudyResult.ranking`'s: by the cases restored within the
+    actuator band, then restored or marginal, then the unit-free score (eq. (20) per case when
+    no case is unrestorable), as the title says.
 
     Each location is drawn at its point at ``pose`` and labelled with its rank as the table
     prints it (:meth:`~ftjam.study.StudyResult.rank_labels`: 1 = best, ``2=`` for a tie); the
     best location's ``s_opt`` is drawn through it (rotated to ``pose`` if its link moves). The
     colour is the score the ranking compares, the unit-free score per case
     (:attr:`~ftjam.study.LocationResult.unit_free_log_w_restored` / K: ``log w_opt / K``, eq.
-    (20), when every case is restored and the ratios are pure numbers). A location that
+    (20), when no case is unrestorable and the ratios are pure numbers). A location that
     restores no case (score ``-inf``) is a hollow grey marker outside the colour scale; the
     colour bar is drawn only when at least two locations have different finite scores. A key in
     the corner lists the ranks, names and scores.
@@ -507,7 +550,5 @@ def plot_location_ranking(result, branch=0, model=None, pose=EXAMPLE_POSE, ax=No
     (ln,) = ax.plot(*seg, color="red", linewidth=2.5, label=f"s_opt at {best.location.name}")
     ln.set_gid("best_axis")
     name = f"{result.model_name}, " if result.model_name else ""
-    ax.set_title(
-        f"{name}{branch_label(branch, result.model_name)}: backup locations ranked by eq. (20)"
-    )
+    ax.set_title(f"{name}{branch_label(branch, result.model_name)}:\n{RANKING_TITLE}")
     return ax

@@ -409,8 +409,8 @@ class StudyResult:
         """
         text = (
             "ranked by the cases restored within the band, then restored or marginal, then "
-            "the score unit-free/K (the sum of log f over the restored cases, per case: "
-            "log w_opt / K when every case is restored)"
+            "the score unit-free/K (the sum of log f over the cases with f > 0, restored or "
+            "marginal, per case: log w_opt / K when no case is unrestorable)"
         )
         units = self.units(branch)
         if units != ["1"]:
@@ -584,8 +584,9 @@ def location_table(study, branch, header=True):
     marks locations tied by the tie rule, ordered by name), the backup's type, ``s_opt``
     (``[none]`` when no case is restorable there), the cases restored within the actuator
     band, marginal (restored outside it) and unrestorable, ``log w_opt / K`` (eq. 20 per case)
-    in the row's unit, the ranking's unit-free score per case (over the cases restored, the
-    same as the unit-free ``log w_opt / K`` when every case is) and the worst ratio
+    in the row's unit, the ranking's unit-free score per case (over the cases with a nonzero
+    ratio, restored or marginal: the unit-free ``log w_opt / K`` when no case is unrestorable)
+    and the worst ratio
     ``min f_opt``. A last line says so when no location restores every case of the branch
     within the band. No number is printed as a negative zero.
 
@@ -615,8 +616,8 @@ def location_table(study, branch, header=True):
     4.3e-05 rad) and a backup rate <= 10 x, torque <= 10 x the jammed joint's (eq. 23;
     unit-free, L = 0.2); marginal: f > 0 outside that band; unrestorable: f = 0
     ranked by the cases restored within the band, then restored or marginal, then the score
-    unit-free/K (the sum of log f over the restored cases, per case: log w_opt / K when every
-    case is restored)
+    unit-free/K (the sum of log f over the cases with f > 0, restored or marginal, per case:
+    log w_opt / K when no case is unrestorable)
     rank  location          type  s_opt                      restored  marginal  unrestorable
     log w_opt/K  unit   unit-free/K  min f_opt
     1     A                 R     [+0.688, -0.707, -0.165]        2/2         0             0
