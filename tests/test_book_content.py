@@ -563,3 +563,182 @@ def test_no_page_calls_one_tolerance_the_only_one():
             f"{path.relative_to(ROOT)}: {m.group(0)}" for m in only.finditer(path.read_text())
         ]
     assert not found, found
+
+
+# -- the study, the location search and the cost: prose, captions and alt texts from the data -
+
+
+def _flat(text):
+    """``text`` with its inline math's delimiters dropped and the spaces that the HTML's tags
+    leave around glued values closed up: "(u, v) = (-0.078, -0.290) m"."""
+    text = text.replace("\\(", "").replace("\\)", "").replace("\u2019", "'")
+    text = " ".join(text.split())
+    text = re.sub(r"([(\[])\s+", r"\1", text)
+    return re.sub(r"\s+([)\],])", r"\1", text)
+
+
+def _flat_prose(element):
+    """The text of ``element`` without code or code outputs, its math flattened (:func:`_flat`)."""
+    copy = BeautifulSoup(str(element), "html.parser")
+    for node in copy.select("pre, div.cell_output, div.cell_input"):
+        node.decompose()
+    return _flat(copy.get_text(" ", strip=True))
+
+
+def _cell_outputs(built_book, doc):
+    return "\n".join(
+        out.get_text()
+        for out in _article(built_book, doc).select("div.cell_output pre, div.output pre")
+    )
+
+
+def test_the_studys_marginal_counts_name_the_branches_of_the_table(built_book):
+    """The prose's "(marginal cases: m on branch b (the paper's branch b+1), ...)" gives, for
+    each branch that the tables print, location A's marginal count of that branch's table (the
+    glue once shifted the branches by one and named a branch 3 of three)."""
+    outputs = _cell_outputs(built_book, "notebooks/study")
+    tables = {}
+    for m in re.finditer(r"^branch (\d+) \(the paper's branch \d+\)\n(.*?)^best location", outputs,
+                         re.S | re.M):  # fmt: skip
+        row = re.search(r"^\S+\s+A\s+R\s+\[[^\]]*\]\s+\d+/\d+\s+(\d+)\s", m.group(2), re.M)
+        tables[int(m.group(1))] = int(row.group(1))
+    assert sorted(tables) == [0, 1, 2]
+    prose = _prose(_article(built_book, "notebooks/study"))
+    sentence = re.search(r"marginal cases: (.*?)\)\s*,? and where", prose)
+    assert sentence is not None
+    said = {
+        int(b): int(n)
+        for n, b in re.findall(r"(\d+) on branch (\d+) \(the paper's branch \d+", sentence.group(1))
+    }
+    assert said == tables
+
+
+def test_the_study_names_the_mirror_twins_and_the_twin_each_sample_returns():
+    """Location A's best axis comes as two mirror twins (the example and the box of poses are
+    symmetric in y); the study prints both in the tie rule's order and says which one each of
+    its two samples returns, as a fresh computation does."""
+    from ftjam.checks import canonical_axis, choose_axis
+    from ftjam.model import LOCATION_A
+    from ftjam.study import run_study, sample_poses
+
+    text = "".join(
+        "".join(c["source"]) + "".join("".join(o.get("text", "")) for o in c.get("outputs", []))
+        for c in json.loads((ROOT / "notebooks" / "study.ipynb").read_text())["cells"]
+    )
+    mirror = np.diag([1.0, -1.0, 1.0])
+    res = {
+        n: run_study(sample_poses(n, seed=0), branches=[0], locations=[LOCATION_A]).results[0, "A"]
+        for n in (300, 2000)
+    }
+    twins = choose_axis([res[2000].s_opt, mirror @ res[2000].s_opt])
+    printed = re.search(r"the twins, in the tie rule's order: \[\[(.*?)\], \[(.*?)\]\]", text)
+    assert printed is not None
+    for k in (0, 1):
+        np.testing.assert_allclose(_vector(printed.group(k + 1)), twins[k], atol=6e-4)
+    for n, r in res.items():
+        picked = int(np.argmax(np.abs(twins @ canonical_axis(r.s_opt))))
+        c_t = len(r.cases.d) // 2  # the poses studied: two active joints per pose
+        line = re.search(rf"^{c_t} poses\s+s_opt \[[^\]]*\]: twin (\d)", text, re.M)
+        assert line is not None, n
+        assert int(line.group(1)) == picked, n
+
+
+def test_the_cost_tables_kept_column_says_which_cases_it_counts(built_book):
+    """The measured table gives how many of each row's cases are sampled (the others are turned
+    copies), as the stored benchmark does, and the prose says which rows are the real set (the
+    kept column was once called that of the copies beside a row with no copy)."""
+    bench = json.loads((ROOT / "book" / "data" / "cost_benchmark.json").read_text())
+    rows = {r["K"]: r for r in bench["scaling"]}
+    article = _article(built_book, "book/cost")
+    (table,) = [t for t in article.select("table") if "kept" in t.get_text()]
+    head = [th.get_text(strip=True) for th in table.select("thead th")]
+    assert "sampled" in head and "kept" in head
+    for tr in table.select("tbody tr"):
+        cells = dict(zip(head, (td.get_text(strip=True) for td in tr.select("td")), strict=True))
+        r = rows[int(cells["K"].replace(",", ""))]
+        assert int(cells["sampled"].replace(",", "")) == r["sampled"]
+        assert int(cells["kept"].replace(",", "")) == r["kept"]
+    prose = _flat_prose(article)
+    real = [K for K, r in sorted(rows.items()) if r["sampled"] == K]
+    assert f"At K = {', '.join(f'{K:,}' for K in real)} every case is sampled" in prose
+    assert "the kept column is that of the copies;" not in prose
+
+
+def _region_uv(region, point):
+    return (np.asarray(point, dtype=float) - region.origin) @ region.E
+
+
+def test_location_maps_give_the_optimum_in_the_coordinates_they_draw(built_book):
+    """The base triangle's and the hexagon's maps are drawn in (u, v) from the region's centre;
+    the optimum the prose gives in the base or world frame is, in (u, v), where the caption puts
+    the star (a reader once looked for the world point in the figure)."""
+    from ftjam.regions import default_region
+
+    robot, gough = ftjam.example_manipulator(), ftjam.builtin_manipulator("gough-stewart")
+    prose = _flat_prose(_article(built_book, "book/where_and_what_kind"))
+    base = re.search(r"base frame, is \(([-\d.]+), ([-\d.]+)\) m \(the figure's \(u, v\) = "
+                     r"\(([-\d.]+), ([-\d.]+)\) m", prose)  # fmt: skip
+    plate = re.search(r"is \(([-\d.]+), ([-\d.]+), ([-\d.]+)\) m in the world frame \(the "
+                      r"figure's \(u, v\) = \(([-\d.]+), ([-\d.]+)\) m", prose)  # fmt: skip
+    assert base is not None and plate is not None
+    x, y, u, v = (float(g) for g in base.groups())
+    uv = _region_uv(default_region(robot, "base", 0), [x, y, 0.0])
+    np.testing.assert_allclose(uv, [u, v], atol=2e-3)
+    *X, u, v = (float(g) for g in plate.groups())
+    np.testing.assert_allclose(_region_uv(default_region(gough, 0, 0), X), [u, v], atol=2e-3)
+    for name, (u, v) in (("fig-wk-base", base.groups()[2:]), ("fig-wk-gs", plate.groups()[3:])):
+        caption, _ = _figure(built_book, "book/where_and_what_kind", name)
+        assert f"(u, v) = ({u}, {v}) m" in _flat(caption), (name, caption)
+
+
+def test_the_location_chapter_types_no_count_or_length_by_hand(built_book):
+    """Counts of poses and lengths in the location chapter's prose are glued: no spelled-out
+    count ("nineteen sampled ones", "twenty poses") and no length in mm or µm outside a glued
+    value."""
+    article = _article(built_book, "book/where_and_what_kind")
+    for span in article.select("span.pasted-text"):
+        span.replace_with("GLUED")
+    prose = _prose(article)
+    words = re.findall(r"\b(eleven|twelve|\w+teen|twenty|thirty|forty|fifty|hundred)\b", prose,
+                       re.IGNORECASE)  # fmt: skip
+    assert not words, words
+    typed = re.findall(r"\b\d[\d.]*\s?(?:mm|µm)\b", prose)
+    assert not typed, typed
+
+
+def test_the_study_maps_alt_text_and_caption_hold_for_the_maps_data(built_book):
+    """The maps of the ratio over (p_x, p_y): the caption's pose count is the mapped poses', the
+    alt text types no number but the workspace's bounds and the joints' numbers, and what it
+    says holds for the cells drawn (the joint-1 map changes along p_y more than across p_x, the
+    joint-3 map varies less than the joint-1 map)."""
+    from ftjam.model import LOCATION_A
+    from ftjam.plotting.study import binned_ratio_map
+    from ftjam.study import DEFAULT_WORKSPACE, run_study, sample_poses
+
+    study = run_study(sample_poses(2000, seed=0), branches=[0], locations=[LOCATION_A])
+    r = study.results[0, "A"]
+    caption, alt = _figure(built_book, "notebooks/study", "fig-study-maps-xy")
+    assert f"{len(study.poses)} poses binned" in caption
+    allowed = {0.0, 1.0, 3.0, DEFAULT_WORKSPACE.xy, -DEFAULT_WORKSPACE.xy}
+    numbers = {float(x) for x in re.findall(r"(?<![\w.])-?\d+(?:\.\d+)?", alt.replace("-1 ", "1 "))}
+    assert numbers <= allowed, sorted(numbers - allowed)
+    one = binned_ratio_map(r, study.poses, joint=0)[0]
+    three = binned_ratio_map(r, study.poses, joint=2)[0]
+    along_py = np.ptp(np.nanmean(one, axis=1))
+    across_px = np.ptp(np.nanmean(one, axis=0))
+    assert "hardly changes across p_x" in alt and across_px < along_py
+    assert "joint-3 map is nearly uniform" in alt and np.nanstd(three) < np.nanstd(one)
+
+
+def test_the_scaling_figures_alt_text_says_what_the_stored_run_holds(built_book):
+    """The timing figure's alt text: the Lagrange approach's points are the c_t at which the
+    stored run finished it, its timeout the one stored; no growth "as the square of c_t" is
+    claimed that the stored times do not show."""
+    stored = json.loads((ROOT / "notebooks" / "data" / "study_benchmark.json").read_text())
+    lag = {r["c_t"]: r["status"] for r in stored["comparison"] if r["method"] == "lagrange"}
+    _, alt = _figure(built_book, "notebooks/study", "fig-study-scaling")
+    ok = [c for c, s in sorted(lag.items()) if s == "ok"]
+    timeout = [c for c, s in sorted(lag.items()) if s == "timeout"]
+    assert ok == [1] and "single point, at c_t = 1" in alt
+    assert f"timed out at c_t = {timeout[0]}" in alt
+    assert "square of c_t" not in alt
