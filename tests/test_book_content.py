@@ -604,7 +604,7 @@ def test_the_studys_marginal_counts_name_the_branches_of_the_table(built_book):
         tables[int(m.group(1))] = int(row.group(1))
     assert sorted(tables) == [0, 1, 2]
     prose = _prose(_article(built_book, "notebooks/study"))
-    sentence = re.search(r"marginal cases: (.*?)\)\s*,? and where", prose)
+    sentence = re.search(r"marginal cases: (.*?)\)\s*,?\s+and where", prose, re.S)
     assert sentence is not None
     said = {
         int(b): int(n)
