@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html as html_module
 import json
 import re
 import subprocess
@@ -83,12 +84,13 @@ def test_simulate_reads_a_poses_file_and_writes_an_animation(tmp_path, capsys):
     assert page.count("data:image/png;base64,") == 6
     assert not re.search(r"(?:src|href)=\"(?:https?:)?//", page) and "https://" not in page
     # its title names the model, the branch, the jammed joint, the location and the axis
-    title = re.search(r"<title>(.*)</title>", page).group(1)
+    escaped = re.search(r"<title>(.*)</title>", page).group(1)
+    title = html_module.unescape(escaped)
     assert title == (
-        "paper-3rrrs: joint 2 of branch 1 jams at t = 2 s; revolute backup at base_mid "
-        "(link 0), axis [0, 1, 0] (given)"
+        "paper-3rrrs: joint 2 of branch 1 (the paper's joint 3 of its branch 2) jams at t = 2 s; "
+        "revolute backup at base_mid (link 0), axis [0, 1, 0] (given)"
     )
-    assert f"<h1>{title}</h1>" in page and 'alt="An animation of the manipulator' in page
+    assert f"<h1>{escaped}</h1>" in page and 'alt="An animation of the manipulator' in page
     code, out, _ = _run(capsys, *argv, "--frames", "6", "--json")
     res = json.loads(out)
     assert res["animation"] == str(html) and res["path"] == str(f) and res["times"][-1] == 4.0
