@@ -148,7 +148,7 @@ def plot_planar_robot(robot, pose, *, backup=None, labels=True, ax=None):
     >>> matplotlib.use("Agg")
     >>> ax = plot_planar_robot(Planar3RRR(), [0.7, 0.6, 60.0])
     >>> [ln.get_gid() for ln in ax.lines][:3]
-    ['base', 'branch 1', 'active joint 1']
+    ['base', 'branch 0', 'active joint 0']
     """
     if not isinstance(robot, Planar3RRR):
         raise ValueError(f"robot must be a Planar3RRR, got {type(robot).__name__}")
@@ -165,9 +165,9 @@ def plot_planar_robot(robot, pose, *, backup=None, labels=True, ax=None):
     patch.set_gid("platform")
     for i, branch in enumerate(pts):
         (ln,) = ax.plot(branch[:, 0], branch[:, 1], "-o", color=f"C{i}", lw=3, ms=7, mec="black")
-        ln.set_gid(f"branch {i + 1}")
+        ln.set_gid(f"branch {i}")
         (ln,) = ax.plot(*branch[0], marker="s", ms=10, color=f"C{i}", mec="black")
-        ln.set_gid(f"active joint {i + 1}")
+        ln.set_gid(f"active joint {i}")
         if labels:
             for name, X in zip("AEC", branch, strict=True):
                 ax.annotate(

@@ -116,7 +116,7 @@ class LocationResult:
 
     @property
     def n_restored_paper(self):
-        """Number of cases restored in the paper's sense (``f > 0``): restored or marginal."""
+        """Number of cases restored in the paper's sense (``f > 0``), restored or marginal."""
         return self.n_restored + self.n_marginal
 
     @property
@@ -152,7 +152,7 @@ class LocationResult:
 
     @property
     def unit_free_log_w_restored(self):
-        """:attr:`log_w_restored` of the unit-free ratios: the score of the ranking."""
+        """The score of the ranking, :attr:`log_w_restored` of the unit-free ratios."""
         f = self.unit_free_f_opt
         f = f[f > 0]
         return float(np.sum(np.log(f))) if f.size else -np.inf
@@ -370,6 +370,31 @@ class StudyResult:
         """
         return sorted({u for _, r in self._items(branch) for u in set(r.cases.unit)})
 
+    def rank_labels(self, branch):
+        """The printed rank of every location of one branch: ``"2="`` for tied locations.
+
+        The ranks of :func:`location_table` and of
+        :func:`ftjam.plotting.plot_location_ranking`: locations that :meth:`ranking` cannot
+        tell apart share the rank of the first of them, marked ``=``.
+
+        Parameters
+        ----------
+        branch : int
+            0-based branch that was studied.
+
+        Returns
+        -------
+        dict of str to str
+            Location name to its rank, in the order of :meth:`ranking`.
+        """
+        order, groups = self._ranked(branch)
+        rank = {}
+        for g in groups:
+            first = 1 + len(rank)
+            for name in g:
+                rank[name] = f"{first}=" if len(g) > 1 else f"{first}"
+        return {name: rank[name] for name in order}
+
     def ranking_rule(self, branch):
         """The ranking rule of :meth:`ranking` in one sentence, with the length when it matters.
 
@@ -384,8 +409,8 @@ class StudyResult:
         """
         text = (
             "ranked by the cases restored within the band, then restored or marginal, then "
-            "the score unit-free/K (the sum of log f over the restored cases, per case: "
-            "log w_opt / K when every case is restored)"
+            "the score unit-free/K (the sum of log f over the cases with f > 0, restored or "
+            "marginal, per case: log w_opt / K when no case is unrestorable)"
         )
         units = self.units(branch)
         if units != ["1"]:
@@ -559,8 +584,9 @@ def location_table(study, branch, header=True):
     marks locations tied by the tie rule, ordered by name), the backup's type, ``s_opt``
     (``[none]`` when no case is restorable there), the cases restored within the actuator
     band, marginal (restored outside it) and unrestorable, ``log w_opt / K`` (eq. 20 per case)
-    in the row's unit, the ranking's unit-free score per case (over the cases restored, the
-    same as the unit-free ``log w_opt / K`` when every case is) and the worst ratio
+    in the row's unit, the ranking's unit-free score per case (over the cases with a nonzero
+    ratio, restored or marginal: the unit-free ``log w_opt / K`` when no case is unrestorable)
+    and the worst ratio
     ``min f_opt``. A last line says so when no location restores every case of the branch
     within the band. No number is printed as a negative zero.
 
@@ -590,8 +616,8 @@ def location_table(study, branch, header=True):
     4.3e-05 rad) and a backup rate <= 10 x, torque <= 10 x the jammed joint's (eq. 23;
     unit-free, L = 0.2); marginal: f > 0 outside that band; unrestorable: f = 0
     ranked by the cases restored within the band, then restored or marginal, then the score
-    unit-free/K (the sum of log f over the restored cases, per case: log w_opt / K when every
-    case is restored)
+    unit-free/K (the sum of log f over the cases with f > 0, restored or marginal, per case:
+    log w_opt / K when no case is unrestorable)
     rank  location          type  s_opt                      restored  marginal  unrestorable
     log w_opt/K  unit   unit-free/K  min f_opt
     1     A                 R     [+0.688, -0.707, -0.165]        2/2         0             0
@@ -599,12 +625,8 @@ def location_table(study, branch, header=True):
     """
     if not isinstance(study, StudyResult):
         raise ValueError(f"study must be a StudyResult, got {type(study).__name__}")
-    order, groups = study._ranked(branch)
-    rank = {}
-    for g in groups:
-        first = 1 + len(rank)
-        for name in g:
-            rank[name] = f"{first}=" if len(g) > 1 else f"{first}"
+    rank = study.rank_labels(branch)
+    order = list(rank)
     lines = [SCORE_HEADER, study.rule.describe()] if header else []
     lines.append(study.ranking_rule(branch))
     lines.append(
