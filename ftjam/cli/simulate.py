@@ -102,6 +102,37 @@ def add_arguments(p):
         metavar=("X", "Y", "Z"),
         help="the backup's axis in the world frame at the home pose (default: s_opt over the path)",
     )
+    p.add_argument(
+        "--second-jam",
+        nargs=2,
+        type=index,
+        default=None,
+        metavar=("BRANCH", "JOINT"),
+        help="two jams: a second branch and active joint that jam (in the same branch or "
+        "another), with --second-at and --second-location (and optionally --second-axis)",
+    )
+    p.add_argument(
+        "--second-at",
+        type=finite_float,
+        default=None,
+        metavar="T",
+        help="the time of the second jam, seconds (the same as --at: both jam together)",
+    )
+    p.add_argument(
+        "--second-location",
+        default=None,
+        metavar="NAME",
+        help="the second backup's location (by name)",
+    )
+    p.add_argument(
+        "--second-axis",
+        nargs=3,
+        type=finite_float,
+        default=None,
+        metavar=("X", "Y", "Z"),
+        help="the second backup's axis in the world frame at the home pose (default: s_opt "
+        "over the path, or the pair's combined axes for two jams in one branch)",
+    )
     add_json(p)
     add_output(
         p,
@@ -185,6 +216,97 @@ def _check(args, parser, times):
     return branch, joint
 
 
+def _check_second(args, parser, times):
+    """The second jam of ``--second-*``, checked as the first (None when not given)."""
+    given = {
+        "--second-at": args.second_at,
+        "--second-location": args.second_location,
+        "--second-axis": args.second_axis,
+    }
+    if args.second_jam is None:
+        named = [k for k, v in given.items() if v is not None]
+        if named:
+            parser.error(f"argument {named[0]}: only with --second-jam")
+        return None
+    model = args.model
+    branch, joint = args.second_jam
+    check_branch(parser, model, branch, "--second-jam")
+    if joint not in model.active[branch]:
+        parser.error(
+            f"argument --second-jam: joint {joint} of branch {branch} of {model.name} is not "
+            f"active (active joints: {', '.join(map(str, model.active[branch]))})"
+        )
+    if (branch, joint) == tuple(args.jam):
+        parser.error(f"argument --second-jam: joint {joint} of branch {branch} jams already")
+    for name in ("--second-at", "--second-location"):
+        if given[name] is None:
+            parser.error(f"argument --second-jam: needs {name}")
+    if args.animation:
+        parser.error("argument --animation: only for one jam")
+    if not times[0] <= args.second_at <= times[-1]:
+        parser.error(
+            f"argument --second-at: {args.second_at:g} is outside the path's times "
+            f"({times[0]:g} to {times[-1]:g} s)"
+        )
+    names = list(backup_locations(model))
+    if args.second_location not in names:
+        parser.error(
+            f"argument --second-location: unknown backup location {args.second_location!r} "
+            f"of {model.name}; the candidates are {names}"
+        )
+    if args.second_axis is not None and float(np.linalg.norm(args.second_axis)) == 0.0:
+        parser.error("argument --second-axis: must be a nonzero direction, got 0 0 0")
+    return branch, joint
+
+
+def _run_two(args, parser, poses, times, first, second):
+    """``simulate`` with two jams: simulate, then print a summary or JSON."""
+    jams = [
+        (*first, args.at, args.location, args.axis),
+        (*second, args.second_at, args.second_location, args.second_axis),
+    ]
+    try:
+        sim = simulate_jam(args.model, poses, times, jams=jams, progress=not args.no_progress)
+    except ValueError as exc:
+        return refused("simulate", exc)
+    summary = sim.to_dict(arrays=args.json)
+    summary["path"] = args.path
+    summary["path_description"] = describe_path(args.path, poses, times)
+    if args.json:
+        return print_json(summary)
+    model = sim.model
+    where = "one branch" if sim.same_branch else "two branches"
+    print(f"two jams of {model.name} ({where}), path {args.path}: {summary['path_description']}")
+    for n, j in enumerate(sim.jams):
+        kind = "slider (prismatic)" if j.backup_type == "P" else "revolute"
+        ratio = "not reached" if not math.isfinite(j.ratio) else _signed(j.ratio, 4)
+        print(
+            f"jam {n + 1}: joint {j.joint} of branch {j.branch} at t = {j.at:g} s (instant "
+            f"{j.index}); backup at {j.location.name}: {kind}, axis {_vec(j.axis)} "
+            f"({j.axis_source}); its own ratio at the jam N^T c_r / N^T c_j = {ratio}"
+        )
+    after = np.arange(sim.T) >= sim.jams[1].index
+    n_after = int(np.count_nonzero(after))
+    print(
+        f"followed after the second jam: {int(np.count_nonzero(sim.followed & after))} of "
+        f"{n_after} instants"
+    )
+    both = summary["det_ratio_after_both"]
+    if both is not None:
+        unit = "" if sim.exponent == 0 else f" (length^{sim.exponent})"
+        print(f"det ratio after both jams: {both['min']:.4f} to {both['max']:.4f}{unit}")
+    lost = sim.failures()
+    if lost:
+        k, t, status, why = lost[0]
+        counts = {}
+        for _, _, st, _ in lost:
+            counts[st] = counts.get(st, 0) + 1
+        parts = ", ".join(f"{c} {RecoveryStatus(st).name.lower()}" for st, c in counts.items())
+        print(f"not followed: {len(lost)} instants ({parts}); first at instant {k}, t = {t:g} s:")
+        print(f"  {why}")
+    return 0
+
+
 def _signed(x, digits):
     """``x`` with a sign and ``digits`` decimals, never a negative zero."""
     return f"{round(float(x), digits) + 0.0:+.{digits}f}"
@@ -212,6 +334,9 @@ def run_command(args, parser):
     poses, times = path_from_args(args, parser)
     branch, joint = _check(args, parser, times)
     model = args.model
+    second = _check_second(args, parser, times)
+    if second is not None:
+        return _run_two(args, parser, poses, times, (branch, joint), second)
     try:
         sim = simulate_jam(
             model,
@@ -396,7 +521,13 @@ COMMAND = Command(
         "combined s_opt of eqs. (13)-(18) over the path), and the reconfigured branch "
         "follows the rest of the path by continuation; report the ratio of eq. (12) along "
         "the path, the instants it cannot follow and why, and optionally write an offline "
-        "HTML animation."
+        "HTML animation. Two jams (--second-jam BRANCH JOINT --second-at T --second-location "
+        "NAME [--second-axis X Y Z]): a second joint jams, in the same branch or another, at "
+        "another instant or together with the first; each branch's new chain (in one branch, "
+        "the second built from the first) follows the path by continuation with the same "
+        "statuses, and the ratio of determinants after both is reported (at a jam taken "
+        "together: the product of the single ratios across branches, the ratio of 2 x 2 "
+        "determinants in one branch)."
     ),
 )
 register, main = COMMAND.register, COMMAND.main

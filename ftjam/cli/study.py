@@ -12,9 +12,12 @@ from ..design import search_location
 from ..regions import LENGTH_KINDS
 from ..study import (
     COND_MAX,
+    JAM_COUNTS,
     SCORE_HEADER,
     format_number,
     location_table,
+    pair_table,
+    run_pair_study,
     run_study,
     sample_poses,
     study_memory,
@@ -133,6 +136,18 @@ def add_arguments(p):
         help="processes that build and combine the (branch, location) pairs at once (default: "
         "one per processor for a large study, else 1); the results do not depend on it",
     )
+    p.add_argument(
+        "--jams",
+        type=int,
+        choices=JAM_COUNTS,
+        default=1,
+        metavar="K",
+        help="jams at once: 1 (default, the paper's) or 2: every pair of active joints, in one "
+        "branch (two backups there, at every pair of its locations, the same one twice "
+        "included: the ratio of 2 x 2 determinants, combined over the poses) and across "
+        "branches (the product of the two single ratios, each branch at its own s_opt), "
+        "classified by the same rule; says which pairs no location pair restores",
+    )
     add_json(p)
     add_no_progress(p)
 
@@ -240,7 +255,8 @@ def study_from_args(args, parser):
 
     Returns
     -------
-    ftjam.study.StudyResult
+    ftjam.study.StudyResult or ftjam.study.PairStudyResult
+        The second with ``--jams 2``.
     """
     t0 = time.perf_counter()
     model = args.model
@@ -264,7 +280,8 @@ def study_from_args(args, parser):
         _check_memory(parser, c_t, n_pairs)
         poses = sample_poses(c_t, args.seed, model)
     t1 = time.perf_counter()
-    result = run_study(
+    study = run_pair_study if getattr(args, "jams", 1) == 2 else run_study
+    result = study(
         poses,
         model,
         branches,
@@ -297,6 +314,9 @@ def run_command(args, parser):
         0, or 2 if the library refuses the input.
     """
     link = None
+    if getattr(args, "jams", 1) == 2 and getattr(args, "search_location", None) is not None:
+        parser.error("argument --search-location: only with --jams 1 (it searches the point "
+                     "of one backup)")  # fmt: skip
     if getattr(args, "search_location", None) is not None:
         link = _search_link(parser, args.search_location, args.model, args.branches)
     try:
@@ -328,6 +348,9 @@ def run_command(args, parser):
     summary["skipped_unreachable"] = getattr(args, "skipped_unreachable", [])
     if args.json:
         return print_json(summary)
+    pairs = None
+    if getattr(args, "jams", 1) == 2:
+        pairs, result = result, result.single
     print(
         f"design study of {result.model_name}: c_t = {result.c_t} poses, "
         f"{len(result.results)} branch/location pairs"
@@ -351,6 +374,10 @@ def run_command(args, parser):
             print(f"best location, by the cases it restores: {best}")
     for s in searches:
         _print_search(s)
+    if pairs is not None:
+        print(f"\ntwo jams at once: {len(pairs.pairs)} pairs of active joints")
+        print(pair_table(pairs))
+        result = pairs
     print(f"\nwall time: {result.timing['total']:.2f} s")
     return 0
 
@@ -411,7 +438,13 @@ COMMAND = Command(
         "f_opt, the cases restored (within the actuator band), marginal (restored outside "
         "it) and unrestorable (a ratio zero within the description's precision) and log w_opt "
         "per location, and rank the locations per branch: by the cases restored within the "
-        "band, then by the unit-free log w_opt of eq. (20)."
+        "band, then by the unit-free log w_opt of eq. (20). Two jams at once (--jams 2): "
+        "after the single study, every pair of active joints, in one branch (two backups "
+        "there at a pair of its locations, the ratio |det N^T C_r| / |det N^T C_j| of 2 x 2 "
+        "determinants, not the product of the single ratios; the two axes combined over the "
+        "poses) and across branches (the product of the single ratios: each branch's s_opt "
+        "is the pairs' optimum too), with the same restoration rule, the best location pair "
+        "of each, and the pairs no location pair restores."
     ),
 )
 register, main = COMMAND.register, COMMAND.main

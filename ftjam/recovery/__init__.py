@@ -85,6 +85,13 @@ torque; the chapter "After the jam" derives both).
 Quantities at an instant that is not followed are undefined: the jammed branch's readings, the
 backup's angle, the rates, ``det_ratio`` and ``condition`` hold NaN there, and ``status`` and
 :meth:`JamSimulation.reason` say why (nothing is silently NaN).
+
+**Two jams** (``simulate_jam(..., jams=[(branch, joint, at, location[, axis]), ...])``,
+:func:`simulate_jams`): two joints jam, at two instants or together, in two branches (each its
+own new chain) or in one (the second chain built from the first at the second jam); the same
+continuation and statuses, both chains' rows in service, and ``det_ratio`` after both the
+product of the single ratios across branches or the ratio of 2 x 2 determinants in one branch
+(:class:`JamsSimulation`).
 """
 
 from __future__ import annotations
@@ -107,6 +114,7 @@ from ._planar_jam import PlanarJamSimulation, planar_circle_path, simulate_plana
 from ._result import JamSimulation
 from ._simulation import restoring_locations, simulate_jam
 from ._status import REASONS, RecoveryStatus
+from ._two_jams import JamEvent, JamsSimulation, simulate_jams
 
 __all__ = [
     "NEWTON_ITERATIONS",
@@ -122,6 +130,9 @@ __all__ = [
     "ReconfiguredKinematics",
     "JamSimulation",
     "simulate_jam",
+    "simulate_jams",
+    "JamEvent",
+    "JamsSimulation",
     "restoring_locations",
     "PlanarJamSimulation",
     "simulate_planar_jam",

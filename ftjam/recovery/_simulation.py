@@ -26,6 +26,7 @@ from ._path import (
 )
 from ._result import JamSimulation
 from ._status import RecoveryStatus, _actuation_singular, _branch_singular
+from ._two_jams import simulate_jams
 
 __all__ = ["simulate_jam", "restoring_locations"]
 
@@ -160,7 +161,19 @@ def _default_axis(model, poses, branch, location):
     return res.combined.s_opt
 
 
-def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None, progress=False):
+def simulate_jam(
+    model,
+    poses,
+    times,
+    *,
+    branch=None,
+    joint=None,
+    at=None,
+    location=None,
+    axis=None,
+    progress=False,
+    jams=None,
+):
     r"""Simulate the jam of an active joint along a path and the backup taking over.
 
     See the module notes for the model of the jam and the reconfigured chain. At the jam
@@ -196,10 +209,17 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         over the path's poses.
     progress : bool, optional
         Show a progress bar (on standard error) over the instants after the jam.
+    jams : sequence of tuple, optional
+        **Two jams** instead of one (then ``branch``, ``joint``, ``at``, ``location`` and
+        ``axis`` are not given): ``[(branch, joint, at, location), (branch, joint, at,
+        location, axis)]``, each with its location and optional axis, at two instants or
+        together (the same ``at``), in two branches or in one (:func:`simulate_jams`: the new
+        chain or chains, the same statuses, stopped at the first actuation singularity).
 
     Returns
     -------
-    JamSimulation
+    JamSimulation or JamsSimulation
+        The second for ``jams``.
 
     Raises
     ------
@@ -219,6 +239,17 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     >>> sim.jam_index, bool(sim.followed.all()), round(float(sim.det_ratio[sim.jam_index]), 4)
     (20, True, 1.2185)
     """
+    if jams is not None:
+        single = {"branch": branch, "joint": joint, "at": at, "location": location, "axis": axis}
+        named = [k for k, v in single.items() if v is not None]
+        if named:
+            raise ValueError(f"jams: give the jams in jams only, not {', '.join(named)} too")
+        return simulate_jams(model, poses, times, jams, progress, _resolve_location,
+                             _default_axis)  # fmt: skip
+    missing = [k for k, v in (("branch", branch), ("joint", joint), ("at", at),
+                              ("location", location)) if v is None]  # fmt: skip
+    if missing:
+        raise ValueError(f"{missing[0]} must be given (or two jams in jams)")
     if not isinstance(model, ParallelManipulator):
         raise ValueError(f"model must be a ParallelManipulator, got {type(model).__name__}")
     poses, times = _check_path(poses, times)

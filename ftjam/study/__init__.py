@@ -38,7 +38,15 @@ It runs on any :class:`~ftjam.kinematics.ParallelManipulator` (a catalogue entry
 description file); every branch, active joint (revolute or prismatic) and backup location of
 the description. Command line (:mod:`ftjam.cli.study`): ``python -m ftjam study --model
 NAME_OR_FILE --poses N --seed S [--poses-file F] [--locations L ...] [--max-speed-ratio X]
-[--max-torque-ratio Y] [--json]``.
+[--max-torque-ratio Y] [--jams 2] [--json]``.
+
+**Two jams at once** (:func:`run_pair_study`, ``study --jams 2``): every pair of active joints,
+in one branch (two backups there, at every unordered pair of the locations, the same one twice
+included: the ratio of 2 x 2 determinants of :func:`ftjam.failure.jams_ratio`, combined over
+the poses by :func:`ftjam.failure.combine_pair`) and across branches (the product of the two
+single ratios, whose combination is each branch's own ``s_opt``), classified by the same
+restoration rule for two columns; the study says which pairs no location pair restores
+(:mod:`ftjam.study._pairs` derives the rule and the combination).
 """
 
 from __future__ import annotations
@@ -53,6 +61,17 @@ from ._cases import (
     FailureCases,
     failure_cases,
     pose_conditions,
+)
+from ._pair_study import PAIR_SCORE_HEADER, PairStudyResult, pair_table, run_pair_study
+from ._pairs import (
+    JAM_COUNTS,
+    PairResult,
+    across_pair,
+    branch_pair,
+    joint_pairs,
+    location_pairs,
+    pair_unit,
+    rank_pairs,
 )
 from ._results import (
     SCORE_HEADER,
@@ -103,4 +122,16 @@ __all__ = [
     "STUDY_BYTES_PER_POSE",
     "STUDY_BYTES_PER_POSE_AND_PAIR",
     "study_memory",
+    "JAM_COUNTS",
+    "PairResult",
+    "joint_pairs",
+    "location_pairs",
+    "pair_unit",
+    "across_pair",
+    "branch_pair",
+    "rank_pairs",
+    "PairStudyResult",
+    "run_pair_study",
+    "pair_table",
+    "PAIR_SCORE_HEADER",
 ]
