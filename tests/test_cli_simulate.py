@@ -272,3 +272,58 @@ def test_the_generated_paths_fit_in_the_documented_workspaces():
             poses, times = make(model, n=50)
             assert np.all(poses >= low - 1e-12) and np.all(poses <= high + 1e-12)
             assert times[0] == 0.0 and times[-1] == simulate_cli.DEFAULT_DURATION
+
+
+def test_two_jams_in_two_branches_text_and_json(capsys):
+    argv = ["--path", "circle", "--instants", "11", "--jam", "0", "2", "--at", "3",
+            "--location", "A", "--second-jam", "1", "0", "--second-at", "6",
+            "--second-location", "A"]  # fmt: skip
+    code, out, _ = _run(capsys, *argv)
+    assert code == 0
+    assert "two jams of paper-3rrrs (two branches)" in out
+    assert "jam 1: joint 2 of branch 0 at t = 3 s (instant 3)" in out
+    assert "jam 2: joint 0 of branch 1 at t = 6 s (instant 6)" in out
+    assert "followed after the second jam: 5 of 5 instants" in out
+    code, out, _ = _run(capsys, *argv, "--json")
+    data = json.loads(out)
+    assert [(j["branch"], j["joint"], j["index"]) for j in data["jams"]] == [(0, 2, 3), (1, 0, 6)]
+    assert len(data["det_ratio"]) == 11 and data["same_branch"] is False
+
+
+def test_two_jams_together_in_one_branch(capsys):
+    argv = ["--path", "circle", "--instants", "11", "--jam", "0", "0", "--at", "4",
+            "--location", "A", "--second-jam", "0", "2", "--second-at", "4",
+            "--second-location", "link1_mid", "--json"]  # fmt: skip
+    code, out, _ = _run(capsys, *argv)
+    assert code == 0
+    data = json.loads(out)
+    assert data["same_branch"] is True
+    assert [j["axis_source"] for j in data["jams"]] == ["pair", "pair"]
+    assert data["jams"][0]["index"] == data["jams"][1]["index"] == 4
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--second-at", "4"], "argument --second-at: only with --second-jam"),
+        (["--second-jam", "1", "0", "--second-location", "A"], "needs --second-at"),
+        (["--second-jam", "1", "0", "--second-at", "4"], "needs --second-location"),
+        (["--second-jam", "0", "2", "--second-at", "4", "--second-location", "A"],
+         "jams already"),
+        (["--second-jam", "1", "1", "--second-at", "4", "--second-location", "A"],
+         "argument --second-jam: joint 1 of branch 1"),
+        (["--second-jam", "1", "0", "--second-at", "40", "--second-location", "A"],
+         "argument --second-at: 40 is outside"),
+        (["--second-jam", "1", "0", "--second-at", "4", "--second-location", "Z"],
+         "argument --second-location: unknown backup location 'Z'"),
+        (["--second-jam", "1", "0", "--second-at", "4", "--second-location", "A",
+          "--second-axis", "0", "0", "0"], "argument --second-axis: must be a nonzero"),
+    ],
+)  # fmt: skip
+def test_a_bad_second_jam_is_refused_naming_the_argument(capsys, args, message):
+    base = ["--path", "circle", "--instants", "11", "--jam", "0", "2", "--at", "3",
+            "--location", "A"]  # fmt: skip
+    with pytest.raises(SystemExit) as exc:
+        _run(capsys, *base, *args)
+    assert exc.value.code == 2
+    assert message in capsys.readouterr().err

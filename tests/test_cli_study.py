@@ -290,3 +290,47 @@ def test_the_location_search_ranks_a_revolute_point_and_a_slider_unit_free(capsy
     out = capsys.readouterr().out
     assert "then the unit-free score (each ratio divided by L^e, L = 0.2)" in out
     assert "  best: search" in out
+
+
+@pytest.mark.parametrize("name", ["paper-3rrrs", "gough-stewart", "6-rus"])
+def test_cli_study_of_pairs_of_jams_runs_on_every_catalogue_entry(capsys, name):
+    from ftjam.study import joint_pairs
+
+    model = ftjam.builtin_manipulator(name)
+    argv = ["study", "--model", name, "--poses", "2", "--seed", "1", "--jams", "2"]
+    assert cli_main([*argv, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["jams"] == 2 and out["c_t"] == 2
+    assert [[tuple(j) for j in p["jams"]] for p in out["pairs"]] == [
+        list(p) for p in joint_pairs(model)
+    ]
+    assert {"unrestored_pairs", "unrestorable_pairs", "results", "ranking"} <= set(out)
+    assert cli_main(argv) == 0
+    text = capsys.readouterr().out
+    assert f"two jams at once: {len(out['pairs'])} pairs of active joints" in text
+    assert ("no location pair restores every case within the band of" in text) == bool(
+        out["unrestored_pairs"]
+    )
+
+
+def test_cli_study_with_one_jam_prints_what_it_printed_without_the_option(capsys):
+    argv = ["study", "--poses", "3", "--seed", "4", "--locations", "A", "base_mid"]
+    assert cli_main(argv) == 0
+    plain = re.sub(r"wall time: .*", "", capsys.readouterr().out)
+    assert cli_main([*argv, "--jams", "1"]) == 0
+    assert re.sub(r"wall time: .*", "", capsys.readouterr().out) == plain
+    assert "two jams at once" not in plain
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--jams", "3"], "argument --jams: invalid choice"),
+        (["--jams", "2", "--search-location", "1"], "argument --search-location: only with"),
+    ],
+)
+def test_cli_study_refuses_a_bad_count_of_jams(capsys, args, message):
+    with pytest.raises(SystemExit) as exc:
+        cli_main(["study", "--poses", "2", *args])
+    assert exc.value.code == 2
+    assert message in capsys.readouterr().err
