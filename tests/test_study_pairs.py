@@ -197,3 +197,46 @@ def test_the_ranking_puts_the_location_pairs_that_restore_more_first():
     for rows in res.pairs.values():
         keys = [(r.n_restored, r.n_restored_paper) for r in rows]
         assert keys == sorted(keys, reverse=True)
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_every_pair_ratio_is_the_literal_one_of_jams_ratio_det(name):
+    """On every catalogue model: each pair's ratio at its axes (in one branch and across), at
+    every pose where it is not zero, equals ftjam.failure.jams_ratio_det to 1e-10."""
+    from ftjam.failure import jams_ratio_det
+
+    m = MODELS[name]
+    res = run_pair_study(POSES[name][:2], m)
+    locs = {loc.name: loc for loc in m.backup_locations}
+    checked = 0
+    for jams, rows in res.pairs.items():
+        for r in rows[:3]:
+            if r.axes is None:
+                continue
+            for g, pose in enumerate(res.poses):
+                if r.f[g] == 0:
+                    continue
+                cols = [
+                    _column(m, pose, b, locs[n], s)
+                    for (b, _), n, s in zip(jams, r.locations, r.axes, strict=True)
+                ]
+                literal = jams_ratio_det(m.branch_jacobians(pose), m.active, jams, cols)
+                assert r.f[g] == pytest.approx(literal, rel=1e-10), (name, jams, r.name)
+                checked += 1
+    assert checked > 0
+
+
+def test_the_same_location_twice_has_a_zero_ratio_for_one_axis_twice():
+    """Two backups at one point with one axis: two equal columns, a zero determinant, while
+    the pair's own axes (not parallel) restore."""
+    from ftjam.failure import jams_ratio_det
+
+    m = MODELS["paper-3rrrs"]
+    loc = {x.name: x for x in m.backup_locations}["A"]
+    pose = POSES["paper-3rrrs"][0]
+    r = branch_pair(m, [pose], 0, (0, 2), (loc, loc), RestorationRule.for_model(m))
+    assert r.f[0] > 0 and abs(float(np.dot(*r.axes))) < 1 - 1e-6
+    c = _column(m, pose, 0, loc, r.axes[0])
+    assert jams_ratio_det(
+        m.branch_jacobians(pose), m.active, [(0, 0), (0, 2)], [c, c]
+    ) == pytest.approx(0.0, abs=1e-9)

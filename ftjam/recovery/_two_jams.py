@@ -35,6 +35,7 @@ ratio of determinants of the two manipulators as they are.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -161,7 +162,17 @@ class JamsSimulation:
         )
 
     def reason(self, k):
-        """Why instant ``k`` is not followed, as text (``""`` when it is)."""
+        """Why instant ``k`` is not followed, as text (``""`` when it is).
+
+        Parameters
+        ----------
+        k : int
+            0-based instant.
+
+        Returns
+        -------
+        str
+        """
         k = check_index(k, self.T, "k", of="instants")
         return REASONS[RecoveryStatus(int(self.status[k]))]
 
@@ -173,7 +184,18 @@ class JamsSimulation:
         ]
 
     def to_dict(self, arrays=True):
-        """A JSON-ready summary (NaN and infinities as None; no negative zeros)."""
+        """A JSON-ready summary (NaN and infinities as None; no negative zeros).
+
+        Parameters
+        ----------
+        arrays : bool, optional
+            Include the series of every instant (times, statuses, ratios, conditions, the
+            backups' values and rates).
+
+        Returns
+        -------
+        dict
+        """
 
         def num(x):
             x = float(x)
@@ -395,7 +417,7 @@ def simulate_jams(model, poses, times, jams, progress=False, resolve=None, defau
         :func:`ftjam.study.branch_pair` for two jams in one branch). The same time twice: both
         jam together.
     progress : bool, optional
-        Unused (kept for the signature of :func:`simulate_jam`).
+        Show a progress bar (on standard error) over the instants after the first jam.
     resolve : callable
         ``resolve(model, location, branch)``: the :class:`~ftjam.backups.BackupLocation` of a
         location or its name (:func:`simulate_jam` passes its own check).
@@ -450,7 +472,7 @@ def simulate_jams(model, poses, times, jams, progress=False, resolve=None, defau
     state = {}  # branch -> dict(chain, serving, theta, sign, first_pose, backups)
     events, ev, stopped, done = [], 0, None, False
     service, trail, start = None, None, None
-    for k in range(instants[0][0], T):
+    for k in _progress(range(instants[0][0], T), progress, T - instants[0][0]):
         while ev < 2 and instants[ev][0] == k:
             b, j, _, loc, _ = given[ev]
             _, at, jam_pose = instants[ev]
@@ -591,6 +613,15 @@ def simulate_jams(model, poses, times, jams, progress=False, resolve=None, defau
         chains={b: s["chain"] for b, s in state.items()},
         model=model,
     )
+
+
+def _progress(iterable, show, total):
+    if not show:
+        return iterable
+    from tqdm import tqdm
+
+    return tqdm(iterable, total=total, desc="simulate", unit="instant", file=sys.stderr,
+                disable=None)  # fmt: skip
 
 
 def _theta(state):

@@ -46,7 +46,7 @@ included: the ratio of 2 x 2 determinants of :func:`ftjam.failure.jams_ratio`, c
 the poses by :func:`ftjam.failure.combine_pair`) and across branches (the product of the two
 single ratios, whose combination is each branch's own ``s_opt``), classified by the same
 restoration rule for two columns; the study says which pairs no location pair restores
-(:mod:`ftjam.study._pairs` derives the rule and the combination).
+(:func:`across_pair` and :func:`branch_pair` derive the product, the rule and the band).
 """
 
 from __future__ import annotations

@@ -84,7 +84,13 @@ class PairStudyResult:
         return self.pairs[key]
 
     def restores_all(self, jams):
-        """Whether some location pair restores every case of a pair of jams within the band."""
+        """Whether some location pair restores every case of a pair of jams within the band.
+
+        Parameters
+        ----------
+        jams : tuple
+            ``((b1, j1), (b2, j2))``.
+        """
         return self.best(jams).restores_all
 
     def unrestored_pairs(self):

@@ -1,63 +1,5 @@
-r"""Two jams at once: the failure cases of a pair of jammed joints and their backups.
-
-A *pair case* is the jam of two active joints at one pose, each taken over by a backup. Two
-kinds of pairs:
-
-* **Across branches** (joint ``j1`` of branch ``b1``, joint ``j2`` of branch ``b2 != b1``).
-  The rows of ``J_a^{-1}`` of one branch depend on that branch alone, so each branch's rows
-  change on their own and the ratio of determinants is the product of the two single ratios of
-  eq. (12):
-
-  .. math::
-
-      f_{12}(\mathbf{s}_1, \mathbf{s}_2) = f_1(\mathbf{s}_1)\, f_2(\mathbf{s}_2).
-
-  Over every pair of jams of branches ``b1`` and ``b2`` at the ``c_t`` poses (``n_1 n_2 c_t``
-  pair cases) the log weight of eq. (16) separates:
-
-  .. math::
-
-      \log w_{12}(\mathbf{s}_1, \mathbf{s}_2) = n_2 \log w_1(\mathbf{s}_1)
-      + n_1 \log w_2(\mathbf{s}_2),
-
-  so the axes that maximize it are each branch's own single-jam optimum: the combination of
-  eqs. (13)-(20) of the pairs is the single study's, and a pair across branches uses each
-  branch's ``s_opt`` at its location (:func:`across_pair`). A pair case is restored when both
-  of its single cases are, and its class is the lower of theirs.
-* **In one branch** (two active joints ``j1, j2`` of branch ``b``). Two backups in that branch,
-  at two of the model's locations for it, take over together; with the constraint wrenches
-  ``N`` (6 x 2) of the branch without both jammed columns, the ratio is
-
-  .. math::
-
-      f = \frac{|\det(N^T C_r)|}{|\det(N^T C_j)|}
-        = \frac{|\mathbf{s}_1^T M\, \mathbf{s}_2|}{|\det(N^T C_j)|},
-
-  ``M = B_1^T \begin{bmatrix}0&1\\-1&0\end{bmatrix} B_2`` with the backup rows ``B_k = N^T
-  C(p_k) R_k`` (2 x 3, eqs. 9-10 for each column of ``N``; :func:`ftjam.failure.jam_pair_matrix`),
-  not the product of the two single ratios. Its axes over the poses are
-  :func:`ftjam.failure.combine_pair`'s (:func:`branch_pair`).
-
-  **The same location twice.** A pair of locations is unordered (swapping the backups swaps
-  the columns of ``C_r``: the same ``|det|``), and one location may serve both backups: two
-  revolute joints through one point of one link with different axes are a universal joint,
-  two sliders at one point a cross-slide, both buildable. Then ``M`` is antisymmetric and the
-  ratio is zero for ``s_1 = s_2`` (the two columns coincide), which the combination avoids.
-
-**The restoration rule for a pair in one branch** (:class:`ftjam.failure.RestorationRule` for
-two columns). Each backup column ``u_k = B_k s_k`` of ``N^T C_r`` may move, within the input's
-precision, by at most ``e_k = theta |B_k| + c delta |F|`` (the single rule's bound, ``|F|`` the
-largest force of a unit wrench of ``N``; no ``delta`` term for a slider), and a 2 x 2
-determinant by at most ``e_1 |u_2| + e_2 |u_1| + e_1 e_2``: a pair ratio below that is zero.
-A location pair restores no case of a pose (a *zero case*, the pair's zero row) when even the
-largest determinant over all axes, ``sigma_max(M)``, lies within ``e_1 |B_2| + e_2 |B_1| + e_1
-e_2``. **The actuator band:** the backups' rates are ``qdot_r = H qdot_j`` with ``H = (N^T
-C_r)^{-1} N^T C_j`` (``N^T xdot`` is the same through both sets of columns), so the speed ratio
-is ``|H|_inf`` (unit-free: entry ``(k, l)`` times ``L^e`` of its unit); a branch that transmits
-the same wrench has each backup carry ``tau_r = sum_a (iJ^{-1})_a c_r tau_a`` over the branch's
-active joints ``a`` (eq. 23), whose coefficients are the single ratios of the cases "``a``
-jams" at that backup: the torque ratio is the larger of the two backups' single torque ratios.
-"""
+"""Two jams at once: the pair cases of two jammed joints and their backups (notes: the package's
+:func:`across_pair` and :func:`branch_pair`)."""
 
 from __future__ import annotations
 
@@ -325,10 +267,29 @@ class PairResult:
 
 
 def across_pair(r1, a1, r2, a2):
-    """The pair cases of two jams in different branches from the two single studies.
+    r"""The pair cases of two jams in different branches from the two single studies.
 
-    The ratio is the product of the single ratios (module notes), each at its branch's
-    ``s_opt``; a pair case's class is the lower of its two cases'.
+    The rows of ``J_a^{-1}`` of one branch depend on that branch alone, so each branch's rows
+    change on their own and the ratio of determinants is the product of the two single ratios
+    of eq. (12):
+
+    .. math::
+
+        f_{12}(\mathbf{s}_1, \mathbf{s}_2) = f_1(\mathbf{s}_1)\, f_2(\mathbf{s}_2).
+
+    Over every pair of jams of branches ``b1`` and ``b2`` at the ``c_t`` poses (``n_1 n_2 c_t``
+    pair cases, ``n_i`` the active joints of branch ``i``) the log weight of eq. (16) separates,
+
+    .. math::
+
+        \log w_{12}(\mathbf{s}_1, \mathbf{s}_2) = n_2 \log w_1(\mathbf{s}_1)
+        + n_1 \log w_2(\mathbf{s}_2),
+
+    so the axes that maximize it are each branch's own single-jam optimum: the combination of
+    eqs. (13)-(20) of the pairs is the single study's, and a pair across branches uses each
+    branch's ``s_opt`` at its location. A pair case is restored when both of its single cases
+    are (each backup serves its own branch: its speed and torque ratios are the single case's),
+    and its class is the lower of theirs.
 
     Parameters
     ----------
@@ -386,7 +347,43 @@ def _pair_rows(N, p, R, backup):
 
 
 def branch_pair(model, poses, branch, joints, locations, rule, J=None, design_pose=None):
-    """The pair cases of two jams in one branch, two backups there, combined over the poses.
+    r"""The pair cases of two jams in one branch, two backups there, combined over the poses.
+
+    With the constraint wrenches ``N`` (6 x 2, orthonormal) of the branch without both jammed
+    columns, the ratio of determinants is
+
+    .. math::
+
+        f = \frac{|\det(N^T C_r)|}{|\det(N^T C_j)|}
+          = \frac{|\mathbf{s}_1^T M\, \mathbf{s}_2|}{|\det(N^T C_j)|},\qquad
+        N^T C_r = [B_1 \mathbf{s}_1,\ B_2 \mathbf{s}_2]
+
+    with the backup rows ``B_k = N^T C(p_k) R_k`` (2 x 3: eqs. 9-10 for each column of ``N``)
+    and ``M`` of :func:`ftjam.failure.jam_pair_matrix`; not the product of the two single
+    ratios. The two axes over the poses are :func:`ftjam.failure.combine_pair`'s.
+
+    **The same location twice.** A pair of locations is unordered (swapping the backups swaps
+    the columns of ``C_r``: the same ``|det|``), and one location may serve both backups: two
+    revolute joints through one point of one link with different axes are a universal joint,
+    two sliders at one point a cross-slide, both buildable. ``M`` is then antisymmetric and
+    the ratio is zero for ``s_1 = s_2`` (the two columns coincide), which the combination
+    avoids.
+
+    **The zero rule for two columns** (:class:`ftjam.failure.RestorationRule`). Each backup
+    column ``u_k = B_k s_k`` may move, within the input's precision, by at most ``e_k = theta
+    |B_k| + c delta |F|`` (the single rule's bound, ``|F|`` the largest force of a unit wrench
+    of ``N``; no ``delta`` term for a slider), and a 2 x 2 determinant by at most ``e_1 |u_2| +
+    e_2 |u_1| + e_1 e_2``: a ratio below that is zero. A location pair restores no case of a
+    pose (a *zero case*) when even the largest determinant over all axes, ``sigma_max(M)``,
+    lies within ``e_1 |B_2| + e_2 |B_1| + e_1 e_2``.
+
+    **The actuator band of two backups.** ``N^T xdot`` is the same through both sets of
+    columns, so the backups' rates are ``qdot_r = H qdot_j`` with ``H = (N^T C_r)^{-1} N^T
+    C_j``: the speed ratio is ``|H|_inf`` (unit-free: entry ``(k, l)`` times ``L^e`` of its
+    unit). A branch that transmits the same wrench has each backup carry ``tau_r = sum_a
+    (iJ^{-1})_a c_r tau_a`` over the branch's active joints ``a`` (eq. 23), whose coefficients
+    are the single ratios of the cases "``a`` jams" at that backup: the torque ratio is the
+    larger of the two backups' single torque ratios.
 
     Parameters
     ----------
