@@ -11,6 +11,13 @@ because by the branch identity (proved in the book) the ratio of eq. (12) for an
 axis ``a`` is ``|B a| / d``. When a case counts as restored, for a designer, is
 :class:`RestorationRule`'s: the zero rule within the description's precision and the actuator
 band, three classes (restored, marginal, unrestorable).
+
+Several joints of one branch jammed at once (``k`` of them) leave a ``k``-dimensional space of
+wrenches ``N`` (:func:`jam_wrenches`) and the ratio of eq. (12) becomes
+``|det(N^T C_r)| / |det(N^T C_j)|`` (:func:`jams_ratio`, against the literal determinants
+:func:`jams_ratio_det`); jams in several branches multiply (:func:`jams_ratio_branches`). For
+two backups the determinant is the bilinear form ``s1^T M s2`` (:func:`jam_pair_matrix`) whose
+optimum is the SVD of ``M`` (:func:`optimal_backup_pair`).
 """
 
 from __future__ import annotations
@@ -29,6 +36,23 @@ from ._case import (
     jammed_projection,
     optimal_backup_axis,
     relative_rotation,
+)
+from ._jams import (
+    batched_jam_wrenches,
+    batched_jammed_determinants,
+    batched_jams_ratio,
+    jam_wrenches,
+    jammed_determinant,
+    jams_ratio,
+    jams_ratio_branches,
+    jams_ratio_det,
+)
+from ._pairs import (
+    BackupPair,
+    batched_pair_cases,
+    jam_pair_matrix,
+    optimal_backup_pair,
+    pair_ratios,
 )
 from ._ratios import (
     RATIO_UNITS,
@@ -79,4 +103,17 @@ __all__ = [
     "RestorationRule",
     "unit_free_ratios",
     "torque_ratios",
+    "jam_wrenches",
+    "batched_jam_wrenches",
+    "jammed_determinant",
+    "batched_jammed_determinants",
+    "jams_ratio",
+    "batched_jams_ratio",
+    "jams_ratio_det",
+    "jams_ratio_branches",
+    "jam_pair_matrix",
+    "batched_pair_cases",
+    "pair_ratios",
+    "BackupPair",
+    "optimal_backup_pair",
 ]
