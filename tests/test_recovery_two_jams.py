@@ -17,7 +17,7 @@ import ftjam
 from ftjam.failure import RestorationRule
 from ftjam.recovery import JamsSimulation, RecoveryStatus, circle_path, simulate_jam
 from ftjam.screws import prismatic_column, revolute_column
-from ftjam.study import branch_pair
+from ftjam.study import branch_pair, study_location
 
 MODEL = ftjam.example_manipulator()
 POSES, TIMES = circle_path(MODEL, n=11)  # instants 0.0, 1.0, ..., 10.0 s
@@ -101,17 +101,38 @@ def test_together_in_one_branch_the_ratio_is_the_literal_one_at_the_pairs_axes()
     assert pair.f[k] == pytest.approx(literal, rel=1e-9)
 
 
+def _s_opt(branch, name):
+    loc = {x.name: x for x in MODEL.backup_locations}[name]
+    return study_location(MODEL, POSES, branch, loc).s_opt
+
+
 def test_at_two_instants_in_one_branch_the_second_ratio_multiplies_the_first():
-    jams = [(0, 2, 2.0, "A"), (0, 0, 5.0, "link1_mid", [0.0, 0.6, 0.8])]
-    sim = simulate_jam(MODEL, POSES, TIMES, jams=jams)
-    alone = simulate_jam(MODEL, POSES, TIMES, branch=0, joint=2, at=2.0, location="A",
-                         axis=sim.jams[0].axis)  # fmt: skip
+    a1, a2 = _s_opt(0, "A"), _s_opt(0, "link1_end")
+    sim = simulate_jam(
+        MODEL, POSES, TIMES, jams=[(0, 2, 2.0, "A", a1), (0, 0, 5.0, "link1_end", a2)]
+    )
+    alone = simulate_jam(MODEL, POSES, TIMES, branch=0, joint=2, at=2.0, location="A", axis=a1)
     k1, k2 = sim.jams[0].index, sim.jams[1].index
-    assert sim.followed[k1 : k2 + 1].all()
+    assert (k1, k2) == (2, 5) and sim.followed.all()
+    assert [j.axis_source for j in sim.jams] == ["given", "given"]
     np.testing.assert_allclose(sim.det_ratio[k1:k2], alone.det_ratio[k1:k2], rtol=1e-9)
-    assert sim.det_ratio[k2] == pytest.approx(alone.det_ratio[k2] * abs(sim.jams[1].ratio),
-                                              rel=1e-7)  # fmt: skip
+    np.testing.assert_allclose(sim.backup_values[:k2, 0], alone.backup_value[:k2], atol=1e-12)
+    assert sim.det_ratio[k2] == pytest.approx(
+        alone.det_ratio[k2] * abs(sim.jams[1].ratio), rel=1e-7
+    )
     assert np.all(sim.backup_values[:k2, 1] == 0)
+    # both backups move after the second jam, the first one from where it was
+    assert np.all(np.isfinite(sim.backup_values[k2:])) and sim.backup_rates[k2 + 1, 1] != 0
+
+
+def test_the_same_location_and_axis_twice_is_a_singular_reconfiguration():
+    """Two backups at one point with one axis are one column twice: f = 0, nothing is solved."""
+    a1 = _s_opt(0, "A")
+    sim = simulate_jam(MODEL, POSES, TIMES, jams=[(0, 2, 2.0, "A", a1), (0, 0, 5.0, "A", a1)])
+    assert (sim.status[5:] == RecoveryStatus.SINGULAR_RECONFIGURATION).all()
+    assert (sim.status[2:5] == RecoveryStatus.FOLLOWED).all()
+    assert abs(sim.jams[1].ratio) < 1e-12
+    assert np.isnan(sim.det_ratio[5:]).all()
 
 
 def test_following_stops_at_the_first_actuation_singularity_before_the_second_jam():

@@ -43,7 +43,7 @@ NAME_OR_FILE --poses N --seed S [--poses-file F] [--locations L ...] [--max-spee
 **Two jams at once** (:func:`run_pair_study`, ``study --jams 2``): every pair of active joints,
 in one branch (two backups there, at every unordered pair of the locations, the same one twice
 included: the ratio of 2 x 2 determinants of :func:`ftjam.failure.jams_ratio`, combined over
-the poses by :func:`ftjam.failure.combine_pair`) and across branches (the product of the two
+the poses by :func:`ftjam.combination.combine_pair`) and across branches (the product of the two
 single ratios, whose combination is each branch's own ``s_opt``), classified by the same
 restoration rule for two columns; the study says which pairs no location pair restores
 (:func:`across_pair` and :func:`branch_pair` derive the product, the rule and the band).

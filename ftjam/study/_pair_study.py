@@ -157,7 +157,7 @@ def run_pair_study(
     ``s_opt`` (:func:`~ftjam.study.across_pair`: the product of the single ratios, whose
     combination is the single one); in one branch at every unordered pair of locations, the same
     one twice included (:func:`~ftjam.study.branch_pair`, combined over the poses by
-    :func:`ftjam.failure.combine_pair`).
+    :func:`ftjam.combination.combine_pair`).
 
     Parameters
     ----------

@@ -17,6 +17,8 @@ from ..failure import (
     UNRESTORABLE,
     batched_backup_rows,
     batched_constraint_wrenches,
+    batched_jam_wrenches,
+    jam_pair_matrix,
 )
 from ..regions import UNIT_EXPONENTS
 from ._results import format_number
@@ -360,7 +362,7 @@ def branch_pair(model, poses, branch, joints, locations, rule, J=None, design_po
 
     with the backup rows ``B_k = N^T C(p_k) R_k`` (2 x 3: eqs. 9-10 for each column of ``N``)
     and ``M`` of :func:`ftjam.failure.jam_pair_matrix`; not the product of the two single
-    ratios. The two axes over the poses are :func:`ftjam.failure.combine_pair`'s.
+    ratios. The two axes over the poses are :func:`ftjam.combination.combine_pair`'s.
 
     **The same location twice.** A pair of locations is unordered (swapping the backups swaps
     the columns of ``C_r``: the same ``|det|``), and one location may serve both backups: two
@@ -410,13 +412,10 @@ def branch_pair(model, poses, branch, joints, locations, rule, J=None, design_po
             f"joints must be two distinct active joints of branch {branch} "
             f"(active: {list(model.active[branch])}), got {list(joints)}"
         )
-    from ..failure import batched_jam_wrenches, jam_pair_matrix
-
     poses = np.asarray(poses, dtype=float)
     J = model.branch_jacobians(poses) if J is None else np.asarray(J, dtype=float)
     Jb = J[:, branch]
-    N = batched_jam_wrenches(Jb, (j1, j2))
-    N, _ = np.linalg.qr(N)  # an orthonormal basis: the ratio does not depend on it
+    N = batched_jam_wrenches(Jb, (j1, j2))  # orthonormal: B_k's norms are the wrenches'
     Nj = np.einsum("pik,pil->pkl", N, Jb[:, :, [j1, j2]])
     d = np.abs(np.linalg.det(Nj))
     geometry = [loc.p_r_and_R_r(model, poses, design_pose, branch) for loc in locations]
@@ -505,8 +504,8 @@ def _torque(model, Jb, branch, p, R, backup, s, length):
 
 
 def _combined_axes(M, d):
-    """The pair of axes of :func:`ftjam.failure.combine_pair` over the cases, and its bound."""
-    from ..failure import combine_pair
+    """The pair of axes of :func:`ftjam.combination.combine_pair` over the cases, and its bound."""
+    from ..combination import combine_pair
 
     out = combine_pair(M, d)
     return out.s1, out.s2, getattr(out, "bound", None)
