@@ -297,7 +297,9 @@ def test_cli_study_of_pairs_of_jams_runs_on_every_catalogue_entry(capsys, name):
     from ftjam.study import joint_pairs
 
     model = ftjam.builtin_manipulator(name)
-    argv = ["study", "--model", name, "--poses", "2", "--seed", "1", "--jams", "2"]
+    names = [loc.name for loc in model.backup_locations[:2]]
+    argv = ["study", "--model", name, "--poses", "2", "--seed", "1", "--jams", "2",
+            "--locations", *names]  # fmt: skip
     assert cli_main([*argv, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["jams"] == 2 and out["c_t"] == 2

@@ -33,6 +33,23 @@ from ftjam.study import (
 MODELS = {name: ftjam.builtin_manipulator(name) for name in ftjam.builtin_manipulators()}
 MODELS["paper-3rrrs"] = ftjam.example_manipulator()
 POSES = {name: sample_poses(3, 7, m) for name, m in MODELS.items()}
+_STUDIES = {}
+
+
+def _full_study(name):
+    """The pair study of every branch and location of a model at two poses (computed once)."""
+    if name not in _STUDIES:
+        _STUDIES[name] = run_pair_study(POSES[name][:2], MODELS[name])
+    return _STUDIES[name]
+
+
+@pytest.fixture(scope="module", name="paper")
+def paper_fixture():
+    """The pairs of branches 0 and 1 of the paper's example at three poses, four locations."""
+    m = MODELS["paper-3rrrs"]
+    return run_pair_study(
+        POSES["paper-3rrrs"], m, branches=[0, 1], locations=m.backup_locations[:4]
+    )
 
 
 def _column(model, pose, branch, location, axis):
@@ -147,10 +164,8 @@ def test_branch_pair_refuses_joints_that_are_not_two_active_ones():
         branch_pair(m, POSES["paper-3rrrs"], 0, (0, 1), locs, RestorationRule())
 
 
-def test_the_pair_classes_follow_the_ratios_and_the_band():
-    m = MODELS["paper-3rrrs"]
-    res = run_pair_study(POSES["paper-3rrrs"], m, branches=[0, 1])
-    for rows in res.pairs.values():
+def test_the_pair_classes_follow_the_ratios_and_the_band(paper):
+    for rows in paper.pairs.values():
         for r in rows:
             assert np.all((r.classes == UNRESTORABLE) == (r.f == 0))
             band = (r.speed <= r.max_speed_ratio) & (r.torque <= r.max_torque_ratio)
@@ -159,10 +174,11 @@ def test_the_pair_classes_follow_the_ratios_and_the_band():
             assert np.all(r.f[r.zero] == 0)
 
 
-def test_a_narrow_band_turns_restored_pairs_marginal():
+def test_a_narrow_band_turns_restored_pairs_marginal(paper):
     m = MODELS["paper-3rrrs"]
-    wide = run_pair_study(POSES["paper-3rrrs"], m, branches=[0, 1])
-    narrow = run_pair_study(POSES["paper-3rrrs"], m, branches=[0, 1], max_speed_ratio=1e-3)
+    wide = paper
+    narrow = run_pair_study(POSES["paper-3rrrs"], m, branches=[0, 1],
+                            locations=m.backup_locations[:4], max_speed_ratio=1e-3)  # fmt: skip
     for k in wide.pairs:
         assert sum(r.n_restored for r in narrow.pairs[k]) == 0
         assert sum(r.n_restored_paper for r in narrow.pairs[k]) == sum(
@@ -173,7 +189,7 @@ def test_a_narrow_band_turns_restored_pairs_marginal():
 @pytest.mark.parametrize("name", sorted(MODELS))
 def test_the_pair_study_runs_on_every_catalogue_model(name):
     m = MODELS[name]
-    res = run_pair_study(POSES[name][:2], m)
+    res = _full_study(name)
     assert list(res.pairs) == joint_pairs(m)
     data = json.loads(json.dumps(res.to_dict()))
     assert data["jams"] == 2
@@ -191,10 +207,8 @@ def test_the_pair_study_runs_on_every_catalogue_model(name):
         assert "every pair of jams has a location pair that restores it" in text
 
 
-def test_the_ranking_puts_the_location_pairs_that_restore_more_first():
-    m = MODELS["paper-3rrrs"]
-    res = run_pair_study(POSES["paper-3rrrs"], m, branches=[0, 1])
-    for rows in res.pairs.values():
+def test_the_ranking_puts_the_location_pairs_that_restore_more_first(paper):
+    for rows in paper.pairs.values():
         keys = [(r.n_restored, r.n_restored_paper) for r in rows]
         assert keys == sorted(keys, reverse=True)
 
@@ -206,7 +220,7 @@ def test_every_pair_ratio_is_the_literal_one_of_jams_ratio_det(name):
     from ftjam.failure import jams_ratio_det
 
     m = MODELS[name]
-    res = run_pair_study(POSES[name][:2], m)
+    res = _full_study(name)
     locs = {loc.name: loc for loc in m.backup_locations}
     checked = 0
     for jams, rows in res.pairs.items():

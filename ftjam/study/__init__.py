@@ -65,6 +65,7 @@ from ._cases import (
 from ._pair_study import PAIR_SCORE_HEADER, PairStudyResult, pair_table, run_pair_study
 from ._pairs import (
     JAM_COUNTS,
+    PAIR_MAX_CELLS,
     PairResult,
     across_pair,
     branch_pair,
@@ -123,6 +124,7 @@ __all__ = [
     "STUDY_BYTES_PER_POSE_AND_PAIR",
     "study_memory",
     "JAM_COUNTS",
+    "PAIR_MAX_CELLS",
     "PairResult",
     "joint_pairs",
     "location_pairs",

@@ -250,6 +250,14 @@ def pair_table(study):
         lines.append(f"no location pair restores every case within the band of: {names}")
     else:
         lines.append("every pair of jams has a location pair that restores it within the band")
+    inside = [r for rs in study.pairs.values() for r in rs if r.certified is not None]
+    if inside:
+        n_cert = sum(r.certified for r in inside)
+        lines.append(
+            f"axes of the pairs in one branch: {n_cert} of {len(inside)} location pairs "
+            "certified optimal within the search's gap (the others: the best found, below "
+            "their bound)"
+        )
     hopeless = study.unrestorable_pairs()
     if hopeless:
         names = ", ".join(" + ".join(f"{b}.{j}" for b, j in k) for k in hopeless)

@@ -25,6 +25,7 @@ from ._results import format_number
 
 __all__ = [
     "JAM_COUNTS",
+    "PAIR_MAX_CELLS",
     "PairResult",
     "joint_pairs",
     "location_pairs",
@@ -141,7 +142,10 @@ class PairResult:
     max_speed_ratio, max_torque_ratio : float
         The actuator band.
     bound : float or None
-        For a pair in one branch, the certified bound of the combination's search.
+        For a pair in one branch, the upper bound of ``log w`` over every pair of axes of the
+        combination's branch and bound (:func:`ftjam.combination.combine_pair`).
+    certified : bool or None
+        For a pair in one branch, whether that bound closed to the search's gap.
     """
 
     jams: tuple
@@ -157,6 +161,7 @@ class PairResult:
     max_speed_ratio: float
     max_torque_ratio: float
     bound: float | None = None
+    certified: bool | None = None
 
     @property
     def across(self):
@@ -257,6 +262,7 @@ class PairResult:
             "max_speed_ratio": num(self.speed[ok].max()) if ok.any() else None,
             "max_torque_ratio": num(self.torque[ok].max()) if ok.any() else None,
             "bound": None if self.bound is None else num(self.bound),
+            "certified": self.certified,
         }
 
     def axes_text(self):
@@ -437,9 +443,9 @@ def branch_pair(model, poses, branch, joints, locations, rule, J=None, design_po
     f = np.zeros(c_t)
     speed = np.full(c_t, np.inf)
     torque = np.full(c_t, np.inf)
-    axes, bound = None, None
+    axes, bound, certified = None, None, None
     if not zero.all():
-        s1, s2, bound = _combined_axes(M[~zero], d[~zero])
+        s1, s2, bound, certified = _combined_axes(M[~zero], d[~zero])
         axes = (s1, s2)
         u = [np.einsum("pki,i->pk", Bk, s) for Bk, s in zip(B, axes, strict=True)]
         det = np.abs(np.einsum("pi,pj,ij->p", u[0], u[1], _SKEW))
@@ -484,6 +490,7 @@ def branch_pair(model, poses, branch, joints, locations, rule, J=None, design_po
         max_speed_ratio=rule.max_speed_ratio,
         max_torque_ratio=rule.max_torque_ratio,
         bound=bound,
+        certified=certified,
     )
 
 
@@ -503,12 +510,19 @@ def _torque(model, Jb, branch, p, R, backup, s, length):
     return total
 
 
+#: Pairs of caps that the branch and bound of :func:`ftjam.combination.combine_pair` may bound
+#: for one pair of locations of the study (a budget of time: a search that reaches it returns
+#: its axes, its bound and ``certified`` false, which the study reports).
+PAIR_MAX_CELLS = 20_000
+
+
 def _combined_axes(M, d):
-    """The pair of axes of :func:`ftjam.combination.combine_pair` over the cases, and its bound."""
+    """The pair of axes of :func:`ftjam.combination.combine_pair` over the cases, its bound and
+    whether it is certified."""
     from ..combination import combine_pair
 
-    out = combine_pair(M, d)
-    return out.s1, out.s2, getattr(out, "bound", None)
+    out = combine_pair(M, d, max_cells=PAIR_MAX_CELLS)
+    return out.s1, out.s2, float(out.bound), bool(out.certified)
 
 
 def rank_pairs(results):
