@@ -142,6 +142,15 @@ ulp.
 The results say which path ran (``method``), which log weights are exact (``log_w_exact``;
 the others hold their upper bounds, so ``log_w`` bounds the true weights everywhere) and how
 much work it took (``pruning``).
+
+Two backups for two jams (:func:`combine_pair`)
+-----------------------------------------------
+Two jams of one branch restored by two backups have at each pose the ratio
+``|s1^T M_p s2| / d_p`` (:func:`ftjam.failure.jam_pair_matrix`); for a fixed ``s1`` the product
+over the poses is the single-backup problem in ``s2`` with the rows ``M_p^T s1``, to which eqs.
+(13)-(20) apply. :func:`combine_pair` alternates the two axes and certifies an upper bound of
+``log w`` over every pair of axes by branch and bound over pairs of hemisphere triangles (the
+bound and what it certifies are in its room's notes, ``ftjam.combination._pairs``).
 """
 
 from __future__ import annotations
@@ -163,6 +172,7 @@ from ._combine import (
     _weight_order,  # noqa: F401
     combine,
 )
+from ._pairs import PairCombination, combine_pair, pair_log_weight
 from ._pruning import (
     ANGLE_SLACK,
     COMBINE_METHODS,
@@ -206,4 +216,7 @@ __all__ = [
     "log_weight_opt",
     "combine",
     "MAX_ALTERNATIVES",
+    "PairCombination",
+    "pair_log_weight",
+    "combine_pair",
 ]
