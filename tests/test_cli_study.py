@@ -329,6 +329,8 @@ def test_cli_study_with_one_jam_prints_what_it_printed_without_the_option(capsys
     [
         (["--jams", "3"], "argument --jams: invalid choice"),
         (["--jams", "2", "--search-location", "1"], "argument --search-location: only with"),
+        (["--pair-max-cells", "100"], "argument --pair-max-cells: only with --jams 2"),
+        (["--jams", "2", "--pair-max-cells", "0"], "argument --pair-max-cells: must be a positive"),
     ],
 )
 def test_cli_study_refuses_a_bad_count_of_jams(capsys, args, message):

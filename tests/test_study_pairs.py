@@ -254,3 +254,16 @@ def test_the_same_location_twice_has_a_zero_ratio_for_one_axis_twice():
     assert jams_ratio_det(
         m.branch_jacobians(pose), m.active, [(0, 0), (0, 2)], [c, c]
     ) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_larger_budget_certifies_the_axes_of_a_pair_in_one_branch():
+    """The combination's budget: a small one leaves the bound open, a large one closes it, and
+    the axes it certifies are at least as good as those the small budget found."""
+    m = MODELS["paper-3rrrs"]
+    locs = m.backup_locations[:2]
+    rule = RestorationRule.for_model(m)
+    small = branch_pair(m, POSES["paper-3rrrs"], 0, (0, 2), locs, rule, max_cells=500)
+    large = branch_pair(m, POSES["paper-3rrrs"], 0, (0, 2), locs, rule, max_cells=400_000)
+    assert large.certified and not small.certified
+    assert large.log_w >= small.log_w - 1e-9
+    assert large.bound <= small.bound + 1e-9

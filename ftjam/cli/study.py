@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import sys
 import time
@@ -13,6 +14,7 @@ from ..regions import LENGTH_KINDS
 from ..study import (
     COND_MAX,
     JAM_COUNTS,
+    PAIR_MAX_CELLS,
     SCORE_HEADER,
     format_number,
     location_table,
@@ -148,6 +150,14 @@ def add_arguments(p):
         "branches (the product of the two single ratios, each branch at its own s_opt), "
         "classified by the same rule; says which pairs no location pair restores",
     )
+    p.add_argument(
+        "--pair-max-cells",
+        type=_workers,
+        default=None,
+        metavar="N",
+        help="with --jams 2: pairs of caps the certified search of two axes in one branch may "
+        f"bound (default {PAIR_MAX_CELLS}; more certifies more pairs, slower)",
+    )
     add_json(p)
     add_no_progress(p)
 
@@ -280,7 +290,10 @@ def study_from_args(args, parser):
         _check_memory(parser, c_t, n_pairs)
         poses = sample_poses(c_t, args.seed, model)
     t1 = time.perf_counter()
-    study = run_pair_study if getattr(args, "jams", 1) == 2 else run_study
+    study = run_study
+    if getattr(args, "jams", 1) == 2:
+        cells = getattr(args, "pair_max_cells", None)
+        study = functools.partial(run_pair_study, max_cells=cells)
     result = study(
         poses,
         model,
@@ -317,6 +330,8 @@ def run_command(args, parser):
     if getattr(args, "jams", 1) == 2 and getattr(args, "search_location", None) is not None:
         parser.error("argument --search-location: only with --jams 1 (it searches the point "
                      "of one backup)")  # fmt: skip
+    if getattr(args, "jams", 1) != 2 and getattr(args, "pair_max_cells", None) is not None:
+        parser.error("argument --pair-max-cells: only with --jams 2")
     if getattr(args, "search_location", None) is not None:
         link = _search_link(parser, args.search_location, args.model, args.branches)
     try:

@@ -148,6 +148,7 @@ def run_pair_study(
     max_speed_ratio=MAX_SPEED_RATIO,
     max_torque_ratio=MAX_TORQUE_RATIO,
     length=None,
+    max_cells=None,
 ):
     """The study of two jams at once over poses, pairs of active joints and backup locations.
 
@@ -164,6 +165,9 @@ def run_pair_study(
     poses, model, branches, locations, design_pose, progress, keep_near_singular, cond_max,
     workers, max_speed_ratio, max_torque_ratio, length
         Those of :func:`run_study`.
+    max_cells : int, optional
+        The budget of each combination of a pair in one branch
+        (:func:`~ftjam.study.branch_pair`; :data:`~ftjam.study.PAIR_MAX_CELLS` if omitted).
 
     Returns
     -------
@@ -189,7 +193,9 @@ def run_pair_study(
     for (b1, j1), (b2, j2) in joint_pairs(model, single.branches):
         if b1 == b2:
             rows = [
-                branch_pair(model, poses, b1, (j1, j2), lp, single.rule, J, design_pose)
+                branch_pair(
+                    model, poses, b1, (j1, j2), lp, single.rule, J, design_pose, max_cells
+                )  # fmt: skip
                 for lp in location_pairs(locations)
             ]
         else:

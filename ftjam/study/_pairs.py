@@ -354,7 +354,9 @@ def _pair_rows(N, p, R, backup):
     )
 
 
-def branch_pair(model, poses, branch, joints, locations, rule, J=None, design_pose=None):
+def branch_pair(
+    model, poses, branch, joints, locations, rule, J=None, design_pose=None, max_cells=None
+):
     r"""The pair cases of two jams in one branch, two backups there, combined over the poses.
 
     With the constraint wrenches ``N`` (6 x 2, orthonormal) of the branch without both jammed
@@ -406,6 +408,10 @@ def branch_pair(model, poses, branch, joints, locations, rule, J=None, design_po
     J : array_like, shape (c_t, n_branches, 6, 6), optional
         The branch Jacobians of the poses.
     design_pose : array_like, shape (6,), optional
+    max_cells : int, optional
+        The budget of the branch and bound of :func:`ftjam.combination.combine_pair`
+        (:data:`PAIR_MAX_CELLS` if omitted; about ``4 * 10**5`` certifies the axes of the
+        paper's example within the search's gap at ten poses).
 
     Returns
     -------
@@ -445,7 +451,8 @@ def branch_pair(model, poses, branch, joints, locations, rule, J=None, design_po
     torque = np.full(c_t, np.inf)
     axes, bound, certified = None, None, None
     if not zero.all():
-        s1, s2, bound, certified = _combined_axes(M[~zero], d[~zero])
+        cells = PAIR_MAX_CELLS if max_cells is None else max_cells
+        s1, s2, bound, certified = _combined_axes(M[~zero], d[~zero], cells)
         axes = (s1, s2)
         u = [np.einsum("pki,i->pk", Bk, s) for Bk, s in zip(B, axes, strict=True)]
         det = np.abs(np.einsum("pi,pj,ij->p", u[0], u[1], _SKEW))
@@ -516,12 +523,12 @@ def _torque(model, Jb, branch, p, R, backup, s, length):
 PAIR_MAX_CELLS = 20_000
 
 
-def _combined_axes(M, d):
+def _combined_axes(M, d, max_cells):
     """The pair of axes of :func:`ftjam.combination.combine_pair` over the cases, its bound and
     whether it is certified."""
     from ..combination import combine_pair
 
-    out = combine_pair(M, d, max_cells=PAIR_MAX_CELLS)
+    out = combine_pair(M, d, max_cells=max_cells)
     return out.s1, out.s2, float(out.bound), bool(out.certified)
 
 
