@@ -178,3 +178,13 @@ def test_the_summary_is_json_ready():
     assert [j["index"] for j in data["jams"]] == [3, 6]
     assert len(data["det_ratio"]) == sim.T
     assert data["det_ratio_after_both"]["min"] <= data["det_ratio_after_both"]["max"]
+
+
+def test_simulate_jams_alone_is_simulate_jam_with_jams():
+    from ftjam.recovery import simulate_jams
+
+    jams = [(0, 2, 3.0, "A"), (1, 0, 6.0, "A")]
+    a = simulate_jams(MODEL, POSES, TIMES, jams)
+    b = simulate_jam(MODEL, POSES, TIMES, jams=jams)
+    np.testing.assert_array_equal(a.status, b.status)
+    np.testing.assert_array_equal(a.det_ratio, b.det_ratio)

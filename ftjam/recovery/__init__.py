@@ -98,7 +98,8 @@ from __future__ import annotations
 
 # The package's parts, imported one way: _status (the statuses and their criteria), _path (the
 # path's checks, twists and generators) and _chain (the reconfigured branch) <- _crossing (the
-# actuation singularities between instants), _result (the simulation's result) <- _simulation
+# actuation singularities between instants), _result (the simulation's result), _choice (the
+# backup's location checked, its default axis) <- _two_jams (two jams) <- _simulation
 # (simulate_jam); _planar_jam (the planar 3-RRR) uses _status and _path.
 # The Newton step's cap is the model's IK's, written once there; still importable from here.
 from ..kinematics import MAX_NEWTON_STEP  # noqa: F401
@@ -108,11 +109,12 @@ from ._chain import (
     ReconfiguredBranch,
     ReconfiguredKinematics,
 )
+from ._choice import restoring_locations
 from ._crossing import CROSSING_PROBES, CROSSING_ZOOMS
 from ._path import circle_path, line_path, path_twists
 from ._planar_jam import PlanarJamSimulation, planar_circle_path, simulate_planar_jam
 from ._result import JamSimulation
-from ._simulation import restoring_locations, simulate_jam
+from ._simulation import simulate_jam
 from ._status import REASONS, RecoveryStatus
 from ._two_jams import JamEvent, JamsSimulation, simulate_jams
 

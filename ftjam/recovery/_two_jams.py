@@ -418,11 +418,12 @@ def simulate_jams(model, poses, times, jams, progress=False, resolve=None, defau
         jam together.
     progress : bool, optional
         Show a progress bar (on standard error) over the instants after the first jam.
-    resolve : callable
+    resolve : callable, optional
         ``resolve(model, location, branch)``: the :class:`~ftjam.backups.BackupLocation` of a
-        location or its name (:func:`simulate_jam` passes its own check).
-    default_axis : callable
-        ``default_axis(model, poses, branch, location)``: ``s_opt`` of a single jam.
+        location or its name (the check of :func:`simulate_jam` if omitted).
+    default_axis : callable, optional
+        ``default_axis(model, poses, branch, location)``: ``s_opt`` of a single jam (that of
+        :func:`simulate_jam` if omitted).
 
     Returns
     -------
@@ -435,6 +436,11 @@ def simulate_jams(model, poses, times, jams, progress=False, resolve=None, defau
     """
     if not isinstance(model, ParallelManipulator):
         raise ValueError(f"model must be a ParallelManipulator, got {type(model).__name__}")
+    if resolve is None or default_axis is None:
+        from ._choice import _default_axis, _resolve_location
+
+        resolve = _resolve_location if resolve is None else resolve
+        default_axis = _default_axis if default_axis is None else default_axis
     poses, times = _check_path(poses, times)
     T = poses.shape[0]
     given = _check_jams(model, jams, resolve)
