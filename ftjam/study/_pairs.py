@@ -109,7 +109,7 @@ def location_pairs(locations):
     --------
     >>> from ftjam.model import default_backup_locations
     >>> [(a.name, b.name) for a, b in location_pairs(default_backup_locations()[:2])]
-    [('A', 'A'), ('A', 'B'), ('B', 'B')]
+    [('A', 'A'), ('A', 'base_mid'), ('base_mid', 'base_mid')]
     """
     return list(itertools.combinations_with_replacement(list(locations), 2))
 
