@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import ftjam
 from ftjam.failure import RestorationRule
@@ -188,3 +190,25 @@ def test_simulate_jams_alone_is_simulate_jam_with_jams():
     b = simulate_jam(MODEL, POSES, TIMES, jams=jams)
     np.testing.assert_array_equal(a.status, b.status)
     np.testing.assert_array_equal(a.det_ratio, b.det_ratio)
+
+
+@settings(max_examples=4, deadline=None)
+@given(st.floats(0.0, 10.0), st.sampled_from([(1, 0), (1, 2), (2, 0)]))
+def test_jams_together_in_two_branches_multiply_at_any_time(at, second):
+    """At any time, two jams taken together in two branches: the product of their own ratios is
+    the literal ratio of jams_ratio_det at the jam's pose, with the backups' columns there."""
+    from ftjam.failure import jams_ratio_det
+
+    jams = [(0, 2, at, "A"), (*second, at, "A")]
+    sim = simulate_jam(MODEL, POSES, TIMES, jams=jams)
+    pose = sim.jams[0].pose
+    loc = {x.name: x for x in MODEL.backup_locations}["A"]
+    cols = []
+    for jam in sim.jams:
+        A = loc.position(MODEL, pose, jam.branch)
+        a = loc.R_r(MODEL, pose, None, jam.branch) @ jam.axis
+        cols.append(revolute_column(a, pose[3:] - A))
+    literal = jams_ratio_det(
+        MODEL.branch_jacobians(pose), MODEL.active, [(j.branch, j.joint) for j in sim.jams], cols
+    )
+    assert abs(sim.jams[0].ratio * sim.jams[1].ratio) == pytest.approx(literal, rel=1e-10)
