@@ -233,7 +233,12 @@ def pair_table(study):
     """
     if not isinstance(study, PairStudyResult):
         raise ValueError(f"study must be a PairStudyResult, got {type(study).__name__}")
-    lines = [PAIR_SCORE_HEADER]
+    lines = [
+        PAIR_SCORE_HEADER,
+        "jams: branch.joint + branch.joint (0-based); in: one branch, two backups there, their "
+        "axes combined over the poses; across: two branches, each backup at its branch's s_opt; "
+        "restoring: the location pairs that restore every case within the band, of all",
+    ]
     lines.append(
         f"{'jams':13s} {'kind':6s}  {'locations':17s}  {'axes':51s}  {'restored':>9s}  "
         f"{'marginal':>8s}  {'unrestorable':>12s}  {'unit':5s}  {'unit-free/K':>11s}  "

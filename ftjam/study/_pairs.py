@@ -180,12 +180,15 @@ class PairResult:
 
     @property
     def unit(self):
-        """The unit of the ratios (:func:`pair_unit`)."""
+        """The unit of the ratios, str (see pair_unit)."""
         return pair_unit(self.exponent)
 
     @cached_property
     def classes(self):
-        """The class of every pair case (:data:`ftjam.failure.CASE_CLASSES` codes), (c_t,)."""
+        """The class of every pair case, shape (c_t,) of int.
+
+        Codes of :data:`ftjam.failure.CASE_CLASSES`.
+        """
         band = (self.speed <= self.max_speed_ratio) & (self.torque <= self.max_torque_ratio)
         return np.where(self.f > 0, np.where(band, RESTORED, MARGINAL), UNRESTORABLE)
 
@@ -231,7 +234,7 @@ class PairResult:
 
     @property
     def score(self):
-        """The ranking's unit-free score: ``sum log(f / L^e)`` over the restored cases."""
+        """The ranking's unit-free score, ``sum log(f / L^e)`` over the restored cases."""
         f = self.unit_free_f[self.f > 0]
         return float(np.sum(np.log(f))) if f.size else -math.inf
 
