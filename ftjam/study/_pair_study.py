@@ -162,8 +162,9 @@ def run_pair_study(
 
     Parameters
     ----------
-    poses, model, branches, locations, design_pose, progress, keep_near_singular, cond_max,
-    workers, max_speed_ratio, max_torque_ratio, length
+    poses, model, branches, locations, design_pose, progress
+        Those of :func:`run_study`.
+    keep_near_singular, cond_max, workers, max_speed_ratio, max_torque_ratio, length
         Those of :func:`run_study`.
     max_cells : int, optional
         The budget of each combination of a pair in one branch
