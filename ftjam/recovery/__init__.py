@@ -85,13 +85,21 @@ torque; the chapter "After the jam" derives both).
 Quantities at an instant that is not followed are undefined: the jammed branch's readings, the
 backup's angle, the rates, ``det_ratio`` and ``condition`` hold NaN there, and ``status`` and
 :meth:`JamSimulation.reason` say why (nothing is silently NaN).
+
+**Two jams** (``simulate_jam(..., jams=[(branch, joint, at, location[, axis]), ...])``,
+:func:`simulate_jams`): two joints jam, at two instants or together, in two branches (each its
+own new chain) or in one (the second chain built from the first at the second jam); the same
+continuation and statuses, both chains' rows in service, and ``det_ratio`` after both the
+product of the single ratios across branches or the ratio of 2 x 2 determinants in one branch
+(:class:`JamsSimulation`).
 """
 
 from __future__ import annotations
 
 # The package's parts, imported one way: _status (the statuses and their criteria), _path (the
 # path's checks, twists and generators) and _chain (the reconfigured branch) <- _crossing (the
-# actuation singularities between instants), _result (the simulation's result) <- _simulation
+# actuation singularities between instants), _result (the simulation's result), _choice (the
+# backup's location checked, its default axis) <- _two_jams (two jams) <- _simulation
 # (simulate_jam); _planar_jam (the planar 3-RRR) uses _status and _path.
 # The Newton step's cap is the model's IK's, written once there; still importable from here.
 from ..kinematics import MAX_NEWTON_STEP  # noqa: F401
@@ -101,12 +109,14 @@ from ._chain import (
     ReconfiguredBranch,
     ReconfiguredKinematics,
 )
+from ._choice import restoring_locations
 from ._crossing import CROSSING_PROBES, CROSSING_ZOOMS
 from ._path import circle_path, line_path, path_twists
 from ._planar_jam import PlanarJamSimulation, planar_circle_path, simulate_planar_jam
 from ._result import JamSimulation
-from ._simulation import restoring_locations, simulate_jam
+from ._simulation import simulate_jam
 from ._status import REASONS, RecoveryStatus
+from ._two_jams import JamEvent, JamsSimulation, simulate_jams
 
 __all__ = [
     "NEWTON_ITERATIONS",
@@ -122,6 +132,9 @@ __all__ = [
     "ReconfiguredKinematics",
     "JamSimulation",
     "simulate_jam",
+    "simulate_jams",
+    "JamEvent",
+    "JamsSimulation",
     "restoring_locations",
     "PlanarJamSimulation",
     "simulate_planar_jam",

@@ -11,12 +11,12 @@ import sys
 
 import numpy as np
 
-from ..backups import BackupLocation
 from ..checks import TOL, check_axis, check_index
 from ..failure import constraint_wrench, ratio_unit
 from ..kinematics import ParallelManipulator
 from ..screws import prismatic_column, revolute_column, unit_free_inverse
 from ._chain import ReconfiguredBranch
+from ._choice import _default_axis, _resolve_location
 from ._crossing import ServiceRows, _service_rows, _stacked_rows, crossed
 from ._path import (
     _check_path,
@@ -26,8 +26,9 @@ from ._path import (
 )
 from ._result import JamSimulation
 from ._status import RecoveryStatus, _actuation_singular, _branch_singular
+from ._two_jams import simulate_jams
 
-__all__ = ["simulate_jam", "restoring_locations"]
+__all__ = ["simulate_jam"]
 
 
 def _sample_interval(chain, service, theta, start, pose, out, inv_mid, inv_end):
@@ -70,97 +71,19 @@ def _progress(iterable, show, total, desc):
     return tqdm(iterable, total=total, desc=desc, unit="instant", file=sys.stderr, disable=None)
 
 
-def _resolve_location(model, location, branch):
-    if isinstance(location, str):
-        names = {loc.name: loc for loc in model.backup_locations}
-        if location not in names:
-            raise ValueError(
-                f"location {location!r} is not a backup location of {model.name}; choose from "
-                f"{list(names)}"
-            )
-        location = names[location]
-    if not isinstance(location, BackupLocation):
-        raise ValueError(
-            f"location must be a BackupLocation or a location name, got {type(location).__name__}"
-        )
-    if location.type not in ("R", "P"):  # the simulation models a revolute joint or a slider
-        raise ValueError(
-            f"location {location.name!r}: its backup type {location.type!r} cannot be simulated; "
-            "a backup is 'R' (revolute) or 'P' (prismatic)"
-        )
-    try:
-        location.local_point(branch)
-    except ValueError as exc:
-        raise ValueError(f"location: {exc}") from None
-    return location
-
-
-def restoring_locations(model, poses, branch):
-    """The backup locations of ``branch`` where some jam along the path can be restored.
-
-    A location helps when some failure case of the branch at the poses has a nonzero row ``B``
-    (eqs. 9-10; the zero-row rule of :func:`ftjam.checks.zero_rows`): at the others no axis can
-    help (a revolute backup whose point lies on the line of the constraint force of every case,
-    a slider where the force is zero).
-
-    Parameters
-    ----------
-    model : ParallelManipulator
-    poses : array_like, shape (T, 6)
-    branch : int
-        0-based branch.
-
-    Returns
-    -------
-    list of str
-        The locations' names, in the model's order.
-
-    Examples
-    --------
-    >>> import ftjam
-    >>> gs = ftjam.builtin_manipulator("gough-stewart")
-    >>> restoring_locations(gs, circle_path(gs, n=5)[0], 0)
-    ['base_out']
-    """
-    from ..study import study_location
-
-    names = []
-    for loc in model.backup_locations:
-        try:
-            loc.local_point(branch)
-        except ValueError:
-            continue
-        if study_location(model, poses, branch, loc).restorable.any():
-            names.append(loc.name)
-    return names
-
-
-def _default_axis(model, poses, branch, location):
-    """``s_opt`` of :func:`~ftjam.combination.combine` over the path's poses (the study's)."""
-    from ..study import study_location
-
-    res = study_location(model, poses, branch, location)
-    if res.combined is None:
-        others = [n for n in restoring_locations(model, poses, branch) if n != location.name]
-        where = (
-            f"the locations of branch {branch} that can: {others}"
-            if others
-            else f"no location of branch {branch} can"
-        )
-        why = (
-            "the constraint force of every case is zero"
-            if location.type == "P"
-            else "the line of the constraint force of every case passes through its point"
-        )
-        raise ValueError(
-            f"location {location.name!r}: no axis can help there: every failure case of branch "
-            f"{branch} along the path has a zero row B ({why}), so a backup there restores no "
-            f"jam whatever its axis; {where}"
-        )
-    return res.combined.s_opt
-
-
-def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None, progress=False):
+def simulate_jam(
+    model,
+    poses,
+    times,
+    *,
+    branch=None,
+    joint=None,
+    at=None,
+    location=None,
+    axis=None,
+    progress=False,
+    jams=None,
+):
     r"""Simulate the jam of an active joint along a path and the backup taking over.
 
     See the module notes for the model of the jam and the reconfigured chain. At the jam
@@ -197,10 +120,17 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
         realignment where the paper's sense choice is fragile), as the study computes it.
     progress : bool, optional
         Show a progress bar (on standard error) over the instants after the jam.
+    jams : sequence of tuple, optional
+        **Two jams** instead of one (then ``branch``, ``joint``, ``at``, ``location`` and
+        ``axis`` are not given): ``[(branch, joint, at, location), (branch, joint, at,
+        location, axis)]``, each with its location and optional axis, at two instants or
+        together (the same ``at``), in two branches or in one (:func:`simulate_jams`: the new
+        chain or chains, the same statuses, stopped at the first actuation singularity).
 
     Returns
     -------
-    JamSimulation
+    JamSimulation or JamsSimulation
+        The second for ``jams``.
 
     Raises
     ------
@@ -220,6 +150,17 @@ def simulate_jam(model, poses, times, *, branch, joint, at, location, axis=None,
     >>> sim.jam_index, bool(sim.followed.all()), round(float(sim.det_ratio[sim.jam_index]), 4)
     (20, True, 1.2185)
     """
+    if jams is not None:
+        single = {"branch": branch, "joint": joint, "at": at, "location": location, "axis": axis}
+        named = [k for k, v in single.items() if v is not None]
+        if named:
+            raise ValueError(f"jams: give the jams in jams only, not {', '.join(named)} too")
+        return simulate_jams(model, poses, times, jams, progress, _resolve_location,
+                             _default_axis)  # fmt: skip
+    missing = [k for k, v in (("branch", branch), ("joint", joint), ("at", at),
+                              ("location", location)) if v is None]  # fmt: skip
+    if missing:
+        raise ValueError(f"{missing[0]} must be given (or two jams in jams)")
     if not isinstance(model, ParallelManipulator):
         raise ValueError(f"model must be a ParallelManipulator, got {type(model).__name__}")
     poses, times = _check_path(poses, times)
