@@ -13,6 +13,11 @@ library at seeded random inputs.
 * Eq. (12): Cramer's rule on a general branch and the row operation on the stacked rows of eq.
   (6) give ``|det J_a'| / |det J_a| = |N^T c_r| / |N^T c_j|`` (:func:`cramer_branch_identity`,
   :func:`stacked_rows_identity`, :func:`exact_ratio_instance`).
+* Two jams at once (eq. 12 for ``k = 2``): ``det(N^T C_r) det J = det J' det(N^T C_j)`` on a
+  general branch, the stacked rows of eq. (6) for two jams in one branch (one 2 x 2 factor) and
+  in two branches (the product), and exact rational instances
+  (:func:`two_jam_branch_identity`, :func:`two_jam_stack_identity`,
+  :func:`exact_two_jam_instance`).
 * Eqs. (10)-(11): the Lagrange maximizer of ``B a`` over unit ``a`` is ``a = B / |B|``
   (:func:`lagrange_single_case`).
 * The plane (``m = 3``): ``|det J_a'| / |det J_a| = |N^T c_r| / |N^T c_j|`` for three 3x3
@@ -45,6 +50,14 @@ from ._chain import (
     branch_symbols,
     geometry_values,
     prove_branch_jacobian,
+)
+from ._jams import (
+    ExactTwoJams,  # noqa: F401 (a result class, documented with its function)
+    TwoJamBranchProof,  # noqa: F401 (a result class, documented with its function)
+    TwoJamStackProof,  # noqa: F401 (a result class, documented with its function)
+    exact_two_jam_instance,
+    two_jam_branch_identity,
+    two_jam_stack_identity,
 )
 from ._lagrange import (
     LagrangeResult,
@@ -96,6 +109,9 @@ __all__ = [
     "cramer_branch_identity",
     "stacked_rows_identity",
     "exact_ratio_instance",
+    "two_jam_branch_identity",
+    "two_jam_stack_identity",
+    "exact_two_jam_instance",
     "lagrange_single_case",
     "rational_cases",
     "lagrange_objective",

@@ -31,6 +31,10 @@ from ._chain import (
     check_forward_kinematics,  # noqa: F401
     check_poe_jacobian_numeric,  # noqa: F401
 )
+from ._jams import (
+    check_two_jams,  # noqa: F401
+    check_two_jams_numeric,  # noqa: F401
+)
 from ._lagrange import (
     check_lagrange_one_pose,  # noqa: F401
     check_lagrange_single,  # noqa: F401

@@ -12,6 +12,7 @@ from ._chain import (
     check_forward_kinematics,
     check_poe_jacobian_numeric,
 )
+from ._jams import check_two_jams, check_two_jams_numeric
 from ._lagrange import check_lagrange_one_pose, check_lagrange_single, check_lagrange_single_numeric
 from ._ratio import (
     check_cramer,
@@ -41,6 +42,8 @@ CHECKS = (
     check_stacked_rows,
     check_exact_instances,
     check_ratio_numeric,
+    check_two_jams,
+    check_two_jams_numeric,
     check_lagrange_single,
     check_lagrange_single_numeric,
     check_lagrange_one_pose,
