@@ -15,6 +15,7 @@ parts:
       - file: notebooks/screws
       - file: book/restored_jacobian
       - file: book/single_case
+      - file: book/two_jams
       - file: notebooks/one_failure
       - file: book/many_cases
       - file: notebooks/axis_sets
