@@ -43,7 +43,7 @@ def check_two_jams():
         symbols |= p.stack_residual.free_symbols | {s for X in p.X.values() for s in X}
         ok = ok and p.proved
     return _symbolic(
-        "two jams: 2x2 determinants, branch and stack (symbolic)",
+        "two jams: branch and stack (symbolic)",
         "6, 12",
         residuals,
         sorted(symbols, key=str),
@@ -74,7 +74,7 @@ def check_two_jams_numeric(n=12):
         errors.append(abs(jams_ratio_det(Js, active, jams, cols) - exact) / scale)
         errors.append(abs(jams_ratio_branches(Js, jams, cols, active=active) - exact) / scale)
     return _numeric(
-        "two jams: exact vs jams_ratio_det, jams_ratio_branches",
+        "two jams: exact vs jams_ratio_det, _branches",
         "12",
         errors,
         TOL,
