@@ -65,5 +65,6 @@ parts:
           - file: book/api/interactive
           - file: book/api/plotting
           - file: book/api/cli
+          - file: book/api/exercises
           - file: book/api/checks
       - file: book/bibliography

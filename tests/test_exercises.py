@@ -18,6 +18,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from bs4 import BeautifulSoup
@@ -30,6 +31,9 @@ EXERCISE_PARTS = ("Theory", "The paper's example", "Derivations", "Beyond the pa
 TEACHING_PARTS = ("The problem", *EXERCISE_PARTS, "For the classroom")
 #: Pages of the teaching parts that are not chapters for students.
 NOT_CHAPTERS = {"book/instructor"}
+
+#: The tag of an exercise's check cell (``scripts/make_exercise_keys.py``).
+CHECK_TAG = "exercise-check"
 
 TITLE = re.compile(r"^(★{1,3}) · (by hand|compute|prove|explore)$")
 _EXERCISE = re.compile(r"^:::\{exercise\} (.*)\n:label: ([\w-]+)\n", re.M)
@@ -136,6 +140,9 @@ def test_solution_code_is_inside_a_gated_solution(doc):
             continue
         if "remove-cell" in tags:
             continue
+        if CHECK_TAG in tags:
+            assert not inside, f"{doc}: a check cell inside a solution"
+            continue
         assert inside, f"{doc}: a code cell of the exercise section is outside a solution"
         assert "solution" in tags, f"{doc}: a solution's code cell is not tagged 'solution'"
         n_code += 1
@@ -174,6 +181,10 @@ def _solution_code_cells(doc):
     )
 
 
+def _in_check_cell(element):
+    return any(f"tag_{CHECK_TAG}" in (parent.get("class") or []) for parent in element.parents)
+
+
 def _in_folded_solution(element):
     for parent in element.parents:
         classes = parent.get("class") or []
@@ -200,6 +211,8 @@ def test_no_solution_output_is_visible_outside_its_toggle(built_book, doc):
     outputs = section.select("div.cell_output")
     assert outputs, f"{doc}: no solution output at all"
     for output in outputs:
+        if _in_check_cell(output):
+            continue  # the check cell's "not answered yet"
         assert _in_folded_solution(output), f"{doc}: an output of the exercises is visible"
     # sphinx-togglebutton folds `.dropdown` admonitions in the browser.
     scripts = " ".join(s.get("src", "") for s in page.find_all("script"))
@@ -302,3 +315,179 @@ def test_interactive_notebook_shows_the_default_figure(built_book):
     assert len(images) == 1, "the default figure is missing"
     assert "f     =" in page.get_text(), "the default numbers are missing"
     assert "widget-view" not in str(page) and "require.js" not in str(page)
+
+
+# --------------------------------------------------------------------------------------
+# The checks of the exercises (ftjam.exercises, scripts/make_exercise_keys.py).
+# --------------------------------------------------------------------------------------
+
+#: How many exercises must carry a check (issue: at least 40 of the 63).
+MIN_CHECKED = 40
+_CHECK_SOURCE = re.compile(
+    r'from ftjam\.exercises import check\n\ncheck\("(ex-[\w-]+)", \.\.\.\)  '
+    r"# your answer in place of \.\.\.\n?"
+)
+
+
+def _check_cells(doc):
+    """``[(label, index of the cell's block)]`` of the check cells of a chapter."""
+    out = []
+    for k, (kind, text, tags) in enumerate(_blocks(doc)):
+        if kind == "code" and CHECK_TAG in tags:
+            body = re.sub(r"^:tags: \[.*?\]\n", "", text) if _path(doc).suffix == ".md" else text
+            m = _CHECK_SOURCE.fullmatch(body)
+            assert m, f"{doc}: a check cell is not the one-line call with ...: {text!r}"
+            out.append((m.group(1), k))
+    return out
+
+
+def _stored_keys():
+    return json.loads((ROOT / "ftjam" / "exercises" / "keys.json").read_text())["exercises"]
+
+
+@pytest.mark.parametrize("doc", _chapters(EXERCISE_PARTS))
+def test_check_cells_sit_between_their_exercise_and_its_solution(doc):
+    blocks = _blocks(doc)
+    for label, k in _check_cells(doc):
+        before = "\n".join(t for kind, t, _ in blocks[:k] if kind == "markdown")
+        after = "\n".join(t for kind, t, _ in blocks[k:] if kind == "markdown")
+        assert label in [name for _, name in _EXERCISE.findall(before)], (
+            f"{doc}: the check of {label} comes before its exercise"
+        )
+        nxt = re.search(r"^:::\{(solution-start|solution)\}.*$", after, re.M)
+        assert nxt and nxt.group(0) == f":::{{solution-start}} {label}", (
+            f"{doc}: the check of {label} is not followed by its solution"
+        )
+
+
+def test_at_least_forty_exercises_carry_a_check_and_every_check_has_a_key():
+    checked = [label for doc in _chapters(EXERCISE_PARTS) for label, _ in _check_cells(doc)]
+    assert len(checked) == len(set(checked)), "an exercise with two check cells"
+    assert len(checked) >= MIN_CHECKED, f"{len(checked)} exercises carry a check"
+    assert sorted(checked) == sorted(_stored_keys()), "keys.json out of step with the check cells"
+
+
+@pytest.fixture(scope="module")
+def solution_answers():
+    """Every solution's computed answer: each chapter with a checked exercise run once."""
+    import make_exercise_keys
+
+    return make_exercise_keys.collect_answers()
+
+
+@pytest.mark.slow
+def test_the_stored_keys_are_made_from_the_solutions(solution_answers):
+    """Regenerated from the solutions the keys equal the stored file, so none is typed by hand."""
+    import make_exercise_keys
+
+    stored = (ROOT / "ftjam" / "exercises" / "keys.json").read_text()
+    assert make_exercise_keys.dumps(make_exercise_keys.make_keys(solution_answers)) == stored
+
+
+@pytest.mark.slow
+def test_every_solution_passes_its_own_check_and_a_perturbed_value_does_not(solution_answers):
+    from ftjam.checks import EXERCISE_CLOSE
+    from ftjam.exercises import check
+
+    assert len(solution_answers) >= MIN_CHECKED
+    for label, record in solution_answers.items():
+        value = np.asarray(record["value"])
+        assert check(label, value).verdict == "correct", label
+        assert check(label, value.tolist()).verdict == "correct", label
+        # a slip of the last digits: three steps of the exercise's tolerance
+        slip = (1.0 + record["rtol"]) ** 3.5
+        assert check(label, value * slip).verdict == "close", label
+        # a wrong value: three steps of the close level
+        wrong = (1.0 + EXERCISE_CLOSE * record["rtol"]) ** 3.5
+        assert check(label, value * wrong).verdict == "not yet", label
+        # the wrong sign: a classic slip for rates and signed lengths, no slip for an axis
+        expected = "correct" if record["sense"] == "free" else "wrong sign"
+        assert check(label, -value).verdict == expected, label
+
+
+def _renderings(value):
+    """The ways a number is printed with 3 to 6 significant digits (its magnitude)."""
+    v = abs(float(value))
+    return {f"{v:#.{digits}g}" for digits in range(3, 7)} | {repr(v)}
+
+
+def _appears(text, value):
+    return any(
+        re.search(r"(?<![\d.])" + re.escape(s) + r"(?!\d)", text) for s in _renderings(value)
+    )
+
+
+def _leaks(text, values):
+    """Whether ``text`` gives the answer away: every nonzero component of it printed there,
+    at some rounding level (the data an exercise gives may be one component of its answer)."""
+    nonzero = [v for v in values if abs(v) > 1e-12]
+    return bool(nonzero) and all(_appears(text, v) for v in nonzero)
+
+
+def test_the_leak_search_finds_a_printed_answer_at_any_rounding_level():
+    assert _leaks("the axis is (0.972, 0, -0.234)", [0.97213, 0.0, -0.2343])
+    assert (
+        _leaks("f = 2.000", [2.0]) and _leaks("f = 2.00", [2.0]) and _leaks("1.23457", [1.234567])
+    )
+    assert not _leaks("f = 2", [2.0]) and not _leaks("12.00 and 2.005", [2.0])
+    assert not _leaks("(0, 1, 0.416)", [1.0, 0.416])  # one component given as data only
+
+
+@pytest.fixture(scope="module")
+def built_without_solutions(tmp_path_factory):
+    """The HTML of the whole book built without solutions (``make book-nosolutions``)."""
+    out = tmp_path_factory.mktemp("nosolutions")
+    jupyter_book = Path(sys.executable).with_name("jupyter-book")
+    cmd = [str(jupyter_book), "build", str(ROOT), "--path-output", str(out), "-W", "-n"]
+    env = {**os.environ, "FTJAM_HIDE_SOLUTIONS": "1"}
+    result = subprocess.run(
+        cmd + ["--keep-going"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800
+    )
+    assert result.returncode == 0, (result.stdout + result.stderr)[-4000:]
+    return out / "_build" / "html"
+
+
+@pytest.mark.book
+@pytest.mark.slow
+def test_no_expected_value_appears_in_the_book_without_solutions(
+    built_without_solutions, solution_answers
+):
+    """The checks stay, the solutions go, and no answer is printed in an exercises section."""
+    by_doc = {}
+    for label, record in solution_answers.items():
+        by_doc.setdefault(Path(record["source"]).with_suffix("").as_posix(), []).append(
+            (label, record["value"])
+        )
+    for doc, found in by_doc.items():
+        page = BeautifulSoup((built_without_solutions / f"{doc}.html").read_text(), "html.parser")
+        section = page.find("section", id="exercises")
+        assert not section.select("div.solution"), f"{doc}: a solution is left"
+        checks = section.select(f"div.cell.tag_{CHECK_TAG}")
+        assert len(checks) == len(found), f"{doc}: check cells missing"
+        for cell in checks:
+            assert "not answered yet" in cell.select_one("div.cell_output").get_text()
+        text = section.get_text(" ")
+        for label, values in found:
+            assert not _leaks(text, values), f"{doc}: the answer to {label} is printed"
+
+
+def test_check_outputs_are_hidden_in_print():
+    """The PDF (printed by Chromium, print media) shows a check's call without its output."""
+    css = (ROOT / "book" / "_ext" / "static" / "ftjam-print.css").read_text()
+    rule = re.search(r"@media print\s*\{(.*)\}", css, re.S).group(1)
+    assert re.search(
+        rf"div\.cell\.tag_{CHECK_TAG}\s+div\.cell_output\s*\{{\s*display:\s*none", rule
+    )
+
+
+def test_check_cells_show_not_answered_yet_in_the_book(built_book):
+    for doc in _chapters(EXERCISE_PARTS):
+        cells = _check_cells(doc)
+        page = BeautifulSoup((built_book / f"{doc}.html").read_text(), "html.parser")
+        shown = page.select(f"div.cell.tag_{CHECK_TAG}")
+        assert len(shown) == len(cells), doc
+        for cell in shown:
+            assert not _in_folded_solution(cell), f"{doc}: a check cell inside a solution"
+            assert "not answered yet" in cell.select_one("div.cell_output").get_text(), doc
+        css = [link.get("href", "") for link in page.find_all("link")]
+        assert any("ftjam-print.css" in href for href in css), f"{doc}: no print style"

@@ -134,7 +134,7 @@ FLOW = (
     ("link_cases", "recovery", "verify"),
     ("design",),
     ("plotting",),
-    ("widgets", "bench"),
+    ("widgets", "bench", "exercises"),
     ("cli",),
     ("__main__",),
 )

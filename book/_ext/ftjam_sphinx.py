@@ -27,6 +27,9 @@ And one switch for the classroom:
   the solution) included. sphinx-exercise's own ``hide_solutions`` drops only the
   ``solution-start`` marker and would leave the gated cells in the page; this transform runs
   after sphinx-exercise has merged each gated solution into one node and removes that node.
+  The exercises' check cells (tagged ``exercise-check``) are not part of a solution and stay.
+* **Check cells in print.** The style sheet ``static/ftjam-print.css`` hides the output of a
+  check cell in print media, so the PDF (``scripts/build_pdf.py``) shows the call only.
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from __future__ import annotations
 import importlib
 import os
 import pkgutil
+from pathlib import Path
 
 from sphinx.pycode import ModuleAnalyzer
 from sphinx.transforms import SphinxTransform
@@ -168,12 +172,24 @@ class RemoveSolutions(SphinxTransform):
 KERNEL_ENV_REMOVED = ("MPLBACKEND",)
 
 
+#: The style sheet of the book's print media (in ``static/`` beside this file).
+PRINT_CSS = "ftjam-print.css"
+
+
+def _add_static_path(app, config):
+    static = Path(__file__).parent / "static"
+    if static.is_dir():  # a copy of this file alone (a test's small book) has no style sheet
+        config.html_static_path = [*config.html_static_path, str(static)]
+
+
 def setup(app):
     ModuleAnalyzer.analyze = _analyze  # packages read their rooms' doc comments (see above)
     for name in KERNEL_ENV_REMOVED:
         os.environ.pop(name, None)  # the kernels the build starts inherit this environment
     app.add_config_value("ftjam_hide_solutions", False, "env")
     app.connect("config-inited", _hide_solutions_from_env)
+    app.connect("config-inited", _add_static_path)
+    app.add_css_file(PRINT_CSS)
     app.add_transform(RemoveSolutions)
     app.connect("missing-reference", _resolve_public_alias)
     # Napoleon listens with the default priority 500: keep the text before, restore it after.

@@ -44,6 +44,9 @@ name                   value       what it decides (and its scale)
                                    jammed joint's rate (unit-free ``1 / f``)
 ``MAX_TORQUE_RATIO``   10          the actuator band: a backup carries at most this many times the
                                    jammed joint's torque (unit-free, eq. 23 of "After the jam")
+``EXERCISE_RTOL``      5e-3        an exercise's answer within this (relative) of the solution's is
+                                   correct (``ftjam.exercises.check``; or as an exercise states)
+``EXERCISE_CLOSE``     10          times an exercise's tolerance: within it, an answer is "close"
 =====================  ==========  ===============================================================
 
 The singularity tests, the condition numbers and ``IK_RESIDUAL`` are independent of the unit
@@ -97,6 +100,8 @@ from ._rules import (
 )
 from ._tolerances import (
     DEFAULT_DIGITS,
+    EXERCISE_CLOSE,
+    EXERCISE_RTOL,
     MAX_SPEED_RATIO,
     MAX_TORQUE_RATIO,
     PRECISION_LEVER,
@@ -129,6 +134,8 @@ __all__ = [
     "PRECISION_LEVER",
     "MAX_SPEED_RATIO",
     "MAX_TORQUE_RATIO",
+    "EXERCISE_RTOL",
+    "EXERCISE_CLOSE",
     "check_array",
     "check_vector",
     "check_matrix",

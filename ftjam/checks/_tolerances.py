@@ -1,6 +1,6 @@
 """The package's tolerances: ``TOL`` (zero and equal), the realignment's ``REALIGN_TOL`` (a
 fragile sense choice), and the restoration rule's defaults (the precision of a description and
-the actuator band)."""
+the actuator band), and the exercise checks' default tolerances."""
 
 from __future__ import annotations
 
@@ -11,6 +11,8 @@ __all__ = [
     "PRECISION_LEVER",
     "MAX_SPEED_RATIO",
     "MAX_TORQUE_RATIO",
+    "EXERCISE_RTOL",
+    "EXERCISE_CLOSE",
 ]
 
 #: The decision tolerance of "is this zero, are these equal": relative to the scale of the
@@ -50,3 +52,14 @@ MAX_SPEED_RATIO = 10.0
 #: the jam" with a second one, unit-free): the same decade as :data:`MAX_SPEED_RATIO`, since a
 #: gear ratio trades the one for the other.
 MAX_TORQUE_RATIO = 10.0
+
+#: Default tolerance of an exercise's check (``ftjam.exercises.check``), relative: an answer
+#: within this of the solution's (its length, and each component of its direction) is
+#: "correct", one more than twice this away never is. Three significant digits, the precision
+#: of an answer worked out by hand, are within it.
+EXERCISE_RTOL = 5e-3
+
+#: The "close" level of an exercise's check, as a multiple of the exercise's tolerance: an
+#: answer within ``EXERCISE_CLOSE`` times the tolerance (about two significant digits with
+#: the default) is "close: check the last digits or the units".
+EXERCISE_CLOSE = 10.0
