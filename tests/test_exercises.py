@@ -491,3 +491,14 @@ def test_check_cells_show_not_answered_yet_in_the_book(built_book):
             assert "not answered yet" in cell.select_one("div.cell_output").get_text(), doc
         css = [link.get("href", "") for link in page.find_all("link")]
         assert any("ftjam-print.css" in href for href in css), f"{doc}: no print style"
+
+
+@pytest.mark.browser
+def test_the_pdf_shows_the_check_calls_without_their_output(book_pdf):
+    from pypdf import PdfReader
+
+    text = " ".join(page.extract_text() or "" for page in PdfReader(book_pdf).pages)
+    text = re.sub(r"\s+", " ", text)
+    checked = sum(len(_check_cells(doc)) for doc in _chapters(EXERCISE_PARTS))
+    assert text.count("your answer in place of") >= checked
+    assert "not answered yet" not in text
