@@ -4,6 +4,7 @@ Usage (from the repository root)::
 
     .venv/bin/python scripts/make_exercise_keys.py           # write the keys
     .venv/bin/python scripts/make_exercise_keys.py --check   # compare with the stored file
+    .venv/bin/python scripts/make_exercise_keys.py notebooks/screws.ipynb   # one chapter's keys
 
 Every chapter of ``book/`` and notebook of ``notebooks/`` with a gated solution
 (``solution-start`` ... ``solution-end``) is executed, cell by cell as the book runs it, with
@@ -175,9 +176,19 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare with the stored keys")
     parser.add_argument("--jobs", type=int, default=2, help="chapters executed at once")
+    parser.add_argument(
+        "sources", nargs="*", type=Path, help="only these chapters (the other keys are kept)"
+    )
     args = parser.parse_args(argv)
     os.environ.setdefault("MPLBACKEND", "Agg")  # no figure is needed to make the keys
-    text = dumps(make_keys(collect_answers(jobs=args.jobs)))
+    paths = [p.resolve() for p in args.sources] or None
+    keys = make_keys(collect_answers(paths, jobs=args.jobs))
+    if paths is not None:
+        names = {_source_name(p) for p in paths}
+        stored = json.loads(KEYS.read_text(encoding="utf-8"))["exercises"]
+        kept = {k: v for k, v in stored.items() if v["source"] not in names}
+        keys["exercises"] = dict(sorted({**kept, **keys["exercises"]}.items()))
+    text = dumps(keys)
     if args.check:
         stored = KEYS.read_text(encoding="utf-8") if KEYS.exists() else ""
         if stored != text:

@@ -408,7 +408,7 @@ def test_every_solution_passes_its_own_check_and_a_perturbed_value_does_not(solu
 def _renderings(value):
     """The ways a number is printed with 3 to 6 significant digits (its magnitude)."""
     v = abs(float(value))
-    return {f"{v:#.{digits}g}" for digits in range(3, 7)} | {repr(v)}
+    return {f"{v:#.{digits}g}" for digits in range(3, 7)}
 
 
 def _appears(text, value):
@@ -480,6 +480,35 @@ def test_check_outputs_are_hidden_in_print():
     )
 
 
+@pytest.mark.browser
+def test_print_media_hides_a_check_cells_output(chromium, tmp_path):
+    """Chromium prints (as ``scripts/build_pdf.py`` does) a page with the book's print style:
+    the check's call is in the PDF, its output is not, and without the style it is."""
+    from devtools import OFFLINE, Browser
+    from pypdf import PdfReader
+
+    css = ROOT / "book" / "_ext" / "static" / "ftjam-print.css"
+    cell = (
+        f'<div class="cell tag_{CHECK_TAG} docutils container">'
+        '<div class="cell_input"><pre>check("ex-sc-ratio", ...)  # CALL-TEXT</pre></div>'
+        '<div class="cell_output"><pre>OUTPUT-TEXT: not answered yet</pre></div></div>'
+    )
+    texts = {}
+    for styled in (True, False):
+        link = f'<link rel="stylesheet" href="{css.as_uri()}">' if styled else ""
+        page = tmp_path / f"page-{styled}.html"
+        page.write_text(f"<html><head>{link}</head><body>{cell}</body></html>")
+        with Browser(chromium, str(tmp_path / f"profile-{styled}"), flags=[OFFLINE]) as browser:
+            tab = browser.new_page()
+            tab.navigate(page.as_uri())
+            assert tab.wait_for('document.readyState === "complete"', 60)
+            tab.print_pdf(tmp_path / f"page-{styled}.pdf")
+        reader = PdfReader(tmp_path / f"page-{styled}.pdf")
+        texts[styled] = " ".join(p.extract_text() or "" for p in reader.pages)
+    assert "CALL-TEXT" in texts[True] and "OUTPUT-TEXT" not in texts[True]
+    assert "CALL-TEXT" in texts[False] and "OUTPUT-TEXT" in texts[False]
+
+
 def test_check_cells_show_not_answered_yet_in_the_book(built_book):
     for doc in _chapters(EXERCISE_PARTS):
         cells = _check_cells(doc)
@@ -501,4 +530,4 @@ def test_the_pdf_shows_the_check_calls_without_their_output(book_pdf):
     text = re.sub(r"\s+", " ", text)
     checked = sum(len(_check_cells(doc)) for doc in _chapters(EXERCISE_PARTS))
     assert text.count("your answer in place of") >= checked
-    assert "not answered yet" not in text
+    assert "not answered yet: replace" not in text  # the output of a check cell
