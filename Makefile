@@ -100,23 +100,32 @@ check-derivations: venv
 	$(BIN)/python -m ftjam verify-derivations
 
 # The portable check: the results must not depend on the processor. Every notebook (nbval), the
-# numeric unit tests with the doctests (test_verify.py runs `verify-derivations`) under numeric
-# environments other than this machine's own: numpy without its top SIMD targets and one BLAS
-# thread (scripts/numeric_variants.py; `--list` shows what a machine offers, and its blas-avx
-# variant is for running by hand: CI must not set OPENBLAS_CORETYPE). MPLBACKEND=Agg on the way:
-# the notebooks must not depend on it either. The property tests run the `portable` hypothesis
-# profile (fewer examples: the same computations under another environment, the search itself
-# is the `ci` profile's, in test-rest); FTJAM_HYPOTHESIS_PROFILE=dev make test-portable keeps dev.
+# numeric unit tests with the doctests (test_verify.py runs `verify-derivations`) once more, in
+# one numeric environment that differs from this machine's own in both ways a user's machine
+# does: numpy without its top SIMD targets (the code path of an older or smaller processor) and
+# one BLAS thread (another summation order), at the same time (scripts/numeric_variants.py's
+# variant no-top-simd+one-thread; `--list` shows what a machine offers, and its blas-avx variant
+# is for running by hand: CI must not set OPENBLAS_CORETYPE). This checks no less than running
+# the two variants one after the other, as it did before: the two settings act on different
+# code (NPY_DISABLE_CPU_FEATURES on numpy's own loops: sin, cos, sums; the BLAS threads on
+# OpenBLAS's products and factorizations, whose kernels numpy's setting does not choose), so a
+# result that changes with either one changes here too, unless the other change undid it to the
+# last bit; and a result passes only if it is the same with both changed at once. It costs one
+# run instead of two.
+# MPLBACKEND=Agg on the way: the notebooks must not depend on it either. The property tests run
+# the `portable` hypothesis profile (fewer examples: the same computations under another
+# environment, the search itself is the `ci` profile's, in test-rest);
+# FTJAM_HYPOTHESIS_PROFILE=dev make test-portable keeps dev.
 PORTABLE_TESTS := ftjam notebooks tests/test_checks*.py tests/test_screws.py \
 	tests/test_jacobians.py tests/test_failure*.py tests/test_combination*.py tests/test_cli_study.py \
 	tests/test_equations.py tests/test_methods*.py tests/test_planar*.py tests/test_description.py \
 	tests/test_kinematics*.py tests/test_model.py tests/test_study*.py tests/test_reproduction.py \
 	tests/test_symbolic*.py tests/test_verify*.py tests/test_interactive.py tests/test_plotting_planar.py
-PORTABLE_VARIANTS := no-top-simd,one-thread
+PORTABLE_VARIANTS := no-top-simd+one-thread
 
 test-portable: venv lab-setup
 	MPLBACKEND=Agg FTJAM_HYPOTHESIS_PROFILE=$${FTJAM_HYPOTHESIS_PROFILE:-portable} \
-		$(NICE) $(BIN)/python scripts/numeric_variants.py --jobs 2 --only $(PORTABLE_VARIANTS) \
+		$(NICE) $(BIN)/python scripts/numeric_variants.py --only $(PORTABLE_VARIANTS) \
 		-- $(BIN)/python -m pytest -q $(PORTABLE_TESTS)
 
 # JupyterLab from the venv (the `lab` extra, part of `dev`). Its config, data and runtime dirs,

@@ -4,10 +4,11 @@ Users' processors differ from the developer's: numpy picks its SIMD code path (`
 ``cos``, sums) from the processor, OpenBLAS its kernels (products, inverses, SVDs) and its
 number of threads (summation order). A result that changes between these variants would
 change on someone's machine, so ``make test-portable`` runs the notebooks, the numeric tests and
-``python -m ftjam verify-derivations`` under each of them. Usage (from the repository root)::
+``python -m ftjam verify-derivations`` under the first two at once (``no-top-simd+one-thread``).
+Usage (from the repository root)::
 
     .venv/bin/python scripts/numeric_variants.py --list
-    .venv/bin/python scripts/numeric_variants.py --only no-top-simd,one-thread --jobs 2 -- CMD...
+    .venv/bin/python scripts/numeric_variants.py --only no-top-simd+one-thread -- CMD...
 
 Variants (each applied to the command alone, through its environment):
 
@@ -19,6 +20,11 @@ Variants (each applied to the command alone, through its environment):
 ``blas-avx``
     OpenBLAS forced to its Sandybridge (AVX) kernels (``OPENBLAS_CORETYPE``); offered only where
     that variable is not already set. Run it by hand: a CI machine must not set it.
+
+Variants joined by ``+`` in ``--only`` are one variant whose environment sets all of theirs:
+``no-top-simd+one-thread`` runs the command once, with numpy's lower SIMD path and one BLAS
+thread at the same time (what ``make test-portable`` runs). Names separated by ``,`` are run one
+after the other, or ``--jobs`` at once.
 
 Exit status 0 when the command passed under every variant run, else 1; one summary line per
 variant with its duration. With ``--jobs 2`` two variants run at once (their outputs are
@@ -64,6 +70,24 @@ def variants(environ=None):
     return out
 
 
+def combined(names, offered):
+    """The environment of the variants ``names`` applied together (one variant, ``a+b``).
+
+    Raises ``ValueError`` naming the variants that are not offered, or two variants that set
+    one variable to different values.
+    """
+    unknown = [n for n in names if n not in offered]
+    if unknown:
+        raise ValueError(f"{unknown} not offered here (offered: {list(offered)})")
+    extra = {}
+    for name in names:
+        for key, value in offered[name].items():
+            if extra.get(key, value) != value:
+                raise ValueError(f"{'+'.join(names)}: two values for {key}")
+            extra[key] = value
+    return extra
+
+
 def _run(name, extra, command):
     env = {**os.environ, **extra}
     t0 = time.perf_counter()
@@ -87,13 +111,16 @@ def main(argv=None):
     if not command:
         parser.error("give the command after --")
     names = list(offered) if args.only is None else args.only.split(",")
-    unknown = [n for n in names if n not in offered]
-    if unknown:
-        parser.error(f"--only: {unknown} not offered here (offered: {list(offered)})")
+    chosen = {}
+    for name in names:
+        try:
+            chosen[name] = combined(name.split("+"), offered)
+        except ValueError as exc:
+            parser.error(f"--only: {exc}")
     if args.jobs < 1:
         parser.error("--jobs must be a positive integer")
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        results = list(pool.map(lambda n: _run(n, offered[n], command), names))
+        results = list(pool.map(lambda n: _run(n, chosen[n], command), names))
     status = 0
     for name, extra, done, _ in results:
         setting = " ".join(f"{k}={v}" for k, v in extra.items())

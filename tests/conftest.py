@@ -412,6 +412,11 @@ def toc_documents():
 #: The matplotlib backend in the environment of the session's book build (not the inline one).
 BOOK_BUILD_MPLBACKEND = "Agg"
 
+#: Frames of each animation of the session's book build (``FTJAM_BOOK_FRAMES``, read by the
+#: chapter book/after_the_jam.md; ``make book`` draws its own default): enough for the tests of
+#: the animations (at least 10 frames, every control stepped), a third of the book's cost.
+BOOK_BUILD_FRAMES = 12
+
 
 #: The PDF of the session's book build, being printed in the background: {output root: future}.
 _BOOK_PDFS = {}
@@ -462,6 +467,7 @@ def book_build(tmp_path_factory, request):
     # with a non-inline backend in the environment, as many CI images and dotfiles set it: the
     # book must not depend on it (its extension removes it before the kernels start)
     env = {**os.environ, "MPLBACKEND": BOOK_BUILD_MPLBACKEND}
+    env["FTJAM_BOOK_FRAMES"] = str(BOOK_BUILD_FRAMES)
     result = subprocess.run(
         cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900, check=False
     )

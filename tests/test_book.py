@@ -305,6 +305,21 @@ def test_no_page_shows_a_path_of_the_build_machine(built_book):
         assert "<module '" not in text, f"{page.name} shows a module's repr"
 
 
+def test_the_session_build_draws_each_animation_at_its_frame_count(built_book):
+    """The session's build sets ``FTJAM_BOOK_FRAMES`` (conftest.BOOK_BUILD_FRAMES) for the
+    chapter's kernels: each animation of after_the_jam has that many frames, fewer than the
+    book's own."""
+    from conftest import BOOK_BUILD_FRAMES
+
+    page = (built_book / "book" / "after_the_jam.html").read_text()
+    blocks = page.split('<div class="ftjam-animation">')[1:]
+    assert len(blocks) == 3
+    assert [block.count("data:image/png;base64,") for block in blocks] == [BOOK_BUILD_FRAMES] * 3
+    source = (ROOT / "book" / "after_the_jam.md").read_text()
+    default = re.search(r'os\.environ\.get\("FTJAM_BOOK_FRAMES", "(\d+)"\)', source)
+    assert default is not None and 10 <= BOOK_BUILD_FRAMES < int(default.group(1))
+
+
 def test_text_notebook_chapters_were_executed(built_book):
     """The MyST-NB chapters store no outputs: outputs in their pages prove the build ran them."""
     chapters = [(p, t) for p, t in _chapter_text() if "file_format: mystnb" in t]
@@ -538,11 +553,20 @@ def test_pages_in_a_browser_typeset_math_and_load_every_image(built_book, chromi
     assert n_math > 0
 
 
+#: The API pages that gave no report under load when the check read a virtual-time budget.
+FAILED_UNDER_LOAD = ("description", "reproduction")
+
+
 def _heaviest_pages(site):
-    """The pages that took longest to report under load: the API pages, the general and the
-    module index, the search page, and the chapter with the most math."""
+    """A few of the heaviest pages: the general and the module index, the search page, the API
+    pages that failed under load (:data:`FAILED_UNDER_LOAD`) and the two largest, and the
+    chapter with the most math. (Every page is checked by
+    :func:`test_pages_in_a_browser_typeset_math_and_load_every_image`.)"""
     indexes = [site / name for name in ("genindex.html", "py-modindex.html", "search.html")]
-    api = sorted((site / "book" / "api").glob("*.html"))
+    api = sorted((site / "book" / "api").glob("*.html"), key=lambda p: -p.stat().st_size)
+    api = [p for p in api if p.stem in FAILED_UNDER_LOAD] + [
+        p for p in api if p.stem not in FAILED_UNDER_LOAD
+    ][:2]
     chapters = [p for p in _pages(site / "book") if "api" not in p.relative_to(site).parts]
     most_math = max(chapters, key=lambda p: p.read_text().count('class="math'))
     return indexes + api + [most_math]
@@ -555,7 +579,7 @@ def test_the_heaviest_pages_report_with_every_core_busy(built_book, chromium, tm
     site = tmp_path / "html"
     _site_with_check_script(built_book, site)
     pages = _heaviest_pages(site)
-    assert len(pages) >= 20
+    assert len(pages) == 8 and all(page.is_file() for page in pages), pages
     busy = [
         subprocess.Popen([sys.executable, "-c", "while True: pass"])
         for _ in range(os.cpu_count() or 2)

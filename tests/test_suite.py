@@ -41,7 +41,8 @@ def test_make_test_runs_the_book_the_rest_and_the_portable_check_and_says_its_wa
     out = _dry_run("test")
     assert "-m pytest -m book" in out, out
     assert '-m pytest -m "not book"' in out, out
-    assert "numeric_variants.py --jobs 2 --only no-top-simd,one-thread" in out, out
+    # one run with both settings changed at once (Makefile: why it checks no less than two)
+    assert "numeric_variants.py --only no-top-simd+one-thread " in out, out
     assert "ruff check ." in out, out
     assert re.search(r"^make test: passed in \d+ s of wall time$", out, re.M), out
 
