@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test test-parts test-suite test-book test-rest test-portable check check-notebooks check-derivations lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
+.PHONY: venv test test-parts test-suite test-book test-rest test-rest-tests test-notebooks test-portable check check-notebooks check-derivations lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
 
 venv: $(STAMP)
 
@@ -51,15 +51,19 @@ book-nosolutions: venv
 pdf: venv browser-deps
 	$(BIN)/python scripts/build_pdf.py --output _build/pdf/ftjam-book.pdf
 
-# `make test`: the venv (when missing), lint, then three parts at once, each part's output
+# `make test`: the venv (when missing), lint, then four parts at once, each part's output
 # printed when it is done, and at the end the wall time of the whole command:
-#   test-book      the tests of the book (pytest -m book: the build with -W -n that executes every
-#                  chapter, its pages, every page in headless Chromium, the PDF), at normal
-#                  priority: the longest chain, it keeps a core;
-#   test-rest      the rest of the suite (pytest -m "not book": unit, property, doctest, nbval of
-#                  every notebook, `python -m ftjam reproduce` and `verify-derivations`, the lab);
-#   test-portable  the portable check (below).
-# The last two run at a lower priority (nice), sharing the other core.
+#   test-book       the tests of the book (pytest -m book: the build with -W -n that executes
+#                   every chapter, its pages, every page in headless Chromium, the PDF);
+#   test-rest-tests the rest of the suite but the notebooks (pytest -m "not book" on the test
+#                   paths but notebooks/: unit, property, doctest, `python -m ftjam reproduce` and
+#                   `verify-derivations`, the lab);
+#   test-notebooks  every notebook under nbval (the rest's other part: `make test-rest` runs both);
+#   test-portable   the portable check (below).
+# The first two are the longest chains (about 300 and 450 CPU-seconds on a machine of CI's
+# kind), one per core at normal priority; the last two (about 90 and 230) run under nice and
+# fill the gaps. Each part is one sequential chain: the rest was one chain of about 540
+# CPU-seconds, so two cores could not finish it in ten minutes beside the other parts.
 NICE := nice -n 10
 
 test:
@@ -70,7 +74,8 @@ test:
 	exit $$status
 
 test-parts: venv lint browser-deps lab-setup
-	@$(MAKE) --no-print-directory -j3 --output-sync=target test-book test-rest test-portable
+	@$(MAKE) --no-print-directory -j4 --output-sync=target test-book test-rest-tests \
+		test-notebooks test-portable
 
 # The whole suite in one process (what `make test` runs as test-book and test-rest).
 test-suite: venv lab-setup
@@ -79,8 +84,18 @@ test-suite: venv lab-setup
 test-book: venv lab-setup
 	$(BIN)/python -m pytest -m book --durations=12
 
+# The rest of the suite (pytest -m "not book"), in two parts at once: the notebooks/ folder of
+# the test paths (testpaths in pyproject.toml) and the others (REST_PATHS).
+REST_PATHS := ftjam tests README.md
+
 test-rest: venv lab-setup
-	$(NICE) $(BIN)/python -m pytest -m "not book" --durations=12
+	@$(MAKE) --no-print-directory -j2 --output-sync=target test-rest-tests test-notebooks
+
+test-rest-tests: venv lab-setup
+	$(BIN)/python -m pytest -m "not book" --durations=12 $(REST_PATHS)
+
+test-notebooks: venv lab-setup
+	$(NICE) $(BIN)/python -m pytest -m "not book" notebooks --durations=12
 
 # `make check`: the students' check of the derivations, in a few minutes: every notebook under
 # nbval (their stored outputs equal a fresh execution) and `verify-derivations` (the paper's

@@ -40,11 +40,25 @@ def _dry_run(*targets):
 def test_make_test_runs_the_book_the_rest_and_the_portable_check_and_says_its_wall_time():
     out = _dry_run("test")
     assert "-m pytest -m book" in out, out
-    assert '-m pytest -m "not book"' in out, out
+    assert '-m pytest -m "not book" --durations=12 ftjam tests README.md\n' in out, out
+    assert '-m pytest -m "not book" notebooks --durations=12\n' in out, out
     # one run with both settings changed at once (Makefile: why it checks no less than two)
     assert "numeric_variants.py --only no-top-simd+one-thread " in out, out
     assert "ruff check ." in out, out
     assert re.search(r"^make test: passed in \d+ s of wall time$", out, re.M), out
+
+
+def test_the_rests_two_parts_are_the_test_paths_each_once():
+    """test-rest-tests and test-notebooks together run every test path of pyproject.toml that
+    the whole suite runs, and none twice (a path named on the command line is collected even
+    where ``--ignore`` names it, so the parts name their paths)."""
+    line = re.search(r"^testpaths = \[(.*)\]$", (ROOT / "pyproject.toml").read_text(), re.M)
+    testpaths = re.findall(r'"([^"]+)"', line.group(1))
+    assert "notebooks" in testpaths and len(testpaths) >= 3
+    out = _dry_run("test-rest")
+    parts = re.findall(r'-m pytest -m "not book" (.*)\n', out)
+    paths = [p for part in parts for p in part.split() if not p.startswith("--")]
+    assert len(parts) == 2 and sorted(paths) == sorted(testpaths), out
 
 
 def test_make_check_runs_every_notebook_and_verify_derivations_and_nothing_else():
