@@ -276,6 +276,11 @@ class Browser:
         self.close()
 
 
+#: Words of the DevTools errors of an evaluation that met a navigation (its context destroyed,
+#: or the target navigated away while it ran): the page is still there, poll it again.
+_NAVIGATING = ("context", "navigated")
+
+
 class Page:
     """One tab of a :class:`Browser`; ``errors`` lists its console errors and exceptions."""
 
@@ -327,8 +332,10 @@ class Page:
     def wait_for(self, expression, seconds, interval=0.1):
         """Poll ``expression`` until it is truthy (returns its value) or ``seconds`` pass (None).
 
-        A navigation under way can destroy the context an evaluation runs in; that poll counts
-        as falsy. A crash of the page's renderer ends the wait with :class:`DevToolsError`.
+        A navigation under way (a page that redirects, as the book's root ``index.html`` does)
+        can destroy the context an evaluation runs in, or answer it with "Inspected target
+        navigated or closed"; that poll counts as falsy. A crash of the page's renderer or the
+        end of the browser ends the wait with :class:`DevToolsError`.
         """
         deadline = time.monotonic() + seconds
         while True:
@@ -337,7 +344,8 @@ class Page:
             try:
                 value = self.evaluate(expression, timeout=max(1.0, deadline - time.monotonic()))
             except DevToolsError as exc:
-                if "context" not in str(exc).lower() or self.browser._dead:
+                message = str(exc).lower()
+                if not any(word in message for word in _NAVIGATING) or self.browser._dead:
                     raise
                 value = None
             if value:

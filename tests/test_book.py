@@ -526,6 +526,49 @@ def test_check_page_waits_for_a_late_report_in_real_time(chromium, tmp_path):
     assert time.monotonic() - t0 >= 3.0
 
 
+def test_a_poll_that_meets_a_navigation_polls_again():
+    """The book's root page redirects: an evaluation under way when the tab navigates is
+    answered "Inspected target navigated or closed" (this failed the check of index.html on a
+    loaded machine) or "Cannot find context"; the wait polls again. Other errors still end it."""
+    from devtools import Page
+
+    class _Browser:
+        _dead = None
+
+    def page_answering(*answers):
+        page, todo = Page(_Browser(), "target", "session"), list(answers)
+
+        def evaluate(expression, timeout):
+            answer = todo.pop(0)
+            if isinstance(answer, Exception):
+                raise answer
+            return answer
+
+        page.evaluate = evaluate
+        return page
+
+    navigated = DevToolsError("Runtime.evaluate: Inspected target navigated or closed")
+    lost = DevToolsError("Runtime.evaluate: Cannot find context with specified id")
+    page = page_answering(None, navigated, lost, None, '{"report": 1}')
+    assert page.wait_for("report()", 60, interval=0) == '{"report": 1}'
+    with pytest.raises(DevToolsError, match="threw"):
+        page_answering(DevToolsError("'report()' threw: boom")).wait_for("report()", 60)
+
+
+@pytest.mark.browser
+def test_check_page_follows_a_redirect_to_the_page_that_reports(chromium, tmp_path):
+    """As the book's root index.html does: the page redirects while it is being polled; the
+    report of the page it leads to comes back."""
+    target = _stand_in_page(tmp_path, 1000)
+    page = tmp_path / "index.html"
+    redirect = f'setTimeout(function () {{ location.replace("{target.name}"); }}, 200);'
+    page.write_text(
+        f"<html><head><script>{redirect}</script></head><body>redirecting</body></html>"
+    )
+    rep = check_page(chromium, page, tmp_path / "profile", timeout=120)
+    assert rep == {"failed": [], "late": True}
+
+
 @pytest.mark.browser
 def test_check_page_gives_up_at_its_deadline_and_says_why(chromium, tmp_path):
     page = _stand_in_page(tmp_path, None)
