@@ -54,16 +54,19 @@ pdf: venv browser-deps
 # `make test`: the venv (when missing), lint, then four parts at once, each part's output
 # printed when it is done, and at the end the wall time of the whole command:
 #   test-book       the tests of the book (pytest -m book: the build with -W -n that executes
-#                   every chapter, its pages, every page in headless Chromium, the PDF);
+#                   every chapter, its animations drawn with 12 frames instead of the chapter's
+#                   36 (tests/conftest.py, FTJAM_BOOK_FRAMES), its pages, every page in headless
+#                   Chromium, the PDF);
 #   test-rest-tests the rest of the suite but the notebooks (pytest -m "not book" on the test
 #                   paths but notebooks/: unit, property, doctest, `python -m ftjam reproduce` and
 #                   `verify-derivations`, the lab);
 #   test-notebooks  every notebook under nbval (the rest's other part: `make test-rest` runs both);
 #   test-portable   the portable check (below).
-# The first two are the longest chains (about 300 and 450 CPU-seconds on a machine of CI's
-# kind), one per core at normal priority; the last two (about 90 and 230) run under nice and
-# fill the gaps. Each part is one sequential chain: the rest was one chain of about 540
-# CPU-seconds, so two cores could not finish it in ten minutes beside the other parts.
+# The first two are the longest chains (about 330 and 455 CPU-seconds on a 2-core machine of
+# CI's kind), one per core at normal priority; the last two (about 80 and 235) run under nice
+# and fill the gaps: about 1,100 CPU-seconds in all. Each part is one sequential chain: the
+# rest was one chain of about 540 CPU-seconds, which two cores could not finish within ten
+# minutes while it shared a core with the other parts.
 NICE := nice -n 10
 
 test:
