@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test test-parts test-suite test-book test-rest test-portable check check-notebooks check-derivations lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
+.PHONY: venv test test-parts test-suite test-book test-rest test-rest-tests test-notebooks test-portable check check-notebooks check-derivations lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
 
 venv: $(STAMP)
 
@@ -51,15 +51,22 @@ book-nosolutions: venv
 pdf: venv browser-deps
 	$(BIN)/python scripts/build_pdf.py --output _build/pdf/ftjam-book.pdf
 
-# `make test`: the venv (when missing), lint, then three parts at once, each part's output
+# `make test`: the venv (when missing), lint, then four parts at once, each part's output
 # printed when it is done, and at the end the wall time of the whole command:
-#   test-book      the tests of the book (pytest -m book: the build with -W -n that executes every
-#                  chapter, its pages, every page in headless Chromium, the PDF), at normal
-#                  priority: the longest chain, it keeps a core;
-#   test-rest      the rest of the suite (pytest -m "not book": unit, property, doctest, nbval of
-#                  every notebook, `python -m ftjam reproduce` and `verify-derivations`, the lab);
-#   test-portable  the portable check (below).
-# The last two run at a lower priority (nice), sharing the other core.
+#   test-book       the tests of the book (pytest -m book: the build with -W -n that executes
+#                   every chapter, its animations drawn with 12 frames instead of the chapter's
+#                   36 (tests/conftest.py, FTJAM_BOOK_FRAMES), its pages, every page in headless
+#                   Chromium, the PDF);
+#   test-rest-tests the rest of the suite but the notebooks (pytest -m "not book" on the test
+#                   paths but notebooks/: unit, property, doctest, `python -m ftjam reproduce` and
+#                   `verify-derivations`, the lab);
+#   test-notebooks  every notebook under nbval (the rest's other part: `make test-rest` runs both);
+#   test-portable   the portable check (below).
+# The first two are the longest chains (about 330 and 455 CPU-seconds on a 2-core machine of
+# CI's kind), one per core at normal priority; the last two (about 80 and 235) run under nice
+# and fill the gaps: about 1,100 CPU-seconds in all. Each part is one sequential chain: the
+# rest was one chain of about 540 CPU-seconds, which two cores could not finish within ten
+# minutes while it shared a core with the other parts.
 NICE := nice -n 10
 
 test:
@@ -70,7 +77,8 @@ test:
 	exit $$status
 
 test-parts: venv lint browser-deps lab-setup
-	@$(MAKE) --no-print-directory -j3 --output-sync=target test-book test-rest test-portable
+	@$(MAKE) --no-print-directory -j4 --output-sync=target test-book test-rest-tests \
+		test-notebooks test-portable
 
 # The whole suite in one process (what `make test` runs as test-book and test-rest).
 test-suite: venv lab-setup
@@ -79,8 +87,18 @@ test-suite: venv lab-setup
 test-book: venv lab-setup
 	$(BIN)/python -m pytest -m book --durations=12
 
+# The rest of the suite (pytest -m "not book"), in two parts at once: the notebooks/ folder of
+# the test paths (testpaths in pyproject.toml) and the others (REST_PATHS).
+REST_PATHS := ftjam tests README.md
+
 test-rest: venv lab-setup
-	$(NICE) $(BIN)/python -m pytest -m "not book" --durations=12
+	@$(MAKE) --no-print-directory -j2 --output-sync=target test-rest-tests test-notebooks
+
+test-rest-tests: venv lab-setup
+	$(BIN)/python -m pytest -m "not book" --durations=12 $(REST_PATHS)
+
+test-notebooks: venv lab-setup
+	$(NICE) $(BIN)/python -m pytest -m "not book" notebooks --durations=12
 
 # `make check`: the students' check of the derivations, in a few minutes: every notebook under
 # nbval (their stored outputs equal a fresh execution) and `verify-derivations` (the paper's
@@ -100,23 +118,32 @@ check-derivations: venv
 	$(BIN)/python -m ftjam verify-derivations
 
 # The portable check: the results must not depend on the processor. Every notebook (nbval), the
-# numeric unit tests with the doctests (test_verify.py runs `verify-derivations`) under numeric
-# environments other than this machine's own: numpy without its top SIMD targets and one BLAS
-# thread (scripts/numeric_variants.py; `--list` shows what a machine offers, and its blas-avx
-# variant is for running by hand: CI must not set OPENBLAS_CORETYPE). MPLBACKEND=Agg on the way:
-# the notebooks must not depend on it either. The property tests run the `portable` hypothesis
-# profile (fewer examples: the same computations under another environment, the search itself
-# is the `ci` profile's, in test-rest); FTJAM_HYPOTHESIS_PROFILE=dev make test-portable keeps dev.
+# numeric unit tests with the doctests (test_verify.py runs `verify-derivations`) once more, in
+# one numeric environment that differs from this machine's own in both ways a user's machine
+# does: numpy without its top SIMD targets (the code path of an older or smaller processor) and
+# one BLAS thread (another summation order), at the same time (scripts/numeric_variants.py's
+# variant no-top-simd+one-thread; `--list` shows what a machine offers, and its blas-avx variant
+# is for running by hand: CI must not set OPENBLAS_CORETYPE). This checks no less than running
+# the two variants one after the other, as it did before: the two settings act on different
+# code (NPY_DISABLE_CPU_FEATURES on numpy's own loops: sin, cos, sums; the BLAS threads on
+# OpenBLAS's products and factorizations, whose kernels numpy's setting does not choose), so a
+# result that changes with either one changes here too, unless the other change undid it to the
+# last bit; and a result passes only if it is the same with both changed at once. It costs one
+# run instead of two.
+# MPLBACKEND=Agg on the way: the notebooks must not depend on it either. The property tests run
+# the `portable` hypothesis profile (fewer examples: the same computations under another
+# environment, the search itself is the `ci` profile's, in test-rest);
+# FTJAM_HYPOTHESIS_PROFILE=dev make test-portable keeps dev.
 PORTABLE_TESTS := ftjam notebooks tests/test_checks*.py tests/test_screws.py \
 	tests/test_jacobians.py tests/test_failure*.py tests/test_combination*.py tests/test_cli_study.py \
 	tests/test_equations.py tests/test_methods*.py tests/test_planar*.py tests/test_description.py \
 	tests/test_kinematics*.py tests/test_model.py tests/test_study*.py tests/test_reproduction.py \
 	tests/test_symbolic*.py tests/test_verify*.py tests/test_interactive.py tests/test_plotting_planar.py
-PORTABLE_VARIANTS := no-top-simd,one-thread
+PORTABLE_VARIANTS := no-top-simd+one-thread
 
 test-portable: venv lab-setup
 	MPLBACKEND=Agg FTJAM_HYPOTHESIS_PROFILE=$${FTJAM_HYPOTHESIS_PROFILE:-portable} \
-		$(NICE) $(BIN)/python scripts/numeric_variants.py --jobs 2 --only $(PORTABLE_VARIANTS) \
+		$(NICE) $(BIN)/python scripts/numeric_variants.py --only $(PORTABLE_VARIANTS) \
 		-- $(BIN)/python -m pytest -q $(PORTABLE_TESTS)
 
 # JupyterLab from the venv (the `lab` extra, part of `dev`). Its config, data and runtime dirs,
