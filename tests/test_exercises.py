@@ -369,12 +369,17 @@ def test_at_least_forty_exercises_carry_a_check_and_every_check_has_a_key():
 
 @pytest.fixture(scope="module")
 def solution_answers():
-    """Every solution's computed answer: each chapter with a checked exercise run once."""
+    """Every solution's computed answer: each chapter with a checked exercise run once.
+
+    The three tests that use it are marked ``book``, so that the test command's parts run the
+    chapters for the answers in one process only (test-book).
+    """
     import make_exercise_keys
 
     return make_exercise_keys.collect_answers()
 
 
+@pytest.mark.book
 @pytest.mark.slow
 def test_the_stored_keys_are_made_from_the_solutions(solution_answers):
     """Regenerated from the solutions the keys equal the stored file, so none is typed by hand."""
@@ -384,6 +389,7 @@ def test_the_stored_keys_are_made_from_the_solutions(solution_answers):
     assert make_exercise_keys.dumps(make_exercise_keys.make_keys(solution_answers)) == stored
 
 
+@pytest.mark.book
 @pytest.mark.slow
 def test_every_solution_passes_its_own_check_and_a_perturbed_value_does_not(solution_answers):
     from ftjam.checks import EXERCISE_CLOSE
@@ -434,12 +440,23 @@ def test_the_leak_search_finds_a_printed_answer_at_any_rounding_level():
 
 
 @pytest.fixture(scope="module")
-def built_without_solutions(tmp_path_factory):
-    """The HTML of the whole book built without solutions (``make book-nosolutions``)."""
+def built_without_solutions(tmp_path_factory, book_build):
+    """The HTML of the whole book built without solutions (``make book-nosolutions``).
+
+    Built with the session's settings, from the session build's execution cache: leaving the
+    solutions out happens in Sphinx, after execution, so the chapters' cells are the same and
+    each chapter's stored execution is reused instead of being run a second time.
+    """
+    from conftest import BOOK_BUILD_FRAMES, BOOK_BUILD_MPLBACKEND
+
     out = tmp_path_factory.mktemp("nosolutions")
+    cache = book_build / "_build" / ".jupyter_cache"
+    assert cache.is_dir(), "the session build left no execution cache"
+    shutil.copytree(cache, out / "_build" / ".jupyter_cache")
     jupyter_book = Path(sys.executable).with_name("jupyter-book")
     cmd = [str(jupyter_book), "build", str(ROOT), "--path-output", str(out), "-W", "-n"]
-    env = {**os.environ, "FTJAM_HIDE_SOLUTIONS": "1"}
+    env = {**os.environ, "FTJAM_HIDE_SOLUTIONS": "1", "MPLBACKEND": BOOK_BUILD_MPLBACKEND}
+    env["FTJAM_BOOK_FRAMES"] = str(BOOK_BUILD_FRAMES)
     result = subprocess.run(
         cmd + ["--keep-going"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800
     )

@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 import ftjam
+from conftest import fewer_examples
 from ftjam.failure import RestorationRule
 from ftjam.recovery import JamsSimulation, RecoveryStatus, circle_path, simulate_jam
 from ftjam.screws import prismatic_column, revolute_column
@@ -192,7 +193,7 @@ def test_simulate_jams_alone_is_simulate_jam_with_jams():
     np.testing.assert_array_equal(a.det_ratio, b.det_ratio)
 
 
-@settings(max_examples=4, deadline=None)
+@fewer_examples(15)
 @given(st.floats(0.0, 10.0), st.sampled_from([(1, 0), (1, 2), (2, 0)]))
 def test_jams_together_in_two_branches_multiply_at_any_time(at, second):
     """At any time, two jams taken together in two branches: the product of their own ratios is

@@ -12,10 +12,10 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 
 import ftjam
-from conftest import unit_vectors
+from conftest import fewer_examples, unit_vectors
 from ftjam.failure import MARGINAL, RESTORED, UNRESTORABLE, RestorationRule
 from ftjam.screws import prismatic_column, revolute_column
 from ftjam.study import (
@@ -131,7 +131,7 @@ def test_across_pairs_are_the_product_of_the_singles_and_the_literal_determinant
                     assert pair.f[g] == pytest.approx(literal, rel=1e-9), (name, l1.name, l2.name)
 
 
-@settings(max_examples=25, deadline=None)
+@fewer_examples(2)
 @given(unit_vectors(), unit_vectors())
 def test_the_across_weight_separates_so_each_branch_single_optimum_is_the_pairs(s1, s2):
     """log w of every pair of jams of two branches = n2 log w1(s1) + n1 log w2(s2): the axes
