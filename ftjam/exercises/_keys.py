@@ -95,7 +95,18 @@ class Answer:
 
 
 def as_answer(answer):
-    """An :class:`Answer` from an ``Answer`` or a plain number or array (sense fixed)."""
+    """An :class:`Answer` from an ``Answer`` or a plain number or array (sense fixed).
+
+    Parameters
+    ----------
+    answer : Answer or float or array_like, shape (n,)
+        A solution's answer: an :class:`Answer` is returned as it is; a number or a vector of
+        1 to :data:`MAX_SIZE` numbers becomes an ``Answer`` whose sign is part of the answer.
+
+    Returns
+    -------
+    Answer
+    """
     return answer if isinstance(answer, Answer) else Answer(answer)
 
 
