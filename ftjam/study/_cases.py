@@ -51,15 +51,16 @@ CHUNK_COLUMNS = 64
 #: same ``-log d`` to every ``log w_k`` of eq. (16) and to every location's ``log w_opt``, so it
 #: cancels in the ratios of the weights, in ``u1``, in the senses, in ``s_opt`` and in the ranking
 #: of the locations that restore every case; and the max-min axis ignores the pose, whose ratios
-#: are never the smallest (the test suite makes a pose of the example singular and checks each
+#: are large for every axis except those nearly perpendicular to its rows ``B``, where they
+#: vanish whatever ``d`` is (the test suite makes a pose of the example singular and checks each
 #: of these). What it does change is the score: ``log w_opt`` and ``log w_opt / K`` grow by the
 #: pose's large ``log f``, which says that the healthy branch is poor there, not that a backup is
-#: good. Near a singularity of ``J_a`` (a parallel singularity: the platform moves with the
-#: actuators locked) the pose is not a usable task pose at all, and the literal two-determinant
-#: path of eq. (12) loses about ``log10 kappa`` digits. ``10^4`` lies far above the branch
-#: Jacobians of the catalogue's manipulators in their documented workspaces and below the inverse
-#: kinematics' singularity cut-off (``1 / sqrt(TOL)``), so it separates the poses that are merely
-#: reachable from the ones that are usable.
+#: good. Near a singular branch (an actuation singularity: ``J_a^-1`` loses rank and
+#: ``|det J_a|`` grows without bound) the pose is not a usable task pose at all, and the
+#: literal two-determinant path of eq. (12) loses about ``log10 kappa`` digits. ``10^4`` lies
+#: far above the branch Jacobians of the catalogue's manipulators in their documented
+#: workspaces and below the inverse kinematics' singularity cut-off (``1 / sqrt(TOL)``), so it
+#: separates the poses that are merely reachable from the ones that are usable.
 COND_MAX = 1e4
 
 

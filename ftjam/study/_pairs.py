@@ -234,7 +234,7 @@ class PairResult:
 
     @property
     def score(self):
-        """The ranking's unit-free score, ``sum log(f / L^e)`` over the restored cases."""
+        """The ranking's unit-free score, ``sum log(f / L^e)`` over the cases with ``f > 0``."""
         f = self.unit_free_f[self.f > 0]
         return float(np.sum(np.log(f))) if f.size else -math.inf
 
