@@ -213,3 +213,44 @@ def test_jams_together_in_two_branches_multiply_at_any_time(at, second):
         MODEL.branch_jacobians(pose), MODEL.active, [(j.branch, j.joint) for j in sim.jams], cols
     )
     assert abs(sim.jams[0].ratio * sim.jams[1].ratio) == pytest.approx(literal, rel=1e-10)
+
+
+#: A jam of each catalogue model (its active joint and a restorable location), as the
+#: simulation command's tests take them.
+CATALOGUE_JAMS = {"paper-3rrrs": (2, "A"), "gough-stewart": (2, "base_out"), "6-rus": (0, "A")}
+
+
+@pytest.mark.parametrize("name", list(CATALOGUE_JAMS))
+def test_two_jams_together_and_at_two_instants_on_every_catalogue_model(name):
+    """Jams of branches 0 and 1: the ratio at a joint jam is the literal one and the product of
+    the single jams'; jammed one after the other, the second jam's ratio multiplies the first
+    chain's."""
+    model = (
+        ftjam.example_manipulator() if name == "paper-3rrrs" else ftjam.builtin_manipulator(name)
+    )
+    joint, location = CATALOGUE_JAMS[name]
+    poses, times = circle_path(model, n=11)
+    together = simulate_jam(
+        model, poses, times, jams=[(0, joint, 3.0, location), (1, joint, 3.0, location)]
+    )
+    k = together.jams[0].index
+    assert together.followed[k] and not together.same_branch
+    literal = _literal_ratio(model, poses[k], _columns(together, k))
+    assert together.det_ratio[k] == pytest.approx(literal, rel=1e-9)
+    singles = [
+        simulate_jam(model, poses, times, branch=b, joint=joint, at=3.0, location=location)
+        for b in (0, 1)
+    ]
+    product = singles[0].det_ratio[k] * singles[1].det_ratio[k]
+    assert together.det_ratio[k] == pytest.approx(product, rel=1e-9)
+    apart = simulate_jam(
+        model, poses, times, jams=[(0, joint, 3.0, location), (1, joint, 6.0, location)]
+    )
+    k2 = apart.jams[1].index
+    assert apart.followed[k2]
+    # before the second jam the first chain moves as the single jam's does; at it, the second
+    # jam's own ratio multiplies that
+    np.testing.assert_allclose(apart.det_ratio[k:k2], singles[0].det_ratio[k:k2], rtol=1e-9)
+    assert apart.det_ratio[k2] == pytest.approx(
+        singles[0].det_ratio[k2] * abs(apart.jams[1].ratio), rel=1e-7
+    )
