@@ -187,7 +187,9 @@ def format_state(state):
     Returns
     -------
     str
-        One line each for the pose, N, B, d, a_r and f, and s_opt and f_opt of the combination.
+        One line each for the pose, N, B, d, a_r (with the sense of eq. (11) it is, ``+B/|B|``
+        or ``-B/|B|``: the canonical sense of :func:`ftjam.checks.canonical_axis`) and f, and
+        s_opt and f_opt of the combination.
 
     Examples
     --------
@@ -207,7 +209,9 @@ def format_state(state):
     if state.a_r is None:
         lines.append("a_r   : none (B = 0: no axis at this location restores the branch)")
     else:
-        lines.append(f"a_r   = {_fmt(state.a_r)}   (eq. 11)")
+        # eq. (11) gives the line +-B^T/|B|; the library returns its canonical sense: say which
+        sense = "+" if float(state.a_r @ state.B) > 0.0 else "-"
+        lines.append(f"a_r   = {_fmt(state.a_r)}   (eq. 11: {sense}B/|B|, the canonical sense)")
     lines.append(f"f     = {state.f:.3f}   (eq. 12, ratio at a_r)")
     r = state.result
     if r is None:

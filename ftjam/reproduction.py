@@ -59,6 +59,7 @@ __all__ = [
     "PUBLISHED",
     "align_to_published",
     "TOLERANCE",
+    "PRINTED_ROUNDING",
     "FIT_DIMENSIONS",
     "example_quantities",
     "reproduction_table",
@@ -75,6 +76,9 @@ __all__ = [
 #: Largest deviation from a published value accepted by ``python -m ftjam reproduce``: the
 #: published values have three decimals, and the reconstruction of Figure 2 is not exact.
 TOLERANCE = 0.0015
+
+#: Largest rounding error of a published value: half a unit of its third decimal.
+PRINTED_ROUNDING = 0.0005
 
 #: Dimensions of the reading of Figure 2 that the published numbers do not fix directly and
 #: that :func:`fit_reading` adjusts: joint-1 height, upper arm, forearm, spherical-centre offset.
@@ -468,7 +472,7 @@ def fit_reading(geometry=None, names=FIT_DIMENSIONS):
 
     The residuals are the computed minus the published values of all 28 printed numbers
     (vectors aligned up to sign), so a perfect reading leaves only the rounding of the printed
-    values (at most 0.0005 each).
+    values (at most :data:`PRINTED_ROUNDING` each).
 
     Parameters
     ----------
@@ -534,8 +538,11 @@ def sensitivity(geometry=None, step=0.001, names=Geometry.LENGTHS):
     -------
     list of dict
         One row per dimension: ``name``, ``value``, ``max_change`` (largest change of any of
-        the 28 numbers), ``most_changed`` (its label) and ``max_deviation`` (largest deviation
-        from the published values after the change).
+        the 28 numbers), ``most_changed`` (its label), ``max_deviation`` (largest deviation
+        from the published values after the change), ``step`` and ``resolution`` (metres:
+        the change of this dimension alone that moves its most changed number by
+        :data:`PRINTED_ROUNDING`, ``PRINTED_ROUNDING * step / max_change``; a smaller change
+        hides in the rounding).
 
     Examples
     --------
@@ -561,6 +568,8 @@ def sensitivity(geometry=None, step=0.001, names=Geometry.LENGTHS):
                 "max_change": float(change[k]),
                 "most_changed": rows0[k]["quantity"],
                 "max_deviation": float(np.max(np.abs(res))),
+                "step": float(step),
+                "resolution": PRINTED_ROUNDING * step / float(change[k]),
             }
         )
     return out
@@ -642,18 +651,25 @@ def format_sensitivity(rows):
     Examples
     --------
     >>> print(format_sensitivity(sensitivity(names=("forearm",))))  # doctest: +ELLIPSIS
-    dimension         value  max change  of ...
-    forearm          0.2500  ...
+    dimension  value (m)  largest change  of the printed number  ...
+    ...
+    forearm       0.2500          0.0068  ratio (12), joint 3 jammed ...
     """
-    width = max(len(r["most_changed"]) for r in rows)
+    width = max(len("of the printed number"), *(len(r["most_changed"]) for r in rows))
+    head = ("dimension", "value (m)", "largest change", "of the printed number")
+    tail = ("largest deviation", "resolution")
+    steps = {f"{1e3 * r['step']:g} mm" for r in rows}
+    per = f"per {steps.pop()}" if len(steps) == 1 else "per step"
     lines = [
-        f"{'dimension':<14}  {'value':>7}  {'max change':>10}  {'of':<{width}}  "
-        f"{'max deviation':>13}"
+        f"{head[0]:<14} {head[1]:>9}  {head[2]:>14}  {head[3]:<{width}}  {tail[0]:>17}  "
+        f"{tail[1]:>10}",
+        f"{'':<14} {'':>9}  {per:>14}  {'':<{width}}  {'after the change':>17}  {'(mm)':>10}",
     ]
     for r in rows:
         lines.append(
-            f"{r['name']:<14}  {_fmt(r['value']):>7}  {_fmt(r['max_change']):>10}  "
-            f"{r['most_changed']:<{width}}  {_fmt(r['max_deviation']):>13}"
+            f"{r['name']:<14} {_fmt(r['value']):>9}  {_fmt(r['max_change']):>14}  "
+            f"{r['most_changed']:<{width}}  {_fmt(r['max_deviation']):>17}  "
+            f"{1e3 * r['resolution']:>10.2f}"
         )
     return "\n".join(lines)
 

@@ -101,3 +101,18 @@ def test_slider_ranges_are_reachable_at_their_ends():
             pose = list(EXAMPLE_POSE)
             pose[k] = value
             assert MODEL.reachable(pose), (name, value)
+
+
+@pytest.mark.parametrize("pose", POSES)
+@pytest.mark.parametrize("joint", ACTIVE[0])
+def test_printed_a_r_says_which_sense_of_eq_11_it_is(pose, joint):
+    """a_r is printed in the canonical sense, and the line says whether that is +B/|B| or -B/|B|
+    (eq. 11 gives only the line), so a page can state eq. (11) and print a_r without
+    contradicting itself."""
+    s = interactive_state(*pose, joint=joint, model=MODEL)
+    assert np.allclose(s.a_r, ftjam.checks.canonical_axis(s.a_r))
+    unit = s.B / np.linalg.norm(s.B)
+    sign = "+" if np.allclose(s.a_r, unit) else "-"
+    assert np.allclose(s.a_r, unit if sign == "+" else -unit)
+    line = next(t for t in format_state(s).splitlines() if t.startswith("a_r"))
+    assert f"{sign}B/|B|" in line and "canonical sense" in line

@@ -179,3 +179,35 @@ def test_the_mirror_axis_is_returned_in_the_canonical_sense(quantities):
     s_m, _ = rep.mirror_axis(quantities["result"])
     np.testing.assert_array_equal(s_m, canonical_sign(s_m))
     np.testing.assert_array_equal(s_m, canonical_sign(-s_m))
+
+
+def test_resolution_is_the_change_that_moves_a_number_by_the_printed_rounding():
+    """Moving one dimension by its resolution moves its most changed number by the rounding of
+    the printed digits, whatever the step the resolution was measured with."""
+    for name in ("L1", "forearm"):
+        row = rep.sensitivity(names=(name,))[0]
+        assert row["resolution"] == pytest.approx(
+            rep.PRINTED_ROUNDING * row["step"] / row["max_change"], rel=1e-12
+        )
+        again = rep.sensitivity(step=row["resolution"], names=(name,))[0]
+        assert again["max_change"] == pytest.approx(rep.PRINTED_ROUNDING, rel=0.05)
+        assert again["resolution"] == pytest.approx(row["resolution"], rel=0.05)
+
+
+def test_sensitivity_table_names_every_column():
+    """The header of the sensitivity table says what each column is, with its unit."""
+    rows = rep.sensitivity(names=("L0", "forearm"))
+    head, unit, *body = rep.format_sensitivity(rows).splitlines()
+    for words in (
+        "dimension",
+        "value (m)",
+        "largest change",
+        "of the printed number",
+        "largest deviation",
+        "resolution",
+    ):
+        assert words in head
+    assert "per 1 mm" in unit and "(mm)" in unit
+    for row, line in zip(rows, body, strict=True):
+        assert line.startswith(row["name"]) and row["most_changed"] in line
+        assert line.rstrip().endswith(f"{1e3 * row['resolution']:.2f}")
