@@ -1196,3 +1196,132 @@ def test_the_scaling_figures_alt_text_says_what_the_stored_run_holds(built_book)
     assert ok == [1] and "single point, at c_t = 1" in alt
     assert f"timed out at c_t = {timeout[0]}" in alt
     assert "square of c_t" not in alt
+
+
+# -- issue 30, second reading: the parts from the problem to the derivations -------------------
+# Items: the combination's equation ranges (3), the numbering of two_jams (4), chapters named, not
+# counted (5), where screws are defined (6), the sense of a printed optimal axis (7, 8). The
+# reconstruction's resolution and its sensitivity table (1, 2) are checked in test_reproduction.py.
+
+
+def _toc_sources():
+    """``(doc, text)`` of every page of _toc.yml: a chapter whole, a notebook's cell sources."""
+    for doc in toc_documents():
+        md = ROOT / f"{doc}.md"
+        if md.exists():
+            yield doc, md.read_text()
+            continue
+        cells = json.loads((ROOT / f"{doc}.ipynb").read_text())["cells"]
+        yield doc, "\n".join("".join(cell["source"]) for cell in cells)
+
+
+_EQ_ROLE = re.compile(r"\{eq\}`eq-0?(\d+)`")
+_EQ_RANGE = re.compile(r"\beqs?\.\s*\(?(\d{1,2})\)?\s*[-\u2013]\s*\(?(\d{1,2})\)?")
+
+
+def test_the_combinations_equation_ranges_end_at_the_axis_or_at_its_weight():
+    """Eqs. (13)-(18) give the axis s_opt (the axis sets, G, the weights, S_w, the realignment
+    and the resultant), eq. (19) its ratios f_opt and eq. (20) their product w_opt: a range of
+    the combination that ends at (19) names half of the evaluation of s_opt as if it were a step.
+    The pages, the library's docstrings and its printed text cite (13)-(18), (19) or (13)-(20)."""
+    sources = list(_toc_sources())
+    sources += [(str(p.relative_to(ROOT)), p.read_text()) for p in (ROOT / "ftjam").rglob("*.py")]
+    problems, ranges = [], 0
+    for doc, text in sources:
+        text = _EQ_ROLE.sub(lambda m: f"({int(m.group(1))})", text)
+        for m in _EQ_RANGE.finditer(text):
+            first, last = int(m.group(1)), int(m.group(2))
+            ranges += 13 <= first <= 20
+            if last == 19 and 13 <= first < 19:
+                problems.append(f"{doc}: {m.group(0)}")
+    assert ranges > 10  # the pattern still finds the book's ranges
+    assert not problems, "\n".join(problems)
+
+
+_RELATIVE_CHAPTER = re.compile(
+    r"\b(next|previous|following|preceding|last|coming)\s+(chapters?|notebooks?|pages?)\b"
+    r"|\bchapters?\s+(before|after)\s+this\b",
+    re.IGNORECASE,
+)
+
+
+def test_pages_name_the_chapters_they_point_to():
+    """A page that says "the next chapter" is wrong as soon as the table of contents changes
+    (chapter 1 sent the reader to the planar chapter for the spatial Jacobian): pages name the
+    chapter with {doc} or {ref}, in their prose and in the comments of their code."""
+    problems = [
+        f"{doc}: ...{text[max(0, m.start() - 40) : m.end()]!r}"
+        for doc, text in _toc_sources()
+        for m in _RELATIVE_CHAPTER.finditer(text)
+    ]
+    assert not problems, "\n".join(problems)
+
+
+def test_the_introduction_points_to_where_screws_are_defined():
+    """The introduction names the page that defines twists, wrenches, their reciprocal product,
+    pitch and screws, and that page defines each (in bold, before the notebook uses them)."""
+    intro = (ROOT / "book" / "intro.md").read_text()
+    m = re.search(r"screws are\s+defined in \{doc\}`([^`]+)`", " ".join(intro.split()))
+    assert m is not None, "the introduction does not say where screws are defined"
+    page = (ROOT / "book" / f"{m.group(1)}.md").read_text()
+    for term in ("twist", "wrench", "reciprocal product", "pitch", "screw"):
+        assert f"**{term}**" in page, f"{m.group(1)} does not define {term}"
+
+
+#: An optimal axis set equal to +B/|B| (eq. 11 gives only the line +-B^T/|B|).
+_AXIS_IS_PLUS_B = re.compile(
+    r"\\mathbf\s*\{?a\}?\s*(?:\^\s*\{?\*\}?|_\{?r\}?|_\{?opt\}?)(?:_\{?\d\}?)?\s*=\s*\+?\s*"
+    r"B(?:\^\{?T\}?)?\s*/"
+)
+
+
+def test_no_page_equates_a_returned_axis_with_plus_B_over_its_norm():
+    """ftjam returns the optimal axis in its canonical sense (ftjam.checks.canonical_axis), which
+    is -B^T/|B| as often as +B^T/|B|: a step table or a caption that writes a* = B/|B| beside a
+    printed a* = -B/|B| contradicts itself. Pages write +-B^T/|B| and state the sense."""
+    problems = [
+        f"{doc}: {m.group(0)}"
+        for doc, text in _toc_sources()
+        for m in _AXIS_IS_PLUS_B.finditer(text)
+    ]
+    assert not problems, "\n".join(problems)
+
+
+def test_printed_optimal_axes_say_which_sense_of_B_they_are(built_book):
+    """Where a page prints a single-case optimal axis beside eq. (11) (the interactive view, the
+    single-case notebook and chapter), the printed line says whether it is +B/|B| or -B/|B|, and
+    the axis is in the canonical sense."""
+    pages = {
+        "notebooks/interactive": "a_r",
+        "notebooks/one_failure": "a*",
+        "book/single_case": "a_opt",
+    }
+    for doc, label in pages.items():
+        lines = [
+            line
+            for out in _article(built_book, doc).select("div.cell_output pre")
+            for line in out.get_text().splitlines()
+            if line.startswith(label) and "B/|B|" in line
+        ]
+        assert lines, f"{doc} prints no {label} with its sense"
+        for line in lines:
+            v = _vector(re.search(r"\[([^\]]+)\]", line).group(1).replace(",", " "))
+            assert _is_canonical(v), line
+
+
+def test_two_jams_says_whose_numbering_each_joint_number_is():
+    """The chapter on two jams mixes the paper's example (joints counted from 1) with a planar
+    branch of its own (joints at A_0, A_1, A_2, counted from 0): every joint number in its prose
+    says whose it is, the paper's or the library's, or names the joint's point A_k."""
+    text = (ROOT / "book" / "two_jams.md").read_text()
+    prose = " ".join(re.sub(r"```\{code-cell\}.*?```", "", text, flags=re.S).split())
+    problems = []
+    for m in re.finditer(r"\b[Jj]oints? (\d)\b", prose):
+        start = max(prose.rfind(". ", 0, m.start()), prose.rfind(": ", 0, m.start()), 0)
+        before, after = prose[start : m.start()], prose[m.end() : m.end() + 40]
+        if "paper's" in before or "library's" in before:
+            continue
+        if re.match(r"(?: and \d)? \(at \$A_", after):
+            continue
+        problems.append(prose[max(0, m.start() - 60) : m.end() + 40])
+    assert not problems, "\n".join(problems)
