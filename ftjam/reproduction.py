@@ -541,7 +541,7 @@ def sensitivity(geometry=None, step=0.001, names=Geometry.LENGTHS):
         the 28 numbers), ``most_changed`` (its label), ``max_deviation`` (largest deviation
         from the published values after the change), ``step`` and ``resolution`` (metres:
         the change of this dimension alone that moves its most changed number by
-        :data:`PRINTED_ROUNDING`, ``PRINTED_ROUNDING * step / max_change``; a smaller change
+        :data:`PRINTED_ROUNDING`, ``PRINTED_ROUNDING * abs(step) / max_change``; a smaller change
         hides in the rounding).
 
     Examples
@@ -569,7 +569,7 @@ def sensitivity(geometry=None, step=0.001, names=Geometry.LENGTHS):
                 "most_changed": rows0[k]["quantity"],
                 "max_deviation": float(np.max(np.abs(res))),
                 "step": float(step),
-                "resolution": PRINTED_ROUNDING * step / float(change[k]),
+                "resolution": PRINTED_ROUNDING * abs(step) / float(change[k]),
             }
         )
     return out

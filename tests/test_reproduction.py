@@ -189,6 +189,9 @@ def test_resolution_is_the_change_that_moves_a_number_by_the_printed_rounding():
         assert row["resolution"] == pytest.approx(
             rep.PRINTED_ROUNDING * row["step"] / row["max_change"], rel=1e-12
         )
+        # a step down gives the same resolution, a length
+        down = rep.sensitivity(step=-row["step"], names=(name,))[0]
+        assert down["resolution"] == pytest.approx(row["resolution"], rel=0.05)
         again = rep.sensitivity(step=row["resolution"], names=(name,))[0]
         assert again["max_change"] == pytest.approx(rep.PRINTED_ROUNDING, rel=0.05)
         assert again["resolution"] == pytest.approx(row["resolution"], rel=0.05)
