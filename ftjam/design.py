@@ -52,7 +52,7 @@ from .checks import (
     rank_by_score,
     tied_with_best,
 )
-from .failure import MARGINAL, RESTORED, UNRESTORABLE, RestorationRule
+from .failure import MARGINAL, RESTORED, UNRESTORABLE, RestorationRule, unit_free_ratios
 from .link_cases import (
     LinkCases,
     _gradient,
@@ -62,6 +62,7 @@ from .link_cases import (
     link_cases,
     log_ratio_sum,
     paper_score_at,
+    ratios_at,
 )
 from .methods import global_max_method
 from .regions import Region, characteristic_length, default_region, unit_free_log_w
@@ -219,7 +220,8 @@ class LocationSearch:
         ones).
     candidates : list of dict
         The description's candidate locations (and the slider on the link) scored the same
-        way: ``name``, ``link``, ``type``, ``score``, ``unit``, ``unit_free``.
+        way: ``name``, ``link``, ``type``, ``score``, ``unit``, ``unit_free`` (the
+        score of :meth:`ranking`).
     length : float or None
         The characteristic length of the unit-free scores.
     seconds : float
@@ -252,6 +254,14 @@ class LocationSearch:
         """
         return classes_at(self.cases, self.point, self.axis)
 
+    @cached_property
+    def ratios(self):
+        """The ratio of every case at the best point and axis, shape (K,), the zero rule applied.
+
+        In each case's unit (:func:`ftjam.link_cases.ratios_at`); all 0 without an axis.
+        """
+        return ratios_at(self.cases, self.point, self.axis)
+
     @property
     def classified(self):
         """Whether the cases hold every active joint's jam at every pose (:attr:`classes`)."""
@@ -281,16 +291,23 @@ class LocationSearch:
     def ranking(self):
         """The search's optimum and the candidates, best first, and the rule that ranks them.
 
-        The order of the study (:meth:`ftjam.study.StudyResult.ranking`): the cases restored
-        within the band (more first), then restored or marginal, then the **unit-free** score
-        (every ratio divided by ``L^e``, ``L`` = :attr:`length`), so that a revolute point
-        (ratios in metres for a jammed slider) and a prismatic backup (pure numbers) compare as
-        pure numbers; ties by the tie rule (by name). The optimum is named ``"search"``.
+        The rule of the study (:meth:`ftjam.study.StudyResult.ranking`, in words
+        :meth:`ftjam.study.StudyResult.ranking_rule`): the cases restored within the band (more
+        first), then restored or marginal, then the **unit-free** score, the sum of ``log f``
+        over the cases with ``f > 0`` (restored or marginal) with every ratio divided by
+        ``L^e`` (``L`` = :attr:`length`), so that a revolute point (ratios in metres for a
+        jammed slider) and a prismatic backup (pure numbers) compare as pure numbers, and a
+        location that restores some cases only has a finite score, as in the study (it is
+        ``score`` made unit-free when every case has ``f > 0``); ties by the tie rule (by
+        name). The optimum is named ``"search"``. With ``objective="paper"`` each candidate is
+        scored at its ``s_opt`` and ranked exactly as :meth:`ftjam.study.StudyResult.ranking`
+        ranks it over the same poses; with the product objective, at its best axis.
 
         Returns
         -------
         list of dict
-            ``name``, ``type``, ``score``, ``unit``, ``unit_free``, ``n_restored``,
+            ``name``, ``type``, ``score`` (the objective, raw: ``-inf`` when a case has
+            ``f = 0``), ``unit``, ``unit_free`` (the ranking's score above), ``n_restored``,
             ``n_marginal``, ``n_unrestorable`` and ``rank`` (``"2="`` for a tie).
 
         Raises
@@ -300,9 +317,9 @@ class LocationSearch:
         """
         if self.length is None:
             raise ValueError("length: a search without a length has no unit-free ranking")
-        free = self.unit_free_score
+        free = _restored_log_sum(self.ratios, self.cases.units, self.length)
         rows = [{"name": "search", "type": self.cases.backup, "score": self.score,
-                 "unit": self.unit, "unit_free": -np.inf if free is None else free,
+                 "unit": self.unit, "unit_free": free,
                  "n_restored": self.n_restored, "n_marginal": self.n_marginal,
                  "n_unrestorable": self.n_unrestorable}]  # fmt: skip
         rows += [dict(c) for c in self.candidates]
@@ -520,19 +537,39 @@ def search_region(cases, region, objective="product", samples=None, starts=4, se
     )
 
 
+def _restored_log_sum(f, units, length):
+    """The ranking's score: ``sum log (f_g / L^e_g)`` over the cases with ``f_g > 0``.
+
+    ``-inf`` when no case has ``f > 0``; ``None`` without a length (no unit-free ranking).
+    The study's :attr:`ftjam.study.LocationResult.unit_free_log_w_restored`.
+    """
+    if length is None:
+        return None
+    free = unit_free_ratios(f, list(units), length)
+    free = free[np.asarray(f) > 0]
+    return float(np.sum(np.log(free))) if free.size else -np.inf
+
+
 def _candidate_score(model, poses, branch, loc, objective, design_pose, rule):
-    """A candidate's score, the units of its ratios and its classes (at its axis)."""
+    """A candidate's score, the units of its ratios, its classes and its ratios (at its axis).
+
+    The paper's objective: the study's ``s_opt`` (:func:`ftjam.study.study_location`). The
+    product objective: the certified maximum of ``sum log f`` over the cases that some axis
+    restores there (all of them, or the score is ``-inf``).
+    """
     r = study_location(model, poses, branch, loc, design_pose=design_pose, rule=rule)
     units = list(r.cases.unit)
     if objective == "paper":
-        return float(r.log_w_opt), units, r.classes
-    if not r.restorable.all():
-        return -np.inf, units, r.classes
-    best = global_max_method(r.cases.B, r.cases.d)
+        return float(r.log_w_opt), units, r.classes, r.f_opt
     c = r.cases
+    f = np.zeros(c.K)
+    if not r.restorable.any():
+        return -np.inf, units, r.classes, f
+    best = global_max_method(c.B[r.restorable], c.d[r.restorable])
     f = rule.ratios(c.B, c.d, rule.floors(c.force, loc.type), best.axis)
+    f[~r.restorable] = 0.0
     classes = rule.classify(f, c.unit, c.pose_index, c.n_active)
-    return (float(best.log_w) if np.all(f > 0) else -np.inf), units, classes
+    return (float(best.log_w) if np.all(f > 0) else -np.inf), units, classes, f
 
 
 def search_location(model, poses, branch, link, region=None, objective="product", length="platform",
@@ -599,12 +636,12 @@ def search_location(model, poses, branch, link, region=None, objective="product"
         locs = [loc for loc in model.backup_locations if _has_branch(loc, branch)]
         locs.append(BackupLocation(f"slider on {link}", link, type="P"))
         for loc in locs:
-            score, units, classes = _candidate_score(model, P, branch, loc, objective,
-                                                     design_pose, cases.rule)  # fmt: skip
+            score, units, classes, f = _candidate_score(model, P, branch, loc, objective,
+                                                        design_pose, cases.rule)  # fmt: skip
             rows.append({
                 "name": loc.name, "link": loc.link, "type": loc.type, "score": score,
                 "unit": units[0] if len(set(units)) == 1 else "mixed",
-                "unit_free": None if L is None else unit_free_log_w(score, units, L),
+                "unit_free": _restored_log_sum(f, units, L),
                 "n_restored": int(np.count_nonzero(classes == RESTORED)),
                 "n_marginal": int(np.count_nonzero(classes == MARGINAL)),
                 "n_unrestorable": int(np.count_nonzero(classes == UNRESTORABLE)),

@@ -63,6 +63,7 @@ __all__ = [
     "best_axis_at",
     "paper_score_at",
     "classes_at",
+    "ratios_at",
     "single_force_optimum",
 ]
 
@@ -437,14 +438,37 @@ def classes_at(cases, x, s):
     numpy.ndarray of int, shape (K,)
         Codes of :data:`ftjam.failure.CASE_CLASSES`.
     """
+    f = ratios_at(cases, x, s)
+    return cases.rule.classify(f, cases.units, cases.pose_index, cases.n_active)
+
+
+def ratios_at(cases, x, s):
+    """The ratio of every case with the backup at a point and axis, the zero rule applied.
+
+    ``|B_g(x) s| / d_g`` (eq. 12 through the row of eq. 10), in each case's unit; 0 for a case
+    that no axis restores at ``x`` (its row is zero within the input's precision) and for one
+    whose ratio at ``s`` is zero within it.
+
+    Parameters
+    ----------
+    cases : LinkCases
+    x : array_like, shape (3,)
+        The point, link frame.
+    s : array_like, shape (3,) or None
+        An axis, design frame (normalized here; ``None``: every ratio is 0).
+
+    Returns
+    -------
+    numpy.ndarray, shape (K,)
+    """
     if s is None:
-        return np.zeros(cases.K, dtype=int)
+        return np.zeros(cases.K)
     B = cases.rows(check_array(x, "x", shape=(3,)))
     s = check_array(s, "s", shape=(3,))
     s = s / np.linalg.norm(s)
     f = cases.rule.ratios(B, cases.d, cases.floors, s)
     f[cases.rule.zero_rows(B, cases.floors)] = 0.0
-    return cases.rule.classify(f, cases.units, cases.pose_index, cases.n_active)
+    return f
 
 
 def single_force_optimum(cases, region):

@@ -69,6 +69,7 @@ from .kinematics import (  # BranchChain and pose_from_platform: re-exported for
 
 __all__ = [
     "EXAMPLE_POSE",
+    "EXAMPLE_WORKSPACE_TEXT",
     "ACTIVE",
     "BRANCH_ANGLES_DEG",
     "LINKS",
@@ -98,13 +99,34 @@ _LINK_INDEX = {"base": 0, "link1": 1, "forearm": 3}
 #: Elbow choices of the closed-form inverse kinematics that finds the home configuration.
 ELBOWS = ("outward", "inward")
 
-#: The example's workspace, offsets from the example pose: rotations up to 15 degrees about
-#: each axis, the platform point within 0.1 m of the central axis and 0.33 m to 0.50 m above
-#: the base (the study's default workspace).
+#: The example's workspace, offsets from the example pose (:data:`EXAMPLE_WORKSPACE_TEXT`
+#: says in words what is sampled; the study's default workspace).
 EXAMPLE_WORKSPACE = (
     (-15.0, -15.0, -15.0, -0.1, -0.1, -0.086),
     (15.0, 15.0, 15.0, 0.1, 0.1, 0.084),
 )
+
+
+def _workspace_text(pose, box):
+    """What a box of poses around ``pose`` (offsets ``box``, low and high) samples, in words."""
+    lo = np.add(pose, box[0]).round(6) + 0.0
+    hi = np.add(pose, box[1]).round(6) + 0.0
+    angle, xy = hi[0], hi[3]
+    if not (np.all(hi[:3] == angle) and np.all(lo[:3] == -angle) and np.all(hi[3:5] == xy)
+            and np.all(lo[3:5] == -xy)):  # fmt: skip
+        raise ValueError(f"box: not symmetric in the angles and in p_x, p_y, got {box!r}")
+    return (
+        f"each of theta_x, theta_y, theta_z from -{angle:g} to {angle:g} degrees, the platform "
+        f"point in the square |p_x| <= {xy:g} m, |p_y| <= {xy:g} m about the central axis "
+        f"(not a disc: its corners are {np.hypot(xy, xy):.3g} m from the axis), and p_z from "
+        f"{lo[5]:g} m to {hi[5]:g} m above the base"
+    )
+
+
+#: What ``EXAMPLE_WORKSPACE`` (and the study's default workspace,
+#: :data:`ftjam.study.DEFAULT_WORKSPACE`) samples, in words: the one description of the box,
+#: computed from its numbers (the description's ``workspace.description`` is this text).
+EXAMPLE_WORKSPACE_TEXT = _workspace_text(EXAMPLE_POSE, EXAMPLE_WORKSPACE)
 
 
 def _rot(axis, angle):
@@ -415,10 +437,7 @@ def example_description(geometry=None, pose=EXAMPLE_POSE):
         "workspace": {
             "low": list(EXAMPLE_WORKSPACE[0]),
             "high": list(EXAMPLE_WORKSPACE[1]),
-            "description": (
-                "rotations up to 15 degrees about each axis, the platform point within 0.1 m of "
-                "the central axis and 0.33 m to 0.50 m above the base (the study's default)"
-            ),
+            "description": EXAMPLE_WORKSPACE_TEXT,
         },
         "branches": branches,
     }

@@ -100,9 +100,9 @@ class Workspace:
         return np.array([self.angle] * 3 + [self.xy, self.xy, self.z[1]])
 
 
-#: The default workspace of the study: rotations up to 15 degrees about each axis, the
-#: platform point within 0.1 m of the central axis and 0.33 m to 0.50 m above the base (the
-#: example pose has ``p_z = 0.416``). Nearly every pose of this box is reachable.
+#: The default workspace of the study, the example's box (what it samples, in words:
+#: :data:`ftjam.model.EXAMPLE_WORKSPACE_TEXT`; the example pose has ``p_z = 0.416``). Nearly
+#: every pose of this box is reachable.
 DEFAULT_WORKSPACE = Workspace()
 
 

@@ -163,3 +163,32 @@ def test_the_search_classifies_its_optimum_and_ranks_it_with_the_candidates():
     assert narrow.n_marginal > 0 and narrow.n_restored < r.n_restored
     np.testing.assert_array_equal(narrow.point, r.point)  # the band ranks, it does not search
     assert r.to_dict()["n_marginal"] == r.n_marginal and r.to_dict()["ranking"]
+
+
+@pytest.mark.parametrize(("branch", "link"), [(0, "link1"), (1, "forearm")])
+def test_the_search_ranks_the_candidates_as_the_study_does(branch, link):
+    """One ranking rule: with the paper's objective, the candidates of a location search come in
+    the order of the study's ranking over the same poses, with the study's unit-free scores
+    (the sum of log f over the cases with f > 0), so that locations restoring some cases only
+    are not all tied at -inf."""
+    from ftjam.regions import characteristic_length
+
+    poses = POSES[:6]
+    r = search_location(MODEL, poses, branch, link, objective="paper", samples=5)
+    locs = [loc for loc in MODEL.backup_locations]
+    locs.append(ftjam.BackupLocation(f"slider on {link}", link, type="P"))
+    study = ftjam.run_study(poses, MODEL, [branch], locs,
+                            length=characteristic_length(MODEL))  # fmt: skip
+    rows = [c for c in r.ranking() if c["name"] != "search"]
+    assert [c["name"] for c in rows] == list(study.ranking(branch))
+    labels = study.rank_labels(branch)
+    for c in rows:
+        res = study.results[branch, c["name"]]
+        np.testing.assert_allclose(c["unit_free"], res.unit_free_log_w_restored, rtol=1e-9)
+        assert c["n_restored"] == res.n_restored and c["n_marginal"] == res.n_marginal
+    # the ranks agree within the candidates (the search's row may shift their numbers)
+    partial = [c for c in rows if 0 < c["n_restored"] + c["n_marginal"] < r.cases.K]
+    assert partial, "no candidate restores some cases only: the case this test is about"
+    assert all(np.isfinite(c["unit_free"]) for c in partial)
+    ties = {c["rank"] for c in rows if c["rank"].endswith("=")}
+    assert {labels[c["name"]].endswith("=") for c in rows if c["rank"] in ties} <= {True}

@@ -441,3 +441,33 @@ def test_backup_locations_match_the_old_model(source):
                                        atol=1e-9)  # fmt: skip
             R = loc.R_r(model, poses, branch=b)
             np.testing.assert_allclose(R, REFERENCE["R_r"][:, li, b], atol=1e-9)
+
+
+def test_the_workspace_is_described_once_as_the_square_it_samples():
+    """One text says what the example's box samples: it is written from the box's numbers, the
+    study's default workspace is that box, the catalogue's description is the text, and sampled
+    poses fill the square's corners (farther from the axis than its half-side)."""
+    import ftjam.catalogue
+    from ftjam.model import EXAMPLE_POSE, EXAMPLE_WORKSPACE, EXAMPLE_WORKSPACE_TEXT
+    from ftjam.study import DEFAULT_WORKSPACE, sample_poses
+
+    low = np.add(EXAMPLE_POSE, EXAMPLE_WORKSPACE[0])
+    high = np.add(EXAMPLE_POSE, EXAMPLE_WORKSPACE[1])
+    np.testing.assert_allclose(DEFAULT_WORKSPACE.low, low, atol=1e-12)
+    np.testing.assert_allclose(DEFAULT_WORKSPACE.high, high, atol=1e-12)
+    xy = DEFAULT_WORKSPACE.xy
+    assert f"|p_x| <= {xy:g} m, |p_y| <= {xy:g} m" in EXAMPLE_WORKSPACE_TEXT
+    assert f"from -{DEFAULT_WORKSPACE.angle:g} to {DEFAULT_WORKSPACE.angle:g} degrees" in (
+        EXAMPLE_WORKSPACE_TEXT
+    )
+    assert f"p_z from {DEFAULT_WORKSPACE.z[0]:g} m to {DEFAULT_WORKSPACE.z[1]:g} m" in (
+        EXAMPLE_WORKSPACE_TEXT
+    )
+    model = ftjam.catalogue.builtin_manipulator("paper-3rrrs")
+    assert model.description.workspace_description == EXAMPLE_WORKSPACE_TEXT
+    p = sample_poses(400, seed=0)[:, 3:5]
+    assert np.all(np.abs(p) <= xy) and np.hypot(p[:, 0], p[:, 1]).max() > xy
+    root = Path(ftjam.__file__).resolve().parent
+    sources = [root / "model.py", root / "poses.py", root / "study" / "__init__.py"]
+    for path in sources:
+        assert "within 0.1 m of the central axis" not in path.read_text(), path

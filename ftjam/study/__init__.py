@@ -93,9 +93,9 @@ from ._run import (
 #: Column names of a pose, in order (angles in degrees, lengths in metres).
 POSE_COLUMNS = _poses.POSE_COLUMNS
 
-#: The default workspace of the study: rotations up to 15 degrees about each axis, the
-#: platform point within 0.1 m of the central axis and 0.33 m to 0.50 m above the base (the
-#: example pose has ``p_z = 0.416``). Nearly every pose of this box is reachable.
+#: The default workspace of the study, the example's box (what it samples, in words:
+#: :data:`ftjam.model.EXAMPLE_WORKSPACE_TEXT`; the example pose has ``p_z = 0.416``). Nearly
+#: every pose of this box is reachable.
 DEFAULT_WORKSPACE = _poses.DEFAULT_WORKSPACE
 
 
