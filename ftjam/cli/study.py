@@ -60,8 +60,8 @@ def add_arguments(p):
     add_count(
         p,
         "--poses",
-        f"number of task poses c_t (sampled; default {DEFAULT_POSES}; with --poses-file: "
-        "the first N)",
+        f"number of task poses c_t (sampled; default {DEFAULT_POSES}); with --poses-file: "
+        "the first N poses of the file (default: every pose of the file)",
     )
     add_seed(p, "seed of the pose sampling")
     p.add_argument(
@@ -424,8 +424,8 @@ def _print_search(s):
         )
     print(
         f"  the search and the candidates, ranked by the cases restored within the band, then "
-        f"restored or marginal, then the unit-free score (each ratio divided by L^e, "
-        f"L = {s.length:.4g}):"
+        f"restored or marginal, then the unit-free score (the sum of log f over the cases "
+        f"with f > 0, each ratio divided by L^e, L = {s.length:.4g}):"
     )
     print(
         f"    {'rank':5s} {'name':18s} {'type':4s} {'restored':>9s} {'marginal':>8s} "

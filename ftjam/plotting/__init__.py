@@ -59,6 +59,7 @@ from .study import (
     plot_method_comparison,
     plot_scaling,
     plot_workspace_ratio_map,
+    scaling_alt_text,
 )
 from .style import BOOK_STYLE, use_book_style
 
@@ -104,6 +105,7 @@ __all__ = [
     "plot_location_search",
     "plot_method_comparison",
     "plot_scaling",
+    "scaling_alt_text",
     "plot_workspace_ratio_map",
     "plot_manipulator",
     "plot_planar_ratio_map",

@@ -39,6 +39,7 @@ __all__ = [
     "plot_workspace_ratio_map",
     "plot_method_comparison",
     "plot_scaling",
+    "scaling_alt_text",
     "plot_location_ranking",
     "PAPER_MODEL",
     "branch_label",
@@ -468,6 +469,78 @@ def plot_scaling(rows, ax=None):
         _method_line(ax, m, pts)
     ax.set_yscale("log")
     return _against_poses(ax, "wall time [s]")
+
+
+def _c_t_list(values):
+    values = [f"{v:,}" for v in values]
+    return values[0] if len(values) == 1 else ", ".join(values[:-1]) + " and " + values[-1]
+
+
+def scaling_alt_text(rows):
+    """The alt text of :func:`plot_scaling` for the same rows, written from their times.
+
+    For each method drawn it says whether its time rises at every step of ``c_t`` or where it
+    falls, with the factor from its first ``c_t`` to its last; a method with one finished row
+    is a single point, and the ``c_t`` where it timed out or was not attempted are named. So a
+    changed run changes the text.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        As for :func:`plot_scaling`: ``c_t``, ``method``, ``seconds`` and ``status``.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> rows = [{"c_t": c, "method": "paper", "seconds": t} for c, t in ((1, 1e-3), (10, 2e-3))]
+    >>> rows += [{"c_t": 1, "method": "lagrange", "seconds": 1.0},
+    ...          {"c_t": 10, "method": "lagrange", "status": "timeout", "seconds": None}]
+    >>> print(scaling_alt_text(rows))  # doctest: +NORMALIZE_WHITESPACE
+    A log-log chart of time in seconds against c_t from 1 to 10, one line per method. The time
+    of paper rises at every step, by a factor of 2 from c_t = 1 to 10. The lagrange approach is
+    a single point, at c_t = 1 (it timed out at c_t = 10).
+    """
+    every = [dict(r) for r in rows]
+    ok = _ok_rows(every)
+    if not ok:
+        raise ValueError("rows: no finished row to describe")
+    c_ts = sorted({r["c_t"] for r in ok})
+    text = (
+        f"A log-log chart of time in seconds against c_t from {c_ts[0]:,} to {c_ts[-1]:,}, one "
+        "line per method."
+    )
+    rising, falling, single = [], [], []
+    for m in _methods_in(ok):
+        pts = sorted((r["c_t"], max(r["seconds"], 1e-6)) for r in ok if r["method"] == m)
+        if len(pts) == 1:
+            single.append((m, pts[0][0]))
+            continue
+        x = pts[-1][1] / pts[0][1]
+        factor = f"by a factor of {f'{x:,.0f}' if x >= 10 else f'{x:.2g}'} from c_t = "
+        factor += f"{pts[0][0]:,} to {pts[-1][0]:,}"
+        drops = [(a[0], b[0]) for a, b in zip(pts, pts[1:], strict=False) if b[1] <= a[1]]
+        if drops:
+            where = "; ".join(f"from c_t = {a:,} to {b:,}" for a, b in drops)
+            falling.append(f"{m} falls {where} and changes {factor} overall")
+        else:
+            rising.append((m, factor))
+    if rising:
+        text += " The time of " + "; of ".join(f"{m} rises at every step, {f}" for m, f in rising)
+        text += "."
+    if falling:
+        text += " Not every line rises: " + "; ".join(falling) + "."
+    for m, c_t in single:
+        text += f" The {m} approach is a single point, at c_t = {c_t:,}"
+        notes = []
+        for status, words in (("timeout", "timed out"), ("not attempted", "was not attempted")):
+            at = sorted(r["c_t"] for r in every if r["method"] == m and r.get("status") == status)
+            if at:
+                notes.append(f"{words} at c_t = {_c_t_list(at)}")
+        text += f" (it {' and '.join(notes)})." if notes else "."
+    return text
 
 
 def plot_location_ranking(result, branch=0, model=None, pose=EXAMPLE_POSE, ax=None):
