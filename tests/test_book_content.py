@@ -1196,3 +1196,139 @@ def test_the_scaling_figures_alt_text_says_what_the_stored_run_holds(built_book)
     assert ok == [1] and "single point, at c_t = 1" in alt
     assert f"timed out at c_t = {timeout[0]}" in alt
     assert "square of c_t" not in alt
+
+
+# -- issue 30, the readers of the chapters from the study to the end: the location ranking
+# (item 1), one symbol per quantity (2), the removed column's singular value (3), the stored
+# runs' times (4), glued printed values (5), the timing figure's alt text (6), the count of the
+# methods (7), f_s near eq. (23) (8), the pruning margin (10), the corner rule (11), the
+# --poses default (12), raw equation labels (13) ---------------------------------------------
+
+#: The chapters of the study and after (their sources; other chapters are checked elsewhere).
+_LATE_SOURCES = ("book/where_and_what_kind.md", "book/cost.md", "book/after_the_jam.md",
+                 "book/notation.md", "book/algorithm.md", "book/glossary.md")  # fmt: skip
+
+
+def test_the_location_search_ranking_ties_no_partly_restoring_location_at_minus_inf(built_book):
+    """Item 1: the ranking of the link search's exercise prints a finite unit-free score for
+    every location that restores some case, as the study's ranking does."""
+    outputs = _cell_outputs(built_book, "book/where_and_what_kind")
+    rows = re.findall(r"^(\d+=?)\s+(\S+(?: on \S+)?)\s+([RP])\s+(\S+)\s+(\S+)\s+(\S+)\s*$",
+                      outputs, re.M)  # fmt: skip
+    assert len(rows) >= 6, outputs[-2000:]
+    assert all(free != "-inf" for *_, free in rows), rows
+    assert not [r for r in rows if r[0].endswith("=")], rows
+
+
+def test_one_symbol_per_quantity_in_the_late_chapters_and_the_notation_page(built_book):
+    """Item 2: L is the characteristic length only (the number of branches is n_b), a wrench
+    on the platform is W (w is the weights), the zero rule's lever is lambda (c is the pose
+    index); the notation page lists them with those meanings."""
+    rows = {}
+    for tr in _article(built_book, "book/notation").select("table tbody tr"):
+        cells = tr.find_all("td")
+        rows[" ".join(cells[0].get_text(" ", strip=True).split())] = cells[1].get_text(" ")
+    for symbol, meaning in (("L", "characteristic length"), ("\\Phi", "product objective"),
+                            ("f_s", "signed ratio"), ("\\alpha_l", "second active joint"),
+                            ("\\mathcal W", "wrench"), ("n_b", "number of branches"),
+                            ("\\lambda", "lever")):  # fmt: skip
+        hits = [m for s, m in rows.items() if re.search(rf"(^|[\s,(]){re.escape(symbol)}\b", s)]
+        assert hits and any(meaning in " ".join(m.split()) for m in hits), (symbol, hits)
+    assert not [s for s, m in rows.items() if re.match(r"\\\(L\\\)", s) and "branches" in m]
+    for path in _LATE_SOURCES:
+        text = (ROOT / path).read_text()
+        assert "\\mathbf w_b" not in text and "wrench $\\mathbf w$" not in text, path
+        assert not re.search(r"[^\\]\bc\\,\\delta", text), path
+        assert not re.search(r"\bf_j\b", text), path  # item 8: f_s, defined by eq. (22)
+
+
+def test_the_removed_column_is_measured_by_a_singular_value_it_has(built_book):
+    """Item 3: the 6 x 5 matrix has five singular values, the fifth positive; the page says so
+    with the computed value, and does not call its smallest singular value a singularity
+    measure."""
+    from ftjam.model import EXAMPLE_POSE
+
+    prose = _flat(_prose(_article(built_book, "book/where_and_what_kind")))
+    assert "for instance its smallest singular value or" not in prose
+    robot = ftjam.example_manipulator()
+    Ja = robot.parallel_jacobian(EXAMPLE_POSE)
+    sigma5 = [np.linalg.svd(np.delete(Ja, k, axis=1), compute_uv=False)[-1] for k in range(6)]
+    text = " ".join(_article(built_book, "book/where_and_what_kind").get_text(" ").split())
+    assert "fifth and smallest singular value" in text
+    assert f"{min(sigma5):.4f}" in text and min(sigma5) > 0
+
+
+def test_each_stored_benchmark_time_says_which_run_it_comes_from(built_book):
+    """Item 4: the study's benchmark figure and the cost chapter's table come from two stored
+    runs; each page gives the other run's time per entry, glued from its file."""
+    study_run = json.loads((ROOT / "notebooks" / "data" / "study_benchmark.json").read_text())
+    cost_run = json.loads((ROOT / "book" / "data" / "cost_benchmark.json").read_text())
+    study = " ".join(_prose(_article(built_book, "notebooks/study")).split())
+    cost = " ".join(_prose(_article(built_book, "book/cost")).split())
+    for page in (study, cost):
+        assert "study_benchmark.json" in page
+        assert f"{1e6 * study_run['literal_seconds_per_entry']:.0f} µs" in page
+    assert "cost_benchmark.json" in study
+    assert f"{1e6 * cost_run['literal_seconds_per_entry']:.0f} µs" in study
+    assert f"load average {cost_run['machine']['load_average']:.1f}" in study
+
+
+def test_the_nearly_singular_poses_torque_ratio_is_the_printed_one(built_book):
+    """Item 5: the prose's torque ratio at the nearly singular pose is the value printed."""
+    outputs = _cell_outputs(built_book, "notebooks/own_manipulator")
+    printed = re.search(r"\(torque ratio ([\d.]+) there\)", outputs)
+    prose = " ".join(_prose(_article(built_book, "notebooks/own_manipulator")).split())
+    said = re.search(r"ask the backup at A for ([\d.]+) times", prose)
+    assert printed and said and printed.group(1) == said.group(1), (printed, said)
+
+
+def test_the_timing_figures_alt_text_is_written_from_the_stored_times(built_book):
+    """Item 6: the alt text of the methods' timing figure is the one scaling_alt_text writes
+    from the stored run (no line is said to rise that falls)."""
+    from ftjam.plotting import scaling_alt_text
+
+    stored = json.loads((ROOT / "notebooks" / "data" / "study_benchmark.json").read_text())
+    _, alt = _figure(built_book, "notebooks/study", "fig-study-scaling")
+    assert alt == " ".join(scaling_alt_text(stored["comparison"]).split())
+
+
+def test_the_study_counts_the_other_methods_from_the_methods_list(built_book):
+    """Item 7: the study's introduction counts the other ways of choosing the axis from
+    ftjam.methods.METHODS."""
+    from ftjam.methods import METHODS
+
+    words = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
+    prose = " ".join(_prose(_article(built_book, "notebooks/study")).split())
+    m = re.search(r"against the (\w+) other ways of choosing the axis", prose)
+    assert m and m.group(1) == words[len(METHODS) - 1], m
+
+
+def test_the_pruning_margin_and_the_corner_rule_are_stated_as_they_hold():
+    """Items 10 and 11: the margin grows with log K (no "fixed margin"); the farthest-corner
+    rule is stated for polytopes, with what a curved region does."""
+    cost = (ROOT / "book" / "cost.md").read_text()
+    assert "fixed margin" not in cost and "M + \\log K" in cost
+    wk = (ROOT / "book" / "where_and_what_kind.md").read_text()
+    assert "always at a corner of a convex region" not in wk
+    assert "has no corners" in wk
+
+
+def test_the_poses_file_exercise_says_what_the_command_reads(built_book):
+    """Item 12: with --poses-file and no --poses the study reads every pose of the file; the
+    exercise says so, with the command's default for sampled poses glued."""
+    from ftjam.cli.study import DEFAULT_POSES
+
+    prose = " ".join(_prose(_article(built_book, "notebooks/study")).split())
+    assert "studies every pose of the file" in prose
+    assert f"the default of {DEFAULT_POSES} poses applies only to sampled poses" in prose
+
+
+def test_no_page_shows_a_raw_equation_label(built_book):
+    """Item 13: an equation is cited by its number, never by its label ("(jam-rate)",
+    "eq-jam-torque"), in prose or in the code shown."""
+    problems = []
+    for doc in toc_documents():
+        text = _article(built_book, doc).get_text(" ")
+        for m in re.finditer(r"\((?:eq-)?jam-[a-z]+\)|\beq-[a-z0-9]+(?:-[a-z0-9]+)*\b", text):
+            problems.append(f"{doc}: {text[max(0, m.start() - 40) : m.end() + 10]!r}")
+    assert not problems, "\n".join(problems)

@@ -338,3 +338,20 @@ def test_cli_study_refuses_a_bad_count_of_jams(capsys, args, message):
         cli_main(["study", "--poses", "2", *args])
     assert exc.value.code == 2
     assert message in capsys.readouterr().err
+
+
+def test_the_poses_help_says_a_poses_file_is_read_whole_by_default(capsys, tmp_path):
+    """``--poses`` with ``--poses-file``: the first N poses; without it, every pose of the file
+    (the default of sampled poses does not apply), as the help says."""
+    with pytest.raises(SystemExit):
+        cli_main(["study", "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert f"default {study_cli.DEFAULT_POSES})" in help_text
+    assert "(default: every pose of the file)" in help_text
+    poses = ftjam.study.sample_poses(study_cli.DEFAULT_POSES + 3, seed=1)
+    path = tmp_path / "poses.csv"
+    np.savetxt(path, poses, delimiter=",", header=",".join(ftjam.study.POSE_COLUMNS), comments="")
+    args = ["study", "--poses-file", str(path), "--branches", "0", "--locations", "A", "--json"]
+    assert cli_main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["c_t"] == study_cli.DEFAULT_POSES + 3, {k: out[k] for k in out if "pose" in k}

@@ -18,18 +18,19 @@ every point moves by at most ``delta``:
 * its direction turns by at most ``2 delta / l`` for two points ``l`` apart, which moves it by at
   most ``2 delta`` over a lever of ``l`` along it;
 
-so ``|B s|`` moves by at most ``c delta |F|`` with ``c`` = :data:`~ftjam.checks.PRECISION_LEVER`
-(4) for every unit axis ``s``, and by at most ``theta |B|`` by a turn of the wrench. The rule:
+so ``|B s|`` moves by at most ``lambda delta |F|`` with ``lambda`` =
+:data:`~ftjam.checks.PRECISION_LEVER` (4) for every unit axis ``s``, and by at most
+``theta |B|`` by a turn of the wrench. The rule:
 
 .. math::
 
     f_g(\mathbf{s}) = 0 \iff |B_g\,\mathbf{s}| \le \theta\,\lVert B_g\rVert
-    + c\,\delta\,\lVert F_g\rVert
+    + \lambda\,\delta\,\lVert F_g\rVert
 
 (``theta`` at least :data:`~ftjam.checks.TOL`; the ``delta`` term is 0 for a prismatic backup,
 whose row ``B = F^T R_r`` does not depend on its point). A case whose row meets it for every
-axis (``|B_g| (1 - theta) <= c delta |F_g|``) is unrestorable at that location. Unit-free: a
-ratio below ``c delta / L`` (``L`` the model's length scale) is zero for a jammed prismatic leg
+axis (``|B_g| (1 - theta) <= lambda delta |F_g|``) is unrestorable at that location. Unit-free: a
+ratio below ``lambda delta / L`` (``L`` the model's length scale) is zero for a jammed prismatic leg
 (whose ``d = |F|``), about ``1e-4`` for a catalogue model at six digits. The tests check the bound
 by perturbing every number of a description within its precision.
 
@@ -253,7 +254,7 @@ class RestorationRule:
         return max(TOL, self.angle_error)
 
     def floors(self, F_norm, backup="R"):
-        """The point term ``c delta |F_g|`` of the zero rule (0 for a prismatic backup).
+        """The point term ``lambda delta |F_g|`` of the zero rule (0 for a prismatic backup).
 
         Parameters
         ----------

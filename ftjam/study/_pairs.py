@@ -384,7 +384,7 @@ def branch_pair(
 
     **The zero rule for two columns** (:class:`ftjam.failure.RestorationRule`). Each backup
     column ``u_k = B_k s_k`` may move, within the input's precision, by at most ``e_k = theta
-    |B_k| + c delta |F|`` (the single rule's bound, ``|F|`` the largest force of a unit wrench
+    |B_k| + lambda delta |F|`` (the single rule's bound, ``|F|`` the largest force of a unit wrench
     of ``N``; no ``delta`` term for a slider), and a 2 x 2 determinant by at most ``e_1 |u_2| +
     e_2 |u_1| + e_1 e_2``: a ratio below that is zero. A location pair restores no case of a
     pose (a *zero case*) when even the largest determinant over all axes, ``sigma_max(M)``,
