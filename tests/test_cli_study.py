@@ -288,7 +288,10 @@ def test_the_location_search_ranks_a_revolute_point_and_a_slider_unit_free(capsy
     assert search["n_restored"] == search["K"] and search["restores_all"]
     assert cli_main(args + ["--search-location", "0", "--no-progress"]) == 0
     out = capsys.readouterr().out
-    assert "then the unit-free score (each ratio divided by L^e, L = 0.2)" in out
+    assert (
+        "then the unit-free score (the sum of log f over the cases with f > 0, each ratio "
+        "divided by L^e, L = 0.2)"
+    ) in out
     assert "  best: search" in out
 
 
