@@ -1263,8 +1263,8 @@ def test_each_stored_benchmark_time_says_which_run_it_comes_from(built_book):
     runs; each page gives the other run's time per entry, glued from its file."""
     study_run = json.loads((ROOT / "notebooks" / "data" / "study_benchmark.json").read_text())
     cost_run = json.loads((ROOT / "book" / "data" / "cost_benchmark.json").read_text())
-    study = " ".join(_prose(_article(built_book, "notebooks/study")).split())
-    cost = " ".join(_prose(_article(built_book, "book/cost")).split())
+    study = " ".join(_article(built_book, "notebooks/study").get_text(" ").split())
+    cost = " ".join(_article(built_book, "book/cost").get_text(" ").split())
     for page in (study, cost):
         assert "study_benchmark.json" in page
         assert f"{1e6 * study_run['literal_seconds_per_entry']:.0f} µs" in page
