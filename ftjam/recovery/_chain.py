@@ -67,7 +67,8 @@ class ReconfiguredBranch:
     r"""A branch after the jam: the jammed joint rigid, the backup a new active joint.
 
     The chain runs from the base through the joints of the branch in order, with the backup
-    inserted on link ``link`` (after joint ``link``, 1-based) and the jammed joint frozen. Its
+    inserted on link ``link`` (between joints ``link - 1`` and ``link``, counted from 0; before
+    joint 0 on the base) and the jammed joint frozen. Its
     six moving joints (the five that did not jam and the backup) have the screws they have at
     the jam (a revolute backup ``[a; a x (P - A)]``, a prismatic one ``[0; a]``); their values
     ``theta`` are measured from the jam (radians, or metres for a prismatic joint), so that

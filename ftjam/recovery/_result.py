@@ -301,8 +301,9 @@ class JamSimulation:
         """Points to draw every branch at every instant: base, joints, platform attachment.
 
         The jammed branch has its backup's point inserted where the backup sits in the chain
-        (after joint ``link``), before and after the jam; its joints are NaN at an instant
-        that is not followed (there is no configuration to draw).
+        (between joints ``link - 1`` and ``link``, counted from 0), before and after the jam;
+        its joints are NaN at an instant that is not followed (there is no configuration to
+        draw).
 
         Returns
         -------

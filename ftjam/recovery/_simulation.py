@@ -207,7 +207,8 @@ def simulate_jam(
     act_n = act_h.copy()
     act_n[slot] = slider
 
-    # -- the jam and the new chain: the backup inserted after joint k_link, the jammed joint rigid
+    # -- the jam and the new chain: the backup between joints k_link - 1 and k_link, the jammed
+    # joint rigid
     ch = model.chains(jam_pose)
     axes_b, points_b = ch.axes[branch], ch.points[branch]
     q_jam = ch.q[branch].copy()
