@@ -14,10 +14,13 @@ Objectives (``objective=``)
     weight at the axis ``s``, eq. 20), maximized over the point *and* the axis jointly, with
     the closed-form gradient of :func:`ftjam.link_cases.log_ratio_sum_gradient`.
 ``"paper"``
-    ``log w_opt(x)`` of eq. (20) at the paper's ``s_opt(x)`` of eq. (18), through
-    :func:`ftjam.combination.combine` (the library's ``s_opt``): the measure the study ranks
-    locations by. ``s_opt(x)`` is only piecewise smooth in ``x`` (the realignment switches),
-    so this objective is differentiated numerically.
+    ``log w_opt(x)`` of eq. (20) at the library's ``s_opt(x)``, the measure the study ranks
+    locations by: :func:`ftjam.combination.combine`'s axis, eqs. (13)-(18) with the senses
+    realigned robustly where the paper's choice of eq. (17) is fragile, so it can differ from
+    eq. (18) taken literally (``paper_s_opt`` of
+    :class:`ftjam.combination.CombineResult`).
+    ``s_opt(x)`` is only piecewise smooth in ``x`` (the realignment switches), so this
+    objective is differentiated numerically.
 
 The search: a dense sample of the region, then multi-start local optimization
 (``scipy.optimize.minimize``, SLSQP, with the region's linear constraints) from the best
