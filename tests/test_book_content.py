@@ -1460,3 +1460,116 @@ def test_no_page_shows_a_raw_equation_label(built_book):
         for m in re.finditer(r"\((?:eq-)?jam-[a-z]+\)|\beq-[a-z0-9]+(?:-[a-z0-9]+)*\b", text):
             problems.append(f"{doc}: {text[max(0, m.start() - 40) : m.end() + 10]!r}")
     assert not problems, "\n".join(problems)
+
+
+# -- the third reading (issue 30): the findings of two fresh readers, each kind a check --------
+
+#: Claims the readers found untrue, each by the page that made it; none may return.
+RETIRED_CLAIMS = (
+    ("book/where_and_what_kind.md", "not the ranking within one unit"),
+    ("book/where_and_what_kind.md", "poor everywhere against good almost everywhere"),
+    ("book/after_the_jam.md", "link $k$ the one after the $k$-th joint"),
+    ("book/after_the_jam.md", "between joint $k$ and joint $k + 1$"),
+    ("book/after_the_jam.md", "its Jacobian becomes singular and Newton's method"),
+    ("book/two_jams.md", "a value no pair reaches"),
+    ("book/single_case.md", "Every axis the book\nprints goes through this rule"),
+    ("notebooks/study.ipynb", "So does the best single axis"),
+    ("notebooks/study.ipynb", "the fixed costs hide the growth"),
+    ("notebooks/axis_sets.ipynb", "The choice is close to a tie"),
+    ("notebooks/one_failure.ipynb", "is a smooth field on the unit sphere"),
+    ("notebooks/one_failure.ipynb", "does no work on any rotation about"),
+    ("notebooks/own_manipulator.ipynb", "There and the literal"),
+)
+
+
+def _source_text(path):
+    """The text of a chapter: a MyST file as it is, a notebook's cells joined."""
+    text = (ROOT / path).read_text()
+    if path.endswith(".ipynb"):
+        text = "\n".join("".join(c["source"]) for c in json.loads(text)["cells"])
+    return text
+
+
+@pytest.mark.parametrize(("path", "claim"), RETIRED_CLAIMS)
+def test_no_retired_claim_returns(path, claim):
+    assert claim not in _source_text(path)
+
+
+def test_the_paper_objectives_axis_is_described_as_combines():
+    """The location search's objective="paper" scores combine()'s s_opt (robustly realigned),
+    not eq. (18) taken literally: the API notes and the chapter say the same."""
+    import ftjam.design
+
+    doc = " ".join(ftjam.design.__doc__.split())
+    assert "at the paper's ``s_opt(x)`` of eq. (18)" not in doc
+    assert "at the library's ``s_opt(x)``" in doc and "paper_s_opt" in doc
+    wk = " ".join(_source_text("book/where_and_what_kind.md").split())
+    assert '`objective="paper"`, $\\log w_{opt}$ of eq. {eq}`eq-20` at the library\'s' in wk
+
+
+def test_the_studys_stored_methods_and_growth_are_the_stored_runs(built_book):
+    """The study's introduction says how far each method of the stored run got, and its cost
+    section gives the paper line's growth against K^2's and best_single's, from the file."""
+    stored = json.loads((ROOT / "notebooks" / "data" / "study_benchmark.json").read_text())
+    rows = stored["comparison"]
+    prose = _flat(_prose(_article(built_book, "notebooks/study")))
+    text = _flat(_article(built_book, "notebooks/study").get_text(" "))
+    for method in {r["method"] for r in rows} - {"paper"}:
+        last = max(r["c_t"] for r in rows if r["method"] == method and r["status"] == "ok")
+        said = re.search(rf"{method}[^.;]*? up to c_t = ([\d,]+)", text)
+        assert said and said.group(1) == f"{last:,}", (method, said and said.group(0))
+
+    def sec(c_t, method):
+        return next(r["seconds"] for r in rows if r["c_t"] == c_t and r["method"] == method)
+
+    K = {r["c_t"]: r["K"] for r in rows}
+    assert f"by a factor of {sec(10_000, 'paper') / sec(1_000, 'paper'):.0f}" in prose
+    assert f"{(K[10_000] / K[1_000]) ** 2:.0f}" in prose
+    for c_t in (1_000, 10_000):
+        assert f"{1e9 * sec(c_t, 'paper') / K[c_t] ** 2:.1f} ns" in prose
+    assert f"{sec(10_000, 'best_single') / sec(1_000, 'best_single'):.0f}" in prose
+
+
+def test_the_best_location_of_each_leg_is_the_printed_one(built_book):
+    """The prose's best location per leg is the one the cell prints for that leg."""
+    outputs = _cell_outputs(built_book, "notebooks/own_manipulator")
+    prose = _flat(_prose(_article(built_book, "notebooks/own_manipulator")))
+    printed = re.findall(r"best location of each leg: (\[[^\]]*\])", outputs)
+    assert len(printed) >= 3, printed
+    for legs_text in printed[1:3]:  # the Gough-Stewart and the 6-RUS
+        legs = [s.strip(" '") for s in legs_text.strip("[]").split(",")]
+        if len(set(legs)) == 1:
+            assert f"{legs[0]} on every leg" in prose
+            continue
+        for name in dict.fromkeys(legs):
+            numbers = [str(i + 1) for i, n in enumerate(legs) if n == name]
+            listed = (
+                numbers[0] if len(numbers) == 1 else ", ".join(numbers[:-1]) + " and " + numbers[-1]
+            )
+            assert f"{name} on leg{'s' if len(numbers) > 1 else ''} {listed}" in prose, name
+
+
+def test_the_worked_examples_counts_add_up_and_match_its_heading(built_book):
+    """rail_home's restored, marginal and unrestorable counts are all its cases, and the
+    heading's "restored at most poses" holds for them."""
+    prose = _flat(_prose(_article(built_book, "book/where_and_what_kind")))
+    assert "marginal everywhere against restored at most poses" in prose
+    m = re.search(r"restores (\d+) of its (\d+) cases within the band .*? (\d+) are marginal and "
+                  r"(\d+) unrestorable", prose)  # fmt: skip
+    assert m, "the worked example's counts"
+    restored, K, marginal, zero = (int(g) for g in m.groups())
+    assert restored + marginal + zero == K and 2 * restored > K
+
+
+def test_the_equal_sigma_5_are_explained_by_J_as_singular_values(built_book):
+    """The six equal sigma_5 of J_a,-j: the page prints J_a's singular values as computed, and
+    the interlacing bounds every sigma_5 by J_a's two smallest."""
+    from ftjam.model import EXAMPLE_POSE
+
+    Ja = ftjam.example_manipulator().parallel_jacobian(EXAMPLE_POSE)
+    sv = np.linalg.svd(Ja, compute_uv=False)
+    sigma5 = np.array([np.linalg.svd(np.delete(Ja, k, 1), compute_uv=False)[-1] for k in range(6)])
+    assert np.all(sigma5 >= sv[5] * (1 - ftjam.checks.TOL))
+    assert np.all(sigma5 <= sv[4] * (1 + ftjam.checks.TOL))
+    prose = _flat(_prose(_article(built_book, "book/where_and_what_kind")))
+    assert ", ".join(f"{v:.4f}" for v in sv) in prose
