@@ -1573,3 +1573,19 @@ def test_the_equal_sigma_5_are_explained_by_J_as_singular_values(built_book):
     assert np.all(sigma5 <= sv[4] * (1 + ftjam.checks.TOL))
     prose = _flat(_prose(_article(built_book, "book/where_and_what_kind")))
     assert ", ".join(f"{v:.4f}" for v in sv) in prose
+
+
+def test_the_introduction_lists_every_chapter_beyond_the_paper():
+    """The introduction's "How the book is organized" links every chapter of the part "Beyond
+    the paper" of _toc.yml (a chapter added there and not here fails)."""
+    import yaml
+
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    (part,) = [p for p in toc["parts"] if p["caption"] == "Beyond the paper"]
+    intro = (ROOT / "book" / "intro.md").read_text()
+    section = intro.split("## How the book is organized", 1)[1].split("\n## ", 1)[0]
+    beyond = section.split("**Beyond the paper**", 1)[1].split("\n- **", 1)[0]
+    for chapter in part["chapters"]:
+        name = chapter["file"]
+        target = name.removeprefix("book/") if name.startswith("book/") else f"../{name}"
+        assert f"{{doc}}`{target}`" in beyond, name

@@ -131,7 +131,10 @@ def plot_baseline_times(rows, timeout=None, ax=None):
     late = [(r["poses"], r["lagrange_seconds"]) for r in rows if r["status"] != "ok"]
     alg = [(r["poses"], max(r["algebraic_seconds"], 1e-6)) for r in rows]
     (ln,) = ax.plot(
-        *zip(*ok, strict=True), "o-", color="C3", label="Lagrange (Hassan and Notash, 2004b)"
+        *zip(*ok, strict=True),
+        "o-",
+        color="C3",
+        label="Lagrange (this package's reading of Hassan and Notash, 2004b)",
     )
     ln.set_gid("lagrange")
     if late:
