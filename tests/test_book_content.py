@@ -1516,7 +1516,7 @@ def test_the_studys_stored_methods_and_growth_are_the_stored_runs(built_book):
     text = _flat(_article(built_book, "notebooks/study").get_text(" "))
     for method in {r["method"] for r in rows} - {"paper"}:
         last = max(r["c_t"] for r in rows if r["method"] == method and r["status"] == "ok")
-        said = re.search(rf"{method}[^.;]*? up to c_t = ([\d,]+)", text)
+        said = re.search(rf"{method}[^.;]*? up to ([\d,]+) poses?\b", text)
         assert said and said.group(1) == f"{last:,}", (method, said and said.group(0))
 
     def sec(c_t, method):
