@@ -1539,14 +1539,14 @@ def test_the_best_location_of_each_leg_is_the_printed_one(built_book):
     for legs_text in printed[1:3]:  # the Gough-Stewart and the 6-RUS
         legs = [s.strip(" '") for s in legs_text.strip("[]").split(",")]
         if len(set(legs)) == 1:
-            assert f"{legs[0]} on every leg" in prose
+            assert f"{legs[0]} on every branch" in prose
             continue
         for name in dict.fromkeys(legs):
-            numbers = [str(i + 1) for i, n in enumerate(legs) if n == name]
+            numbers = [str(i) for i, n in enumerate(legs) if n == name]
             listed = (
                 numbers[0] if len(numbers) == 1 else ", ".join(numbers[:-1]) + " and " + numbers[-1]
             )
-            assert f"{name} on leg{'s' if len(numbers) > 1 else ''} {listed}" in prose, name
+            assert f"{name} on branch{'es' if len(numbers) > 1 else ''} {listed}" in prose, name
 
 
 def test_the_worked_examples_counts_add_up_and_match_its_heading(built_book):
