@@ -403,8 +403,8 @@ def paper_score_at(cases, x):
     Returns
     -------
     log_w_opt : float
-        ``-inf`` when some case is not restored (a zero row, or a zero ratio at ``s_opt``,
-        within the input's precision).
+        ``-inf`` when some case is unrestorable (``f = 0``: a zero row, or a zero ratio at
+        ``s_opt``, within the input's precision).
     s_opt : numpy.ndarray, shape (3,) or None
     """
     B = cases.rows(check_array(x, "x", shape=(3,)))

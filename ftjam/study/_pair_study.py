@@ -23,7 +23,7 @@ __all__ = ["PairStudyResult", "run_pair_study", "pair_table", "PAIR_SCORE_HEADER
 #: The header line of :func:`pair_table`.
 PAIR_SCORE_HEADER = (
     "score: the sum of log f over a pair's restored cases, per case (f the pair's ratio of "
-    "determinants, unit-free); higher is better, -inf when some case is not restored"
+    "determinants, unit-free); higher is better, -inf when some case is unrestorable (f = 0)"
 )
 
 

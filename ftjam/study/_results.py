@@ -571,7 +571,7 @@ def _pruning_summary(r):
 #: The header line of :func:`location_table`: what the score is and which way is better.
 SCORE_HEADER = (
     "score: log w_opt / K, eq. (20) per case, the mean natural log of the ratios of eq. (12) "
-    "at s_opt; higher is better, -inf when some case is not restored"
+    "at s_opt; higher is better, -inf when some case is unrestorable (f = 0)"
 )
 
 
@@ -611,7 +611,7 @@ def location_table(study, branch, header=True):
     >>> study = run_study([EXAMPLE_POSE], locations=[LOCATION_A])
     >>> print(location_table(study, 0))  # doctest: +NORMALIZE_WHITESPACE
     score: log w_opt / K, eq. (20) per case, the mean natural log of the ratios of eq. (12)
-    at s_opt; higher is better, -inf when some case is not restored
+    at s_opt; higher is better, -inf when some case is unrestorable (f = 0)
     restored: f > 0 beyond the input's precision (points within 4.3e-06, directions within
     4.3e-05 rad) and a backup rate <= 10 x, torque <= 10 x the jammed joint's (eq. 23;
     unit-free, L = 0.2); marginal: f > 0 outside that band; unrestorable: f = 0
