@@ -55,9 +55,12 @@ CHUNK_COLUMNS = 64
 #: vanish whatever ``d`` is (the test suite makes a pose of the example singular and checks each
 #: of these). What it does change is the score: ``log w_opt`` and ``log w_opt / K`` grow by the
 #: pose's large ``log f``, which says that the healthy branch is poor there, not that a backup is
-#: good. Near a singular branch (an actuation singularity: ``J_a^-1`` loses rank and
-#: ``|det J_a|`` grows without bound) the pose is not a usable task pose at all, and the
-#: literal two-determinant path of eq. (12) loses about ``log10 kappa`` digits. ``10^4`` lies
+#: good. Near a singular branch (its Jacobian loses rank: the rows ``N^T / (N^T c_j)`` of
+#: ``iJ^-1`` grow like ``1 / d``, so ``J_a^-1`` is unbounded and ``|det J_a|`` tends to 0, which
+#: makes ``f = |det J_-j+r,a / det J_a|`` large; not to be confused with an actuation singularity,
+#: where ``J_a^-1`` loses rank and ``|det J_a|`` grows without bound) the pose is not a usable
+#: task pose at all, and the literal two-determinant path of eq. (12) loses about
+#: ``log10 kappa`` digits. ``10^4`` lies
 #: far above the branch Jacobians of the catalogue's manipulators in their documented
 #: workspaces and below the inverse kinematics' singularity cut-off (``1 / sqrt(TOL)``), so it
 #: separates the poses that are merely reachable from the ones that are usable.
