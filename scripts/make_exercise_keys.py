@@ -20,6 +20,7 @@ Every exercise with a check cell must have an answer, and every answer a check c
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import re
@@ -130,13 +131,131 @@ def run_solutions(path, timeout=900):
     return found
 
 
-def collect_answers(paths=None, jobs=2):
+# -- the answers of a run that executed the chapters anyway (the book build, nbval) -----------
+
+#: The environment variable naming the folder where the kernels of a recording run write what
+#: they executed (:func:`recording_environment`).
+ANSWER_LOG_ENV = "FTJAM_ANSWER_LOG"
+
+#: IPython startup code of a recording run: after every cell, one line of JSON in the kernel's
+#: own file: the hash of the cell's code and, when the cell assigns the name ``answer``, the
+#: answer (:func:`ftjam.exercises.as_answer`). It prints nothing and never raises, so the
+#: outputs of the run are the same as without it.
+RECORDER = """\
+def _ftjam_record_answers():
+    import ast, hashlib, json, os
+
+    ip = get_ipython()
+    log = os.path.join(os.environ[{env!r}], "kernel-%d.jsonl" % os.getpid())
+
+    def assigns_answer(code):
+        try:
+            tree = ast.parse(ip.transform_cell(code))
+        except Exception:
+            return False
+        return any(isinstance(n, ast.Name) and n.id == "answer" and isinstance(n.ctx, ast.Store)
+                   for n in ast.walk(tree))
+
+    def record(result):
+        try:
+            code = result.info.raw_cell if result.info is not None else ""
+            entry = {{"cell": hashlib.sha256(code.strip().encode()).hexdigest()}}
+            if assigns_answer(code) and ip.user_ns.get("answer") is not None:
+                try:
+                    import ftjam.exercises as fx
+                    a = fx.as_answer(ip.user_ns["answer"])
+                    entry["answer"] = {{"value": a.value.tolist(), "sense": a.sense,
+                                       "rtol": a.rtol}}
+                except Exception as exc:
+                    entry["answer"] = {{"error": repr(exc)}}
+            with open(log, "a", encoding="utf-8") as f:
+                f.write(json.dumps(entry) + "\\n")
+        except Exception:
+            pass
+
+    ip.events.register("post_run_cell", record)
+
+
+_ftjam_record_answers()
+del _ftjam_record_answers
+"""
+
+
+def recording_environment(log):
+    """The environment variables under which every IPython kernel records its cells and answers
+    in the folder ``log`` (created, with an IPython directory whose startup file is
+    :data:`RECORDER`). A run that executes the chapters anyway (the book build) gives their
+    answers to :func:`recorded_answers` instead of a second execution."""
+    log = Path(log)
+    startup = log / "ipython" / "profile_default" / "startup"
+    startup.mkdir(parents=True, exist_ok=True)
+    (startup / "00-ftjam-answers.py").write_text(RECORDER.format(env=ANSWER_LOG_ENV))
+    return {ANSWER_LOG_ENV: str(log), "IPYTHONDIR": str(log / "ipython")}
+
+
+def _cell_hash(source):
+    return hashlib.sha256(source.strip().encode()).hexdigest()
+
+
+def solution_cells(nb):
+    """``{label: [k, ...]}``: the indices among the code cells of ``nb`` of each gated
+    solution's cells (the check cells, before the solutions, in none)."""
+    blocks, label, k = {}, None, 0
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            if label is not None:
+                blocks[label].append(k)
+            k += 1
+            continue
+        if cell.cell_type != "markdown":
+            continue
+        for kind, name in _DIRECTIVE.findall(cell.source):
+            if kind == "solution-start":
+                label = name
+                blocks[label] = []
+            else:
+                label = None
+    return blocks
+
+
+def recorded_answers(path, log):
+    """``{label: record}`` of one chapter's solutions, as :func:`run_solutions` gives them, from
+    a recording run (:func:`recording_environment`) in ``log`` that executed every code cell of
+    the chapter in one kernel, in order; ``None`` when no kernel there did.
+
+    A solution's answer is the value of ``answer`` after the last of its cells that assigns it
+    (the script's own run resets ``answer`` before each solution and reads it after it)."""
+    path = Path(path)
+    nb = read_notebook(path)
+    hashes = [_cell_hash(c.source) for c in nb.cells if c.cell_type == "code"]
+    for kernel in sorted(Path(log).glob("kernel-*.jsonl")):
+        entries = [json.loads(line) for line in kernel.read_text(encoding="utf-8").splitlines()]
+        if [e["cell"] for e in entries] != hashes:
+            continue
+        found = {}
+        for label, cells in solution_cells(nb).items():
+            given = [entries[k]["answer"] for k in cells if "answer" in entries[k]]
+            if not given:
+                continue
+            if "error" in given[-1]:
+                raise RuntimeError(f"{label}: the answer is not an answer: {given[-1]['error']}")
+            found[label] = {**given[-1], "source": _source_name(path)}
+        return found
+    return None
+
+
+def collect_answers(paths=None, jobs=2, recorded=None):
     """``{label: record}`` for every solution that computes an answer: ``value`` (a list),
     ``sense``, ``rtol`` and ``source`` (the chapter). Raises ``RuntimeError`` when a check cell
-    has no answer or an answer no check cell."""
+    has no answer or an answer no check cell.
+
+    ``recorded`` maps chapters (paths among ``paths``) to their answers already found by
+    :func:`recorded_answers`; only the other chapters are executed."""
     paths = sources() if paths is None else list(paths)
+    recorded = {Path(p).resolve(): found for p, found in (recorded or {}).items()}
+    todo = [p for p in paths if Path(p).resolve() not in recorded]
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        results = list(pool.map(run_solutions, paths))
+        results = list(recorded.values()) + list(pool.map(run_solutions, todo))
     answers = {}
     for found in results:
         answers.update(found)

@@ -30,6 +30,7 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import make_exercise_keys
 import numpy as np
 import pytest
 import yaml
@@ -418,6 +419,10 @@ BOOK_BUILD_MPLBACKEND = "Agg"
 BOOK_BUILD_FRAMES = 12
 
 
+#: The folder of the session's book build (under its output root) where its kernels record the
+#: exercises' answers (``scripts/make_exercise_keys.py``, :func:`recording_environment`).
+BOOK_ANSWER_LOG = "answers"
+
 #: The PDF of the session's book build, being printed in the background: {output root: future}.
 _BOOK_PDFS = {}
 
@@ -468,6 +473,9 @@ def book_build(tmp_path_factory, request):
     # book must not depend on it (its extension removes it before the kernels start)
     env = {**os.environ, "MPLBACKEND": BOOK_BUILD_MPLBACKEND}
     env["FTJAM_BOOK_FRAMES"] = str(BOOK_BUILD_FRAMES)
+    # every kernel records its cells and the solutions' answers (the exercises' keys are checked
+    # against the answers of the very executions the book shows, not of a second run)
+    env.update(make_exercise_keys.recording_environment(out / BOOK_ANSWER_LOG))
     result = subprocess.run(
         cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900, check=False
     )

@@ -11,6 +11,7 @@ data's.
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 import struct
@@ -39,8 +40,35 @@ FIGURES_FIXED_ELSEWHERE = frozenset(
 )
 
 
+@functools.lru_cache(maxsize=None)
+def _parsed(path):
+    return BeautifulSoup(path.read_text(), "html.parser")
+
+
 def _soup(built_book, doc):
-    return BeautifulSoup((built_book / f"{doc}.html").read_text(), "html.parser")
+    """The parsed page of ``doc``, parsed once per session (read only: copy it to change it)."""
+    return _parsed(built_book / f"{doc}.html")
+
+
+#: What :func:`_prose` leaves out: code, code outputs and math.
+PROSE_SKIP = "pre, div.cell_output, div.cell_input, code, span.math, div.math"
+
+
+def _text_without(element, skip):
+    """``element.get_text(" ", strip=True)`` without the strings inside the nodes that the CSS
+    selector ``skip`` selects (the element itself is never left out), and without copying it."""
+    left_out = {id(node) for node in element.select(skip)}
+    parts = []
+    for string in element.strings:
+        node, inside = string.parent, False
+        while node is not None and node is not element:
+            if id(node) in left_out:
+                inside = True
+                break
+            node = node.parent
+        if not inside and string.strip():
+            parts.append(string.strip())
+    return " ".join(parts)
 
 
 def _article(built_book, doc):
@@ -58,10 +86,7 @@ def _png_width(path):
 
 def _prose(element):
     """The text of ``element`` without code, code outputs and math."""
-    copy = BeautifulSoup(str(element), "html.parser")
-    for node in copy.select("pre, div.cell_output, div.cell_input, code, span.math, div.math"):
-        node.decompose()
-    return copy.get_text(" ", strip=True).replace("\u2019", "'")  # smart quotes
+    return _text_without(element, PROSE_SKIP).replace("\u2019", "'")  # smart quotes
 
 
 # -- figures ---------------------------------------------------------------------------------
@@ -854,10 +879,8 @@ def test_the_singularities_of_J_a_are_told_apart():
 
 def _text_with_code(element):
     """The text of ``element`` without code cells, outputs and math, inline code kept."""
-    copy = BeautifulSoup(str(element), "html.parser")
-    for node in copy.select("pre, div.cell_output, div.cell_input, span.math, div.math"):
-        node.decompose()
-    return copy.get_text(" ", strip=True).replace("\u2019", "'")
+    skip = "pre, div.cell_output, div.cell_input, span.math, div.math"
+    return _text_without(element, skip).replace("\u2019", "'")
 
 
 def test_simulate_jams_default_axis_is_described_as_combines(built_book):
@@ -1033,10 +1056,7 @@ def _flat(text):
 
 def _flat_prose(element):
     """The text of ``element`` without code or code outputs, its math flattened (:func:`_flat`)."""
-    copy = BeautifulSoup(str(element), "html.parser")
-    for node in copy.select("pre, div.cell_output, div.cell_input"):
-        node.decompose()
-    return _flat(copy.get_text(" ", strip=True))
+    return _flat(_text_without(element, "pre, div.cell_output, div.cell_input"))
 
 
 def _cell_outputs(built_book, doc):
@@ -1149,7 +1169,7 @@ def test_the_location_chapter_types_no_count_or_length_by_hand(built_book):
     """Counts of poses and lengths in the location chapter's prose are glued: no spelled-out
     count ("nineteen sampled ones", "twenty poses") and no length in mm or µm outside a glued
     value."""
-    article = _article(built_book, "book/where_and_what_kind")
+    article = BeautifulSoup(str(_article(built_book, "book/where_and_what_kind")), "html.parser")
     for span in article.select("span.pasted-text"):
         span.replace_with("GLUED")
     prose = _prose(article)

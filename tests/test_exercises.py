@@ -368,15 +368,22 @@ def test_at_least_forty_exercises_carry_a_check_and_every_check_has_a_key():
 
 
 @pytest.fixture(scope="module")
-def solution_answers():
-    """Every solution's computed answer: each chapter with a checked exercise run once.
+def solution_answers(book_build):
+    """Every solution's computed answer: the chapters' from the session's book build (its
+    kernels record them: the answers of the executions the book shows), the notebooks' (which
+    the build does not execute) from one run of each.
 
-    The three tests that use it are marked ``book``, so that the test command's parts run the
-    chapters for the answers in one process only (test-book).
+    The three tests that use it are marked ``book`` (they run in test-book, with the build).
     """
     import make_exercise_keys
+    from conftest import BOOK_ANSWER_LOG
 
-    return make_exercise_keys.collect_answers()
+    log = book_build / BOOK_ANSWER_LOG
+    chapters = [p for p in make_exercise_keys.sources() if p.suffix == ".md"]
+    recorded = {p: make_exercise_keys.recorded_answers(p, log) for p in chapters}
+    missing = [p.name for p, found in recorded.items() if found is None]
+    assert not missing, f"the book build recorded no complete run of {missing}"
+    return make_exercise_keys.collect_answers(recorded=recorded)
 
 
 @pytest.mark.book
