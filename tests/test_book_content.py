@@ -40,7 +40,7 @@ FIGURES_FIXED_ELSEWHERE = frozenset(
 )
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _parsed(path):
     return BeautifulSoup(path.read_text(), "html.parser")
 

@@ -376,6 +376,7 @@ def solution_answers(book_build):
     The three tests that use it are marked ``book`` (they run in test-book, with the build).
     """
     import make_exercise_keys
+
     from conftest import BOOK_ANSWER_LOG
 
     log = book_build / BOOK_ANSWER_LOG
