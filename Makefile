@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test test-parts test-suite test-book test-rest test-rest-tests test-notebooks test-portable check check-notebooks check-derivations lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
+.PHONY: venv test test-parts test-suite test-book test-rest test-rest-a test-rest-b test-notebooks test-portable check check-notebooks check-derivations lint format book browser-deps lab lab-setup lab-extensions book-nosolutions pdf clean
 
 venv: $(STAMP)
 
@@ -53,20 +53,22 @@ pdf: venv browser-deps
 
 # `make test`: the venv (when missing), lint, then four parts at once, each part's output
 # printed when it is done, and at the end the wall time of the whole command:
-#   test-book       the tests of the book (pytest -m book: the build with -W -n that executes
-#                   every chapter, its animations drawn with 12 frames instead of the chapter's
-#                   36 (tests/conftest.py, FTJAM_BOOK_FRAMES), its pages, every page in headless
-#                   Chromium, the PDF);
-#   test-rest-tests the rest of the suite but the notebooks (pytest -m "not book" on the test
-#                   paths but notebooks/: unit, property, doctest, `python -m ftjam reproduce` and
-#                   `verify-derivations`, the lab);
-#   test-notebooks  every notebook under nbval (the rest's other part: `make test-rest` runs both);
+#   test-book       every notebook under nbval, then the tests of the book (pytest -m "book or
+#                   notebook": the build with -W -n that executes every chapter, its animations
+#                   drawn with 12 frames instead of the chapter's 36 (tests/conftest.py,
+#                   FTJAM_BOOK_FRAMES), its pages, every page in headless Chromium, the PDF, and
+#                   the exercise checks, whose answers the kernels of nbval and of the build
+#                   recorded: no chapter or notebook is executed a second time for them);
+#   test-rest-a     the rest of the suite (pytest -m "not book" on the test paths but
+#   test-rest-b     notebooks/: unit, property, doctest, `python -m ftjam reproduce` and
+#                   `verify-derivations`, the lab), in two halves of about the same cost: the
+#                   package's doctests, the README and tests/test_[a-m]*.py, and
+#                   tests/test_[n-z]*.py;
 #   test-portable   the portable check (below).
-# The first two are the longest chains (about 330 and 455 CPU-seconds on a 2-core machine of
-# CI's kind), one per core at normal priority; the last two (about 80 and 235) run under nice
-# and fill the gaps: about 1,100 CPU-seconds in all. Each part is one sequential chain: the
-# rest was one chain of about 540 CPU-seconds, which two cores could not finish within ten
-# minutes while it shared a core with the other parts.
+# The book's part is the longest chain (about 400 CPU-seconds on a 2-core machine of CI's kind):
+# it runs at normal priority, on a core of its own; the three others (about 250, 250 and 220)
+# run under nice, share the other core, and both once the book's part is done. Each part is one
+# sequential chain, and no chain is longer than half of the whole (about 1,150 CPU-seconds).
 NICE := nice -n 10
 
 test:
@@ -77,28 +79,35 @@ test:
 	exit $$status
 
 test-parts: venv lint browser-deps lab-setup
-	@$(MAKE) --no-print-directory -j4 --output-sync=target test-book test-rest-tests \
-		test-notebooks test-portable
+	@$(MAKE) --no-print-directory -j4 --output-sync=target test-book test-rest-a test-rest-b \
+		test-portable
 
-# The whole suite in one process (what `make test` runs as test-book and test-rest).
+# The whole suite in one process (the parts of `make test` but the portable check).
 test-suite: venv lab-setup
 	$(BIN)/python -m pytest --durations=12
 
+# The notebooks come first on the command line, so that nbval runs them before the book's tests
+# read the answers their kernels recorded.
 test-book: venv lab-setup
-	$(BIN)/python -m pytest -m book --durations=12
+	$(BIN)/python -m pytest -m "book or notebook" --durations=12 notebooks tests
 
-# The rest of the suite (pytest -m "not book"), in two parts at once: the notebooks/ folder of
-# the test paths (testpaths in pyproject.toml) and the others (REST_PATHS).
-REST_PATHS := ftjam tests README.md
+# The rest of the suite (pytest -m "not book"): the test paths of pyproject.toml (testpaths)
+# but notebooks/, in two halves (REST_A and REST_B); `make test-rest` runs both and the
+# notebooks (test-notebooks), the whole suite but the book's tests.
+REST_A := ftjam README.md $(sort $(wildcard tests/test_[a-m]*.py))
+REST_B := $(sort $(wildcard tests/test_[n-z]*.py))
 
 test-rest: venv lab-setup
-	@$(MAKE) --no-print-directory -j2 --output-sync=target test-rest-tests test-notebooks
+	@$(MAKE) --no-print-directory -j3 --output-sync=target test-rest-a test-rest-b test-notebooks
 
-test-rest-tests: venv lab-setup
-	$(BIN)/python -m pytest -m "not book" --durations=12 $(REST_PATHS)
+test-rest-a: venv lab-setup
+	$(NICE) $(BIN)/python -m pytest -m "not book" -q --durations=12 $(REST_A)
+
+test-rest-b: venv lab-setup
+	$(NICE) $(BIN)/python -m pytest -m "not book" -q --durations=12 $(REST_B)
 
 test-notebooks: venv lab-setup
-	$(NICE) $(BIN)/python -m pytest -m "not book" notebooks --durations=12
+	$(BIN)/python -m pytest -m "not book" notebooks --durations=12
 
 # `make check`: the students' check of the derivations, in a few minutes: every notebook under
 # nbval (their stored outputs equal a fresh execution) and `verify-derivations` (the paper's

@@ -371,7 +371,8 @@ def test_at_least_forty_exercises_carry_a_check_and_every_check_has_a_key():
 def solution_answers(book_build):
     """Every solution's computed answer: the chapters' from the session's book build (its
     kernels record them: the answers of the executions the book shows), the notebooks' (which
-    the build does not execute) from one run of each.
+    the build does not execute) from their nbval run in this session when there was one (its
+    kernels record them too), else from one run of each.
 
     The three tests that use it are marked ``book`` (they run in test-book, with the build).
     """
@@ -380,10 +381,19 @@ def solution_answers(book_build):
     from conftest import BOOK_ANSWER_LOG
 
     log = book_build / BOOK_ANSWER_LOG
-    chapters = [p for p in make_exercise_keys.sources() if p.suffix == ".md"]
+    paths = make_exercise_keys.sources()
+    chapters = [p for p in paths if p.suffix == ".md"]
     recorded = {p: make_exercise_keys.recorded_answers(p, log) for p in chapters}
     missing = [p.name for p, found in recorded.items() if found is None]
     assert not missing, f"the book build recorded no complete run of {missing}"
+    # the notebooks' answers as nbval's kernels recorded them in this run (the root conftest.py),
+    # when nbval ran them before (``make test`` runs them first); the others are executed
+    nbval_log = os.environ[make_exercise_keys.ANSWER_LOG_ENV]
+    for p in paths:
+        if p.suffix == ".ipynb":
+            found = make_exercise_keys.recorded_answers(p, nbval_log)
+            if found is not None:
+                recorded[p] = found
     return make_exercise_keys.collect_answers(recorded=recorded)
 
 

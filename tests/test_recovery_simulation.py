@@ -197,23 +197,32 @@ def test_the_jam_between_two_instants_freezes_the_joint_at_the_interpolated_pose
     [("paper-3rrrs", "A", 0), ("gough-stewart", "base_out", 2), ("6-rus", "crank_mid", 0)],
 )
 def test_rates_agree_with_finite_differences_on_a_fine_path(name, location, joint):
+    """The joint and backup rates are the derivatives of the joint values and the backup's
+    angle: fourth-order central differences on a path of 501 uniform instants, which err by
+    about 1e-7 of the largest rate (second-order ones on 2001 instants err by about 1e-5)."""
     model = MODELS[name]
-    poses, times = circle_path(model, n=2001)
-    sim = simulate_jam(model, poses, times, branch=0, joint=joint, at=times[600], location=location)
+    poses, times = circle_path(model, n=501)
+    sim = simulate_jam(model, poses, times, branch=0, joint=joint, at=times[150], location=location)
     assert sim.followed.all(), sim.failures()[:3]
-    inner = slice(10, -10)  # away from the ends of the splines (their end conditions)
+    h = times[1] - times[0]
+    np.testing.assert_allclose(np.diff(times), h, rtol=1e-9)  # the stencil needs a uniform step
 
     def fd(x):
-        return np.gradient(x, times, axis=0)[inner]
+        """(x[i-2] - 8 x[i-1] + 8 x[i+1] - x[i+2]) / 12 h at every instant i (NaN at the ends)."""
+        out = np.full_like(x, np.nan)
+        out[2:-2] = (x[:-4] - 8.0 * x[1:-3] + 8.0 * x[3:-1] - x[4:]) / (12.0 * h)
+        return out
 
     scale = np.abs(sim.joint_rates).max()
-    jump = [sim.jam_index - 1, sim.jam_index]  # the rates jump at the switch
-    keep = np.setdiff1d(np.arange(sim.T)[inner], jump) - 10
+    # away from the ends of the splines (their end conditions) and from the switch, where the
+    # rates jump: no stencil may reach across it
+    jump = np.arange(sim.jam_index - 2, sim.jam_index + 2)
+    keep = np.setdiff1d(np.arange(sim.T)[10:-10], jump)
     np.testing.assert_allclose(
-        fd(sim.joint_values)[keep], sim.joint_rates[inner][keep], atol=1e-5 * scale
+        fd(sim.joint_values)[keep], sim.joint_rates[keep], rtol=0, atol=1e-6 * scale
     )
     np.testing.assert_allclose(
-        fd(sim.backup_angle)[keep], sim.backup_rate[inner][keep], atol=1e-5 * scale
+        fd(sim.backup_angle)[keep], sim.backup_rate[keep], rtol=0, atol=1e-6 * scale
     )
     # the active rates are the actuated joints' rates: the backup in the jammed slot
     rates = sim.joint_rates.copy()

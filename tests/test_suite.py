@@ -39,26 +39,74 @@ def _dry_run(*targets):
 
 def test_make_test_runs_the_book_the_rest_and_the_portable_check_and_says_its_wall_time():
     out = _dry_run("test")
-    assert "-m pytest -m book" in out, out
-    assert '-m pytest -m "not book" --durations=12 ftjam tests README.md\n' in out, out
-    assert '-m pytest -m "not book" notebooks --durations=12\n' in out, out
+    assert '-m pytest -m "book or notebook" --durations=12 notebooks tests\n' in out, out
+    assert len(re.findall(r'-m pytest -m "not book" -q --durations=12 ', out)) == 2, out
     # one run with both settings changed at once (Makefile: why it checks no less than two)
     assert "numeric_variants.py --only no-top-simd+one-thread " in out, out
     assert "ruff check ." in out, out
     assert re.search(r"^make test: passed in \d+ s of wall time$", out, re.M), out
 
 
-def test_the_rests_two_parts_are_the_test_paths_each_once():
-    """test-rest-tests and test-notebooks together run every test path of pyproject.toml that
-    the whole suite runs, and none twice (a path named on the command line is collected even
-    where ``--ignore`` names it, so the parts name their paths)."""
+def _paths_of(line):
+    return [p for p in line.split() if not p.startswith("-")]
+
+
+def _files(paths):
+    """The test paths named, the folder tests/ as its test files."""
+    out = []
+    for p in paths:
+        tests = p.rstrip("/") == "tests"
+        out += (
+            [f"tests/{f.name}" for f in sorted((ROOT / "tests").glob("test_*.py"))]
+            if tests
+            else [p]
+        )
+    return out
+
+
+def test_the_parts_of_make_test_run_every_test_path_once():
+    """The book's part (the notebooks first) and the rest's two halves together run every test
+    path of pyproject.toml that the whole suite runs, every test file of tests/ in exactly one
+    half (a path named on the command line is collected even where ``--ignore`` names it, so
+    the parts name their paths)."""
     line = re.search(r"^testpaths = \[(.*)\]$", (ROOT / "pyproject.toml").read_text(), re.M)
     testpaths = re.findall(r'"([^"]+)"', line.group(1))
-    assert "notebooks" in testpaths and len(testpaths) >= 3
-    out = _dry_run("test-rest")
-    parts = re.findall(r'-m pytest -m "not book" (.*)\n', out)
-    paths = [p for part in parts for p in part.split() if not p.startswith("--")]
-    assert len(parts) == 2 and sorted(paths) == sorted(testpaths), out
+    assert testpaths[0] == "notebooks" and "tests" in testpaths and len(testpaths) >= 4
+    out = _dry_run("test")
+    book = re.search(r'-m pytest -m "book or notebook" --durations=12 (.*)\n', out).group(1)
+    assert _paths_of(book) == ["notebooks", "tests"]  # nbval first, the book's tests after
+    halves = [
+        _paths_of(p) for p in re.findall(r'-m pytest -m "not book" -q --durations=12 (.*)\n', out)
+    ]
+    assert len(halves) == 2 and all(halves)
+    rest = [p for half in halves for p in _files(half)]
+    others = [p for p in testpaths if p not in ("notebooks", "tests")]
+    expected = sorted(others + _files(["tests"]))
+    assert sorted(rest) == expected, (sorted(set(expected) - set(rest)), out)
+    assert len(rest) == len(set(rest))
+    rest_target = _dry_run("test-rest")
+    assert '-m pytest -m "not book" notebooks --durations=12\n' in rest_target, rest_target
+
+
+def test_the_book_part_selects_every_notebook_cell_and_no_other_test():
+    """``-m "book or notebook"`` selects nbval's cells (marked ``notebook`` by the root
+    conftest.py) and, of a file of tests without the book's fixtures, nothing: the notebooks are
+    checked by the book's part and only there."""
+    import sys
+
+    cmd = [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:randomly"]
+    cmd += ["-m", "book or notebook", "notebooks/one_failure.ipynb", "tests/test_screws.py"]
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
+    ids = [line for line in done.stdout.splitlines() if "::" in line]
+    n_cells = sum(
+        cell["cell_type"] == "code"
+        for cell in __import__("json").loads(
+            (ROOT / "notebooks" / "one_failure.ipynb").read_text()
+        )["cells"]
+    )
+    assert len(ids) == n_cells and all(
+        i.startswith("notebooks/one_failure.ipynb::Cell") for i in ids
+    ), done.stdout
 
 
 def test_make_check_runs_every_notebook_and_verify_derivations_and_nothing_else():
