@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import ftjam
+from conftest import arrays, rotations, unit_rows
 
 CATALOGUE = {name: ftjam.builtin_manipulator(name) for name in ftjam.builtin_manipulators()}
 
@@ -82,3 +85,37 @@ def test_the_old_dictionary_access_warns_and_gives_the_attribute():
         np.testing.assert_array_equal(fk["P"], fk.P)
     with pytest.warns(DeprecationWarning), pytest.raises(KeyError, match="J"):
         fk["J"]
+
+
+# -- one chain: the fast path gives the batched path's numbers to the last bit ------------------
+
+
+@st.composite
+def _one_chain(draw):
+    """One chain of six joints (unit axes, points, some prismatic), joint values and platform."""
+    axes = draw(unit_rows(6))
+    points = draw(arrays((6, 3)))
+    prismatic = np.array(draw(st.lists(st.booleans(), min_size=6, max_size=6)))
+    theta = draw(arrays((1, 6), -4.0, 4.0))
+    M_R = draw(rotations)
+    M_p, base = draw(arrays(3)), draw(arrays(3))
+    return theta, axes[None], points[None], prismatic[None], base[None], M_R, M_p
+
+
+@given(_one_chain(), st.booleans())
+def test_one_chain_is_computed_bit_for_bit_as_in_a_batch(chain, links):
+    """``_poe`` of one chain (Python floats, the Newton steps of the simulation) and the batched
+    numpy path give identical arrays, prismatic joints and the link frames included."""
+    from ftjam.kinematics._forward import _poe_batch, _poe_one
+
+    one = _poe_one(*chain, links=links)
+    batch = _poe_batch(*chain, links=links)
+    for name in ("axes", "points", "R", "P", "link_R", "link_t"):
+        got, want = getattr(one, name), getattr(batch, name)
+        if want is None:
+            assert got is None, name
+            continue
+        assert got.shape == want.shape and got.dtype == want.dtype, name
+        np.testing.assert_array_equal(got, want, err_msg=name, strict=True)
+        # the same bits, signed zeros too
+        assert np.array_equal(np.signbit(got), np.signbit(want)), name

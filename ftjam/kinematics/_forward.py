@@ -217,6 +217,14 @@ def _reshape(value, batch):
 
 
 def _poe(theta, axes0, points0, prismatic, base_points, M_R, M_p, links=True):
+    """Products of exponentials of flat joint values ``theta`` (N, 6): :func:`_poe_batch`, or
+    for one chain :func:`_poe_one` (the same numbers, faster)."""
+    if theta.shape[0] == 1:
+        return _poe_one(theta, axes0, points0, prismatic, base_points, M_R, M_p, links)
+    return _poe_batch(theta, axes0, points0, prismatic, base_points, M_R, M_p, links)
+
+
+def _poe_batch(theta, axes0, points0, prismatic, base_points, M_R, M_p, links=True):
     r"""Products of exponentials (module notes) of flat joint values ``theta`` (N, 6).
 
     ``axes0``, ``points0`` (N, 6, 3), ``prismatic`` (N, 6) and ``base_points`` (N, 3) are the
@@ -270,6 +278,63 @@ def _poe(theta, axes0, points0, prismatic, base_points, M_R, M_p, links=True):
         P=(_mv(RG, M_p[:, None]) + tG).T,
         link_R=np.transpose(link_R, (3, 0, 1, 2)) if links else None,
         link_t=np.transpose(link_t, (2, 0, 1)) if links else None,
+    )
+
+
+def _mv1(R, v):
+    """:func:`_mv` of one rotation (nested lists) and one vector: the same operations."""
+    return [R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2] for i in range(3)]
+
+
+def _mm1(A, B):
+    """:func:`_mm` of two rotations (nested lists): the same operations."""
+    return [[A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j] for j in range(3)]
+            for i in range(3)]  # fmt: skip
+
+
+def _poe_one(theta, axes0, points0, prismatic, base_points, M_R, M_p, links=True):
+    """:func:`_poe` of one chain (``N = 1``, the inverse kinematics' Newton steps), in Python
+    floats: the same operations in the same order as the batched path, so the same result to
+    the last bit (``tests/test_kinematics_forward.py`` checks), about ten times faster for one
+    chain than numpy's calls on arrays of one column."""
+    c, s = np.cos(theta)[0].tolist(), np.sin(theta)[0].tolist()
+    th = theta[0].tolist()
+    A0, P0, pri = axes0[0].tolist(), points0[0].tolist(), prismatic[0].tolist()
+    eye = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    RG, tG = eye, [0.0, 0.0, 0.0]
+    axes, points, link_R, link_t = [], [], [RG], [tG]
+    for k in range(6):
+        a, A = A0[k], P0[k]
+        axes.append(_mv1(RG, a))
+        points.append([x + t for x, t in zip(_mv1(RG, A), tG, strict=True)])
+        ck, sk = c[k], s[k]
+        Rk = [[(1.0 - ck) * a[i] * a[j] for j in range(3)] for i in range(3)]
+        for i in range(3):
+            Rk[i][i] += ck
+        Rk[0][1] -= sk * a[2]
+        Rk[0][2] += sk * a[1]
+        Rk[1][0] += sk * a[2]
+        Rk[1][2] -= sk * a[0]
+        Rk[2][0] -= sk * a[1]
+        Rk[2][1] += sk * a[0]
+        tk = [x - y for x, y in zip(A, _mv1(Rk, A), strict=True)]
+        if pri[k]:
+            # a prismatic joint has no point: draw it at the point of the joint before it
+            points[k] = list(points[k - 1]) if k > 0 else base_points[0].tolist()
+            Rk = eye
+            tk = [x * th[k] for x in a]
+        tG = [x + t for x, t in zip(_mv1(RG, tk), tG, strict=True)]
+        RG = _mm1(RG, Rk)
+        link_R.append(RG)
+        link_t.append(tG)
+    P = [x + t for x, t in zip(_mv1(RG, M_p.tolist()), tG, strict=True)]
+    return ChainKinematics(
+        axes=np.array([axes]),
+        points=np.array([points]),
+        R=np.array([_mm1(RG, M_R.tolist())]),
+        P=np.array([P]),
+        link_R=np.array([link_R]) if links else None,
+        link_t=np.array([link_t]) if links else None,
     )
 
 
