@@ -15,6 +15,11 @@ sense="free", rtol=...)``); after each gated solution the script reads that name
 The check cells themselves (tagged ``exercise-check``) are not run here.
 
 Every exercise with a check cell must have an answer, and every answer a check cell.
+
+A run that executes the chapters anyway records their answers instead
+(:func:`recording_environment`: an IPython startup file that every kernel of the run loads):
+the test suite reads the answers of the book build's and of nbval's own executions
+(:func:`recorded_answers`) and executes here only what no kernel of the run executed.
 """
 
 from __future__ import annotations
