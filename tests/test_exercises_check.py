@@ -283,3 +283,31 @@ def test_the_script_refuses_a_check_without_an_answer(tmp_path):
         script.collect_answers([path], jobs=1)
     nb = nbformat.v4.new_notebook()
     assert script.checked_labels(nb) == []
+
+
+def test_a_recording_run_gives_the_answers_of_the_scripts_own_run(tmp_path, monkeypatch):
+    """A kernel started under the recording environment executes the chapter as it is
+    (nothing added; its check cell here prints instead of checking an exercise the package
+    does not have) and records the same answers as the script's instrumented run; the second
+    exercise's solution, which assigns no ``answer``, records none (the first one's value is
+    not carried over); a chapter that no kernel ran has no record."""
+    import nbclient
+
+    path = tmp_path / "chapter.md"
+    path.write_text(_CHAPTER.replace('check("ex-one", ...)', 'print("checked")'))
+    log = tmp_path / "log"
+    for name, value in script.recording_environment(log).items():
+        monkeypatch.setenv(name, value)
+    nb = script.read_notebook(path)
+    client = nbclient.NotebookClient(
+        nb, kernel_name="python3", timeout=120, resources={"metadata": {"path": str(tmp_path)}}
+    )
+    client.execute()
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
+    assert not any(o.get("output_type") == "error" for o in outputs)
+    assert not any(o.get("name") == "stderr" for o in outputs)  # the recorder prints nothing
+    assert len(list(log.glob("kernel-*.jsonl"))) == 1
+    assert script.recorded_answers(path, log) == script.run_solutions(path)
+    other = tmp_path / "other.md"
+    other.write_text(path.read_text().replace("answer = 2 * x", "answer = 3 * x"))
+    assert script.recorded_answers(other, log) is None  # its cells were never run
