@@ -25,14 +25,20 @@ format: venv
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-# Headless Chromium for the browser tests (Debian's package), installed when it is missing and
-# this runs as root with apt-get (a CI machine); otherwise the browser tests skip and say why.
+# Headless Chromium for the browser tests and poppler's pdftotext for reading the PDF's text
+# (Debian's packages), installed when missing and this runs as root with apt-get (a CI machine);
+# otherwise the browser tests skip and say why, and the PDF's text is read by pypdf (ten times
+# slower).
+BROWSER_PACKAGES = $$(command -v chromium >/dev/null 2>&1 || echo chromium) \
+	$$(command -v pdftotext >/dev/null 2>&1 || echo poppler-utils)
+
 browser-deps:
-	@if ! command -v chromium >/dev/null 2>&1; then \
+	@missing="$(BROWSER_PACKAGES)"; missing=$$(echo $$missing); if [ -n "$$missing" ]; then \
 		if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
 			export DEBIAN_FRONTEND=noninteractive; \
-			apt-get update -qq && apt-get install -y -qq chromium >/dev/null; \
-		else echo "Chromium not found and not installable here: the browser tests will skip"; fi; fi
+			apt-get update -qq && apt-get install -y -qq $$missing >/dev/null; \
+		else echo "not found and not installable here: $$missing (the browser tests skip" \
+			"without Chromium)"; fi; fi
 
 # --all re-reads every page, so a warning in an unchanged page still fails the build; the
 # execution cache is emptied first, so every chapter runs against the library as it is now

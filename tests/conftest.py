@@ -25,6 +25,8 @@ moves toward simple axes and points.
 from __future__ import annotations
 
 import os
+import re
+import shutil
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -496,6 +498,32 @@ def book_pdf(book_build, chromium):
     :func:`book_build` in the background when it could be, else printed now."""
     future = _BOOK_PDFS.get(book_build)
     return future.result() if future is not None else _print_book_pdf(book_build, chromium)
+
+
+_PDF_TEXTS = {}
+
+
+def pdf_page_texts(pdf):
+    """The text of every page of a PDF, each run of white space one space (read once per file).
+
+    By poppler's ``pdftotext`` when it is installed (``make test`` installs it with Chromium;
+    about ten times faster on the book's PDF, and it reads the math's glyphs too), else by
+    pypdf.
+    """
+    pdf = Path(pdf)
+    if pdf not in _PDF_TEXTS:
+        exe = shutil.which("pdftotext")
+        if exe is not None:
+            out = subprocess.run(
+                [exe, "-enc", "UTF-8", str(pdf), "-"], capture_output=True, text=True, check=True
+            ).stdout
+            pages = out.split("\f")[:-1]  # each page ends with a form feed
+        else:
+            from pypdf import PdfReader
+
+            pages = [page.extract_text() or "" for page in PdfReader(pdf).pages]
+        _PDF_TEXTS[pdf] = tuple(re.sub(r"\s+", " ", text).strip() for text in pages)
+    return _PDF_TEXTS[pdf]
 
 
 @pytest.fixture(scope="session")

@@ -559,10 +559,9 @@ def test_check_cells_show_not_answered_yet_in_the_book(built_book):
 
 @pytest.mark.browser
 def test_the_pdf_shows_the_check_calls_without_their_output(book_pdf):
-    from pypdf import PdfReader
+    from conftest import pdf_page_texts
 
-    text = " ".join(page.extract_text() or "" for page in PdfReader(book_pdf).pages)
-    text = re.sub(r"\s+", " ", text)
+    text = " ".join(pdf_page_texts(book_pdf))
     checked = sum(len(_check_cells(doc)) for doc in _chapters(EXERCISE_PARTS))
     assert text.count("your answer in place of") >= checked
     assert "not answered yet: replace" not in text  # the output of a check cell

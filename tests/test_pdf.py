@@ -15,6 +15,8 @@ import build_pdf  # scripts/ (the pytest configuration puts it on the path)
 import pytest
 from pypdf import PdfReader
 
+from conftest import pdf_page_texts
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -46,26 +48,25 @@ def _contains_title(page_text, next_text, title):
 
 @pytest.mark.browser
 def test_pdf_has_the_whole_book_with_typeset_math(pdf):
-    reader = PdfReader(pdf)
-    assert len(reader.pages) > 40
+    texts = pdf_page_texts(pdf)
+    assert len(texts) == len(PdfReader(pdf).pages) > 40
     title = re.sub(r"\s+", " ", _title_of_chapter_with("eq-12"))
-    # Text extraction is slow: read the pages up to the chapter of eq. (12) and the one after.
-    texts, found = [], None
-    for k, page in enumerate(reader.pages):
-        texts.append(re.sub(r"\s+", " ", page.extract_text() or "").strip())
-        if k >= 1 and _contains_title(texts[k - 1], texts[k], title):
-            found = k - 1
-            break
+    # the pages up to the chapter of eq. (12) and the one after
+    found = next(
+        (k - 1 for k in range(1, len(texts)) if _contains_title(texts[k - 1], texts[k], title)),
+        None,
+    )
     assert found is not None, f"the title of eq. (12)'s chapter {title!r} is not in the PDF"
-    text = " ".join(texts)
-    # MathJax ran: no math delimiters are left as text; equations are numbered.
+    text = " ".join(texts[: found + 2])
+    # MathJax ran: no math delimiters are left as text on any page; equations are numbered.
     for raw in ("\\(", "\\[", "\\begin{"):
-        assert raw not in text, f"raw TeX {raw!r} left in the PDF"
+        left = [k + 1 for k, page in enumerate(texts) if raw in page]
+        assert not left, f"raw TeX {raw!r} left in the PDF, pages {left[:10]}"
     assert re.search(r"\(\d+\)", text)
     # Exercises are numbered: read on, page by page, until the first one (or the end).
-    k = len(texts)
-    while "Exercise 1 " not in text and k < len(reader.pages):
-        text += " " + re.sub(r"\s+", " ", reader.pages[k].extract_text() or "").strip()
+    k = found + 2
+    while "Exercise 1 " not in text and k < len(texts):
+        text += " " + texts[k]
         k += 1
     assert "Exercise 1 " in text, "no numbered exercise in the PDF"
 
