@@ -8,13 +8,10 @@ STAMP := $(VENV)/.installed
 
 venv: $(STAMP)
 
-# --no-compile: the packages' modules are compiled when they are first imported, only those that
-# are used (byte-compiling every module of the dependencies at install costs more than a third
-# of the install's time).
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet --no-compile -c constraints.txt -e ".[dev]"
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[dev]"
 	touch $(STAMP)
 
 lint: venv
