@@ -8,10 +8,14 @@ STAMP := $(VENV)/.installed
 
 venv: $(STAMP)
 
+# The package is byte-compiled once (the editable install does not, and where
+# PYTHONDONTWRITEBYTECODE is set, as on many CI images, every process and kernel of the tests
+# would compile it again; a module edited later is recompiled as usual).
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[dev]"
+	$(BIN)/python -m compileall -q ftjam scripts >/dev/null
 	touch $(STAMP)
 
 lint: venv
