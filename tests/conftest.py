@@ -25,11 +25,14 @@ moves toward simple axes and points.
 from __future__ import annotations
 
 import os
+import re
+import shutil
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import make_exercise_keys
 import numpy as np
 import pytest
 import yaml
@@ -418,6 +421,10 @@ BOOK_BUILD_MPLBACKEND = "Agg"
 BOOK_BUILD_FRAMES = 12
 
 
+#: The folder of the session's book build (under its output root) where its kernels record the
+#: exercises' answers (``scripts/make_exercise_keys.py``, :func:`recording_environment`).
+BOOK_ANSWER_LOG = "answers"
+
 #: The PDF of the session's book build, being printed in the background: {output root: future}.
 _BOOK_PDFS = {}
 
@@ -468,6 +475,9 @@ def book_build(tmp_path_factory, request):
     # book must not depend on it (its extension removes it before the kernels start)
     env = {**os.environ, "MPLBACKEND": BOOK_BUILD_MPLBACKEND}
     env["FTJAM_BOOK_FRAMES"] = str(BOOK_BUILD_FRAMES)
+    # every kernel records its cells and the solutions' answers (the exercises' keys are checked
+    # against the answers of the very executions the book shows, not of a second run)
+    env.update(make_exercise_keys.recording_environment(out / BOOK_ANSWER_LOG))
     result = subprocess.run(
         cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900, check=False
     )
@@ -488,6 +498,32 @@ def book_pdf(book_build, chromium):
     :func:`book_build` in the background when it could be, else printed now."""
     future = _BOOK_PDFS.get(book_build)
     return future.result() if future is not None else _print_book_pdf(book_build, chromium)
+
+
+_PDF_TEXTS = {}
+
+
+def pdf_page_texts(pdf):
+    """The text of every page of a PDF, each run of white space one space (read once per file).
+
+    By poppler's ``pdftotext`` when it is installed (``make test`` installs it with Chromium;
+    about ten times faster on the book's PDF, and it reads the math's glyphs too), else by
+    pypdf.
+    """
+    pdf = Path(pdf)
+    if pdf not in _PDF_TEXTS:
+        exe = shutil.which("pdftotext")
+        if exe is not None:
+            out = subprocess.run(
+                [exe, "-enc", "UTF-8", str(pdf), "-"], capture_output=True, text=True, check=True
+            ).stdout
+            pages = out.split("\f")[:-1]  # each page ends with a form feed
+        else:
+            from pypdf import PdfReader
+
+            pages = [page.extract_text() or "" for page in PdfReader(pdf).pages]
+        _PDF_TEXTS[pdf] = tuple(re.sub(r"\s+", " ", text).strip() for text in pages)
+    return _PDF_TEXTS[pdf]
 
 
 @pytest.fixture(scope="session")

@@ -368,15 +368,33 @@ def test_at_least_forty_exercises_carry_a_check_and_every_check_has_a_key():
 
 
 @pytest.fixture(scope="module")
-def solution_answers():
-    """Every solution's computed answer: each chapter with a checked exercise run once.
+def solution_answers(book_build):
+    """Every solution's computed answer: the chapters' from the session's book build (its
+    kernels record them: the answers of the executions the book shows), the notebooks' (which
+    the build does not execute) from their nbval run in this session when there was one (its
+    kernels record them too), else from one run of each.
 
-    The three tests that use it are marked ``book``, so that the test command's parts run the
-    chapters for the answers in one process only (test-book).
+    The three tests that use it are marked ``book`` (they run in test-book, with the build).
     """
     import make_exercise_keys
 
-    return make_exercise_keys.collect_answers()
+    from conftest import BOOK_ANSWER_LOG
+
+    log = book_build / BOOK_ANSWER_LOG
+    paths = make_exercise_keys.sources()
+    chapters = [p for p in paths if p.suffix == ".md"]
+    recorded = {p: make_exercise_keys.recorded_answers(p, log) for p in chapters}
+    missing = [p.name for p, found in recorded.items() if found is None]
+    assert not missing, f"the book build recorded no complete run of {missing}"
+    # the notebooks' answers as nbval's kernels recorded them in this run (the root conftest.py),
+    # when nbval ran them before (``make test`` runs them first); the others are executed
+    nbval_log = os.environ[make_exercise_keys.ANSWER_LOG_ENV]
+    for p in paths:
+        if p.suffix == ".ipynb":
+            found = make_exercise_keys.recorded_answers(p, nbval_log)
+            if found is not None:
+                recorded[p] = found
+    return make_exercise_keys.collect_answers(recorded=recorded)
 
 
 @pytest.mark.book
@@ -541,10 +559,9 @@ def test_check_cells_show_not_answered_yet_in_the_book(built_book):
 
 @pytest.mark.browser
 def test_the_pdf_shows_the_check_calls_without_their_output(book_pdf):
-    from pypdf import PdfReader
+    from conftest import pdf_page_texts
 
-    text = " ".join(page.extract_text() or "" for page in PdfReader(book_pdf).pages)
-    text = re.sub(r"\s+", " ", text)
+    text = " ".join(pdf_page_texts(book_pdf))
     checked = sum(len(_check_cells(doc)) for doc in _chapters(EXERCISE_PARTS))
     assert text.count("your answer in place of") >= checked
     assert "not answered yet: replace" not in text  # the output of a check cell
