@@ -1455,7 +1455,7 @@ def test_the_pruning_margin_and_the_corner_rule_are_stated_as_they_hold():
     """Items 10 and 11: the margin grows with log K (no "fixed margin"); the farthest-corner
     rule is stated for polytopes, with what a curved region does."""
     cost = (ROOT / "book" / "cost.md").read_text()
-    assert "fixed margin" not in cost and "M + \\log K" in cost
+    assert "fixed margin" not in cost and "\\Delta + \\log K" in cost
     wk = (ROOT / "book" / "where_and_what_kind.md").read_text()
     assert "always at a corner of a convex region" not in wk
     assert "has no corners" in wk
