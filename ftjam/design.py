@@ -55,7 +55,7 @@ from .checks import (
     rank_by_score,
     tied_with_best,
 )
-from .failure import MARGINAL, RESTORED, UNRESTORABLE, RestorationRule, unit_free_ratios
+from .failure import RestorationRule, class_counts, unit_free_ratios
 from .link_cases import (
     LinkCases,
     _gradient,
@@ -274,17 +274,17 @@ class LocationSearch:
     @property
     def n_restored(self):
         """Cases restored within the actuator band at the best point and axis."""
-        return int(np.count_nonzero(self.classes == RESTORED))
+        return class_counts(self.classes)["n_restored"]
 
     @property
     def n_marginal(self):
         """Cases restored in the paper's sense, outside the band, at the best point and axis."""
-        return int(np.count_nonzero(self.classes == MARGINAL))
+        return class_counts(self.classes)["n_marginal"]
 
     @property
     def n_unrestorable(self):
         """Cases not restored (``f = 0`` within the input's precision) there."""
-        return int(np.count_nonzero(self.classes == UNRESTORABLE))
+        return class_counts(self.classes)["n_unrestorable"]
 
     @property
     def restores_all(self):
@@ -645,9 +645,7 @@ def search_location(model, poses, branch, link, region=None, objective="product"
                 "name": loc.name, "link": loc.link, "type": loc.type, "score": score,
                 "unit": units[0] if len(set(units)) == 1 else "mixed",
                 "unit_free": _restored_log_sum(f, units, L),
-                "n_restored": int(np.count_nonzero(classes == RESTORED)),
-                "n_marginal": int(np.count_nonzero(classes == MARGINAL)),
-                "n_unrestorable": int(np.count_nonzero(classes == UNRESTORABLE)),
+                **class_counts(classes),
             })  # fmt: skip
     fields = {f.name: getattr(res, f.name) for f in dataclasses.fields(res)}
     return LocationSearch(**{**fields, "candidates": rows, "length": L})

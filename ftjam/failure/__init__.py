@@ -71,6 +71,7 @@ from ._restoration import (
     RESTORED,
     UNRESTORABLE,
     RestorationRule,
+    class_counts,
     torque_ratios,
     unit_free_ratios,
 )
@@ -100,6 +101,7 @@ __all__ = [
     "UNRESTORABLE",
     "MARGINAL",
     "RESTORED",
+    "class_counts",
     "RestorationRule",
     "unit_free_ratios",
     "torque_ratios",

@@ -79,6 +79,7 @@ __all__ = [
     "RestorationRule",
     "unit_free_ratios",
     "torque_ratios",
+    "class_counts",
 ]
 
 #: The classes of a case, by their code: ``CASE_CLASSES[code]``.
@@ -86,6 +87,32 @@ CASE_CLASSES = ("unrestorable", "marginal", "restored")
 #: Class codes (:data:`CASE_CLASSES`): not restored (``f = 0``), restored outside the actuator
 #: band, restored within it.
 UNRESTORABLE, MARGINAL, RESTORED = 0, 1, 2
+
+
+def class_counts(classes):
+    """How many cases fall in each class (:data:`CASE_CLASSES`).
+
+    Parameters
+    ----------
+    classes : array_like of int, shape (K,)
+        Class codes (``UNRESTORABLE``, ``MARGINAL``, ``RESTORED``).
+
+    Returns
+    -------
+    dict of str to int
+        ``n_restored``, ``n_marginal`` and ``n_unrestorable``.
+
+    Examples
+    --------
+    >>> class_counts([RESTORED, MARGINAL, RESTORED, UNRESTORABLE])
+    {'n_restored': 2, 'n_marginal': 1, 'n_unrestorable': 1}
+    """
+    n = np.bincount(np.asarray(classes, dtype=int).ravel(), minlength=len(CASE_CLASSES))
+    return {
+        "n_restored": int(n[RESTORED]),
+        "n_marginal": int(n[MARGINAL]),
+        "n_unrestorable": int(n[UNRESTORABLE]),
+    }
 
 
 def unit_free_ratios(f, units, length):

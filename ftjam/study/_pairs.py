@@ -18,6 +18,7 @@ from ..failure import (
     batched_backup_rows,
     batched_constraint_wrenches,
     batched_jam_wrenches,
+    class_counts,
     jam_pair_matrix,
 )
 from ..regions import UNIT_EXPONENTS
@@ -195,17 +196,17 @@ class PairResult:
     @property
     def n_restored(self):
         """Cases restored within the actuator band."""
-        return int(np.count_nonzero(self.classes == RESTORED))
+        return class_counts(self.classes)["n_restored"]
 
     @property
     def n_marginal(self):
         """Cases restored outside the band."""
-        return int(np.count_nonzero(self.classes == MARGINAL))
+        return class_counts(self.classes)["n_marginal"]
 
     @property
     def n_unrestorable(self):
         """Cases with ratio zero."""
-        return int(np.count_nonzero(self.classes == UNRESTORABLE))
+        return class_counts(self.classes)["n_unrestorable"]
 
     @property
     def n_zero(self):

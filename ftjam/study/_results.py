@@ -13,10 +13,8 @@ from ..checks import (
 )
 from ..combination import CombineResult
 from ..failure import (
-    MARGINAL,
-    RESTORED,
-    UNRESTORABLE,
     RestorationRule,
+    class_counts,
     torque_ratios,
     unit_free_ratios,
 )
@@ -93,18 +91,15 @@ class LocationResult:
         c = self.cases
         return self.rule.classify(self.f_opt, c.unit, c.pose_index, c.n_active)
 
-    def _count(self, code):
-        return int(np.count_nonzero(self.classes == code))
-
     @property
     def n_restored(self):
         """Number of cases that ``s_opt`` restores within the actuator band."""
-        return self._count(RESTORED)
+        return class_counts(self.classes)["n_restored"]
 
     @property
     def n_marginal(self):
         """Number of cases that ``s_opt`` restores in the paper's sense, outside the band."""
-        return self._count(MARGINAL)
+        return class_counts(self.classes)["n_marginal"]
 
     @property
     def n_unrestorable(self):
@@ -112,7 +107,7 @@ class LocationResult:
 
         The cases no axis restores here (:attr:`n_zero_rows`) and those ``s_opt`` misses.
         """
-        return self._count(UNRESTORABLE)
+        return class_counts(self.classes)["n_unrestorable"]
 
     @property
     def n_restored_paper(self):
