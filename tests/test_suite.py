@@ -1,8 +1,10 @@
 """The test suite itself: no property test overrides the hypothesis profiles."""
 
+import json
 import os
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 TESTS = sorted(p for p in Path(__file__).parent.glob("test_*.py") if p.name != "test_suite.py")
@@ -92,18 +94,12 @@ def test_the_book_part_selects_every_notebook_cell_and_no_other_test():
     """``-m "book or notebook"`` selects nbval's cells (marked ``notebook`` by the root
     conftest.py) and, of a file of tests without the book's fixtures, nothing: the notebooks are
     checked by the book's part and only there."""
-    import sys
-
     cmd = [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:randomly"]
     cmd += ["-m", "book or notebook", "notebooks/one_failure.ipynb", "tests/test_screws.py"]
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
     ids = [line for line in done.stdout.splitlines() if "::" in line]
-    n_cells = sum(
-        cell["cell_type"] == "code"
-        for cell in __import__("json").loads(
-            (ROOT / "notebooks" / "one_failure.ipynb").read_text()
-        )["cells"]
-    )
+    cells = json.loads((ROOT / "notebooks" / "one_failure.ipynb").read_text())["cells"]
+    n_cells = sum(cell["cell_type"] == "code" for cell in cells)
     assert len(ids) == n_cells and all(
         i.startswith("notebooks/one_failure.ipynb::Cell") for i in ids
     ), done.stdout
