@@ -10,6 +10,7 @@ import time
 
 from ..checks import MAX_SPEED_RATIO, MAX_TORQUE_RATIO
 from ..design import search_location
+from ..plotting.study import branch_label  # the one rule of branch numbers
 from ..regions import LENGTH_KINDS
 from ..study import (
     COND_MAX,
@@ -25,7 +26,6 @@ from ..study import (
     study_memory,
 )
 from ._args import (
-    DEFAULT_MODEL,
     add_count,
     add_json,
     add_model,
@@ -379,8 +379,7 @@ def run_command(args, parser):
     print(SCORE_HEADER)
     print(result.rule.describe())
     for b in result.branches:
-        paper = f" (the paper's branch {b + 1})" if result.model_name == DEFAULT_MODEL else ""
-        print(f"\nbranch {b}{paper}")
+        print(f"\n{branch_label(b, result.model_name)}")
         print(location_table(result, b, header=False))
         best = result.best_location(b)
         if result.restores_all(b):
